@@ -1,0 +1,117 @@
+#include "engine.h"
+
+#include <math.h>
+#include <string.h>
+
+int32_t fxc_from(double v, int frac, uint32_t *sat)
+{
+    double s = ldexp(v, frac);
+    if (!(s < 2147483647.0)) { /* also catches NaN */
+        if (s != s) {
+            s = 0;
+        } else {
+            s = 2147483647.0;
+        }
+        (*sat)++;
+    } else if (s < -2147483648.0) {
+        s = -2147483648.0;
+        (*sat)++;
+    }
+    return (int32_t)llround(s);
+}
+
+double fxc_to(int32_t v, int frac) { return ldexp((double)v, -frac); }
+
+void engine_opts_default(engine_opts_t *o)
+{
+    o->hill_n = 2;
+    o->gravity = SVC_GRAVITY_CF;
+    o->cf_alpha = 0.01;
+}
+
+int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o)
+{
+    memset(e, 0, sizeof *e);
+    e->kind = kind;
+    if (o->hill_n < 1 || o->hill_n > 4 || !(o->cf_alpha >= 0.0) ||
+        o->cf_alpha > 1.0 ||
+        (o->gravity != SVC_GRAVITY_CF && o->gravity != SVC_GRAVITY_GYRO_ONLY)) {
+        return -1;
+    }
+    if (kind == ENGINE_FIXED) {
+        svc_params_t p;
+        svc_params_default(&p);
+        p.hill_n = (uint8_t)o->hill_n;
+        p.gravity = (uint8_t)o->gravity;
+        p.cf_alpha = fxc_from(o->cf_alpha, FX_GAIN_FRAC, &e->conv_sat);
+        return svc_init(&e->fx, &p) == SVC_OK ? 0 : -1;
+    } else {
+        svc_ref_params_t p;
+        svc_ref_params_default(&p);
+        p.hill_n = o->hill_n;
+        p.gravity = o->gravity;
+        p.cf_alpha = o->cf_alpha;
+        svc_ref_init(&e->ref, &p);
+        return 0;
+    }
+}
+
+static void to_fixed(engine_t *e, const double f[3], const double w[3],
+                     double theta_vv, svc_input_t *in)
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        in->f[i] = fxc_from(f[i], FX_ACC_FRAC, &e->conv_sat);
+        in->w[i] = fxc_from(w[i], FX_RATE_FRAC, &e->conv_sat);
+    }
+    in->theta_vv = fxc_from(theta_vv, FX_DEG_FRAC, &e->conv_sat);
+}
+
+int engine_start(engine_t *e, const double f0[3], double theta_vv)
+{
+    if (e->kind == ENGINE_FIXED) {
+        svc_input_t in;
+        const double w0[3] = {0, 0, 0};
+        to_fixed(e, f0, w0, theta_vv, &in);
+        return svc_start(&e->fx, in.f, in.theta_vv) == SVC_OK ? 0 : -1;
+    }
+    return svc_ref_start(&e->ref, f0, theta_vv);
+}
+
+void engine_step(engine_t *e, const double f[3], const double w[3],
+                 double theta_vv, engine_out_t *out)
+{
+    int i, j;
+    if (e->kind == ENGINE_FIXED) {
+        svc_input_t in;
+        svc_output_t o;
+        to_fixed(e, f, w, theta_vv, &in);
+        svc_step(&e->fx, &in, &o);
+        for (j = 0; j < SVC_NMODELS; j++) {
+            out->msi[j] = fxc_to(o.msi[j], FX_PCT_FRAC);
+            out->dv_norm[j] = fxc_to(o.dv_norm[j], FX_ACC_FRAC);
+        }
+        out->theta_g = fxc_to(o.theta_g, FX_DEG_FRAC);
+        for (i = 0; i < 3; i++) {
+            out->g[i] = fxc_to(o.g[i], FX_ACC_FRAC);
+        }
+        out->flags = o.flags;
+    } else {
+        svc_ref_out_t o;
+        svc_ref_step(&e->ref, f, w, theta_vv, &o);
+        for (j = 0; j < SVC_NMODELS; j++) {
+            out->msi[j] = o.msi[j];
+            out->dv_norm[j] = o.dv_norm[j];
+        }
+        out->theta_g = o.theta_g;
+        for (i = 0; i < 3; i++) {
+            out->g[i] = o.g[i];
+        }
+        out->flags = o.no_tilt ? SVC_FLAG_NO_TILT : 0;
+    }
+}
+
+uint32_t engine_saturations(const engine_t *e)
+{
+    return e->kind == ENGINE_FIXED ? e->fx.sat + e->conv_sat : 0;
+}

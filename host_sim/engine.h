@@ -1,0 +1,51 @@
+/*
+ * Host-side wrapper running either the fixed-point model (model/svc.h) or
+ * the double reference (host_sim/ref/svc_ref.h) behind one SI interface,
+ * for msisim, the tests and the benchmark. Host only.
+ */
+#ifndef HOST_SIM_ENGINE_H
+#define HOST_SIM_ENGINE_H
+
+#include <stdint.h>
+
+#include "../model/svc.h"
+#include "ref/svc_ref.h"
+
+typedef enum { ENGINE_FIXED = 0, ENGINE_DOUBLE = 1 } engine_kind_t;
+
+typedef struct {
+    int hill_n;      /* 1..4, default 2 */
+    int gravity;     /* SVC_GRAVITY_CF (default) or SVC_GRAVITY_GYRO_ONLY */
+    double cf_alpha; /* [0, 1], default 0.01 */
+} engine_opts_t;
+
+typedef struct {
+    engine_kind_t kind;
+    svc_t fx;
+    svc_ref_t ref;
+    uint32_t conv_sat; /* inputs clamped when converted to fixed point */
+} engine_t;
+
+typedef struct {
+    double msi[SVC_NMODELS];     /* % */
+    double dv_norm[SVC_NMODELS]; /* m/s^2 */
+    double theta_g;              /* deg */
+    double g[3];                 /* m/s^2 */
+    unsigned flags;              /* SVC_FLAG_* */
+} engine_out_t;
+
+void engine_opts_default(engine_opts_t *o);
+/* 0, or -1 if an option is out of range. */
+int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o);
+/* 0, or -1 if |f0| < 1 m/s^2. */
+int engine_start(engine_t *e, const double f0[3], double theta_vv);
+void engine_step(engine_t *e, const double f[3], const double w[3],
+                 double theta_vv, engine_out_t *out);
+/* Saturation events: the model's plus input conversions (fixed engine). */
+uint32_t engine_saturations(const engine_t *e);
+
+/* SI <-> Q conversions, rounded to nearest, clamped (and counted in *sat). */
+int32_t fxc_from(double v, int frac, uint32_t *sat);
+double fxc_to(int32_t v, int frac);
+
+#endif

@@ -1,0 +1,164 @@
+/*
+ * Integer square root and CORDIC for the model core. No floating point.
+ */
+#include "fx.h"
+
+uint32_t fx_isqrt64(uint64_t x)
+{
+    /* Bit-by-bit floor square root (32 iterations), then round to nearest:
+     * sqrt(x) >= r + 1/2  <=>  x >= r^2 + r + 1/4  <=>  x - r^2 > r. */
+    uint64_t rem = x, root = 0, bit = (uint64_t)1 << 62;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    /* now root = floor(sqrt(x)), rem = x - root^2 */
+    if (rem > root && root < UINT32_MAX) {
+        root++;
+    }
+    return (uint32_t)root;
+}
+
+#define CORDIC_N 30
+
+/* atan(2^-i) in Q3.29, i = 0..29. */
+static const int32_t cordic_atan[CORDIC_N] = {
+    421657428, 248918915, 131521918, 66762579, 33510843, 16771758,
+    8387925,   4194219,   2097141,   1048575,  524288,   262144,
+    131072,    65536,     32768,     16384,    8192,     4096,
+    2048,      1024,      512,       256,      128,      64,
+    32,        16,        8,         4,        2,        1};
+
+/* 1 / prod(sqrt(1 + 2^-2i)), i = 0..29, in Q2.30. */
+#define CORDIC_GAIN_INV ((int32_t)652032874)
+
+int32_t fx_atan2(int32_t y, int32_t x)
+{
+    int64_t xl = x, yl = y;
+    int32_t z = 0;
+    int32_t xi, yi;
+    uint64_t m;
+    int i, sh = 0;
+
+    if (x == 0 && y == 0) {
+        return 0;
+    }
+    /* Rotate into the right half plane (x >= 0), remembering +-pi. */
+    if (xl < 0) {
+        xl = -xl;
+        yl = -yl;
+        z = (y >= 0) ? FX_PI_ANG : -FX_PI_ANG;
+    }
+    /* Normalise so that max(|x|, |y|) lies in [2^28, 2^29): the CORDIC gain
+     * (1.647) and the rotation keep every intermediate below 2^31. */
+    m = (uint64_t)(xl > (yl < 0 ? -yl : yl) ? xl : (yl < 0 ? -yl : yl));
+    while (m >= ((uint64_t)1 << 29)) {
+        m >>= 1;
+        sh--;
+    }
+    while (m < ((uint64_t)1 << 28)) {
+        m <<= 1;
+        sh++;
+    }
+    if (sh >= 0) {
+        xi = (int32_t)(xl * ((int64_t)1 << sh));
+        yi = (int32_t)(yl * ((int64_t)1 << sh));
+    } else {
+        xi = (int32_t)fx_asr64(xl, (unsigned)-sh);
+        yi = (int32_t)fx_asr64(yl, (unsigned)-sh);
+    }
+    for (i = 0; i < CORDIC_N; i++) {
+        int32_t dx = fx_asr32(yi, (unsigned)i);
+        int32_t dy = fx_asr32(xi, (unsigned)i);
+        if (yi > 0) {
+            xi += dx;
+            yi -= dy;
+            z += cordic_atan[i];
+        } else if (yi < 0) {
+            xi -= dx;
+            yi += dy;
+            z -= cordic_atan[i];
+        } else {
+            break; /* exactly on the axis: done, no dithering */
+        }
+    }
+    /* Map -pi to +pi so that the range is (-pi, pi]. */
+    if (z <= -FX_PI_ANG) {
+        z = (int32_t)((int64_t)z + 2 * (int64_t)FX_PI_ANG);
+    } else if (z > FX_PI_ANG) {
+        z = (int32_t)((int64_t)z - 2 * (int64_t)FX_PI_ANG);
+    }
+    return z;
+}
+
+void fx_sincos(int32_t ang, int32_t *c, int32_t *s)
+{
+    int64_t a = ang;
+    int32_t xi = CORDIC_GAIN_INV, yi = 0, z;
+    int neg = 0, i;
+
+    /* Reduce to [-pi, pi], then to [-pi/2, pi/2] by a half turn. */
+    while (a > FX_PI_ANG) {
+        a -= 2 * (int64_t)FX_PI_ANG;
+    }
+    while (a < -FX_PI_ANG) {
+        a += 2 * (int64_t)FX_PI_ANG;
+    }
+    if (a > FX_PI_ANG / 2) {
+        a -= FX_PI_ANG;
+        neg = 1;
+    } else if (a < -(FX_PI_ANG / 2)) {
+        a += FX_PI_ANG;
+        neg = 1;
+    }
+    z = (int32_t)a;
+    for (i = 0; i < CORDIC_N; i++) {
+        int32_t dx = fx_asr32(yi, (unsigned)i);
+        int32_t dy = fx_asr32(xi, (unsigned)i);
+        if (z >= 0) {
+            xi -= dx;
+            yi += dy;
+            z -= cordic_atan[i];
+        } else {
+            xi += dx;
+            yi -= dy;
+            z += cordic_atan[i];
+        }
+    }
+    *c = neg ? -xi : xi;
+    *s = neg ? -yi : yi;
+}
+
+/* pi/180 * 2^36 and 180/pi * 2^24, rounded. */
+#define DEG_TO_ANG_Q36 ((int64_t)1199381129)
+#define ANG_TO_DEG_Q24 ((int64_t)961263669)
+
+int32_t fx_deg_to_ang(int32_t deg)
+{
+    /* Q9.22 * Q.36 = Q.58 -> Q3.29. |deg| < 512 gives |ang| < 8.94 rad,
+     * which does not fit Q3.29: callers pass |deg| <= 229 (the documented
+     * range of angle inputs); larger values saturate. */
+    int64_t r = fx_rshr64((int64_t)deg * DEG_TO_ANG_Q36, 29);
+    if (r > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (r < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)r;
+}
+
+int32_t fx_ang_to_deg(int32_t ang)
+{
+    /* Q3.29 * Q8.24 = Q.53 -> Q9.22 (shift 31); |ang| < 4 rad -> < 230 deg,
+     * which always fits. */
+    return (int32_t)fx_rshr64((int64_t)ang * ANG_TO_DEG_Q24, 31);
+}

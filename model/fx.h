@@ -1,0 +1,181 @@
+/*
+ * Fixed-point helpers for the model core.
+ *
+ * Conventions (see docs/model.md for the full Q-format table):
+ *   QM.N  signed two's complement, M integer bits including sign, N fraction
+ *         bits; value = raw / 2^N. Q10.21 in int32_t covers +-1024 with a
+ *         resolution of 4.77e-7.
+ *   A "wide" state is an int64_t whose upper 32 bits are the int32 signal
+ *   in its Q format and whose lower 32 bits are extra fraction: a Q10.21
+ *   signal has a Q10.53 wide state. Increments e * k with e in QM.N (int32)
+ *   and k in Q0.32 (uint32) land in the wide format exactly, with no
+ *   rounding, so slow poles (dt/tau ~ 1e-5) never lose their increments.
+ *
+ * Rounding: every right shift here says how it rounds. fx_asr*() floor
+ * (round toward -inf), fx_rshr*() round half up, i.e. floor(x/2^n + 1/2).
+ * Neither relies on the implementation-defined >> of negative values.
+ *
+ * Saturation: helpers that can overflow take `uint32_t *sat`, clamp, and
+ * increment *sat (which itself stops at UINT32_MAX). Nothing wraps.
+ *
+ * No floating point, no allocation, no I/O.
+ */
+#ifndef MODEL_FX_H
+#define MODEL_FX_H
+
+#include <stdint.h>
+
+/* Q formats used across the model (fraction bits). */
+#define FX_ACC_FRAC 21  /* Q10.21 m/s^2: specific force, g, v_s, ... */
+#define FX_RATE_FRAC 23 /* Q8.23 rad/s: angular velocity */
+#define FX_UNIT_FRAC 30 /* Q2.30 dimensionless: quaternions, unit vectors, h */
+#define FX_GAIN_FRAC 24 /* Q8.24 dimensionless gains, 1/s gains */
+#define FX_TIME_FRAC 16 /* Q16.16 seconds */
+#define FX_ANG_FRAC 29  /* Q3.29 radians (CORDIC angles) */
+#define FX_DEG_FRAC 22  /* Q9.22 degrees */
+#define FX_PCT_FRAC 23  /* Q8.23 percent */
+
+#define FX_ONE_UNIT ((int32_t)1 << FX_UNIT_FRAC)
+
+/* Integer rational to Q format, rounded half away from zero; for
+ * compile-time constants only (no floating point anywhere). */
+#define FX_RATIO(num, den, frac)                                              \
+    ((int32_t)((((int64_t)(num) * ((int64_t)1 << (frac))) +                   \
+                (((num) >= 0) ? (den) / 2 : -((den) / 2))) / (den)))
+
+/* 9.81 m/s^2, the model's gravity magnitude, in Q10.21. */
+#define FX_G0 FX_RATIO(981, 100, FX_ACC_FRAC)
+
+/* pi in Q3.29. */
+#define FX_PI_ANG ((int32_t)1686629713)
+
+static inline void fx_count(uint32_t *sat)
+{
+    if (*sat != UINT32_MAX) {
+        (*sat)++;
+    }
+}
+
+/* floor(x / 2^n), n in 0..62. */
+static inline int64_t fx_asr64(int64_t x, unsigned n)
+{
+    return x >= 0 ? (x >> n) : ~((~x) >> n);
+}
+
+static inline int32_t fx_asr32(int32_t x, unsigned n)
+{
+    return x >= 0 ? (x >> n) : ~((~x) >> n);
+}
+
+/* floor(x / 2^n + 1/2), n in 1..62. Cannot overflow. */
+static inline int64_t fx_rshr64(int64_t x, unsigned n)
+{
+    return fx_asr64(x, n) + (int64_t)(((uint64_t)x >> (n - 1)) & 1u);
+}
+
+static inline int32_t fx_sat32(int64_t v, uint32_t *sat)
+{
+    if (v > INT32_MAX) {
+        fx_count(sat);
+        return INT32_MAX;
+    }
+    if (v < INT32_MIN) {
+        fx_count(sat);
+        return INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+static inline int64_t fx_add64(int64_t a, int64_t b, uint32_t *sat)
+{
+    if (b > 0 && a > INT64_MAX - b) {
+        fx_count(sat);
+        return INT64_MAX;
+    }
+    if (b < 0 && a < INT64_MIN - b) {
+        fx_count(sat);
+        return INT64_MIN;
+    }
+    return a + b;
+}
+
+/* a * 2^n with saturation, n in 0..62. */
+static inline int64_t fx_shl64(int64_t a, unsigned n, uint32_t *sat)
+{
+    if (a > (INT64_MAX >> n)) {
+        fx_count(sat);
+        return INT64_MAX;
+    }
+    if (a < -(INT64_MAX >> n) - 1) { /* = -2^(63-n) */
+        fx_count(sat);
+        return INT64_MIN;
+    }
+    return (int64_t)((uint64_t)a << n);
+}
+
+/* round(a * b / 2^n) saturated to int32, n in 1..62. */
+static inline int32_t fx_mul(int32_t a, int32_t b, unsigned n, uint32_t *sat)
+{
+    return fx_sat32(fx_rshr64((int64_t)a * b, n), sat);
+}
+
+/* a + b and a - b saturated to int32. */
+static inline int32_t fx_add(int32_t a, int32_t b, uint32_t *sat)
+{
+    return fx_sat32((int64_t)a + b, sat);
+}
+static inline int32_t fx_sub(int32_t a, int32_t b, uint32_t *sat)
+{
+    return fx_sat32((int64_t)a - b, sat);
+}
+
+/* The int32 signal held in a wide state: round(x / 2^32), saturated. */
+static inline int32_t fx_hi(int64_t x, uint32_t *sat)
+{
+    return fx_sat32(fx_rshr64(x, 32), sat);
+}
+
+/* A wide state holding the int32 signal v exactly. */
+static inline int64_t fx_wide(int32_t v)
+{
+    return (int64_t)((uint64_t)(int64_t)v << 32);
+}
+
+/* Wide increment e * k: e in QM.N (int32), k in Q0.32, result in the wide
+ * format QM.(N+32). Exact; |e * k| < 2^63 always. */
+static inline int64_t fx_winc(int32_t e, uint32_t k)
+{
+    return (int64_t)e * (int64_t)k;
+}
+
+/* First-order lag step x += (u - x) * k on a wide state (forward Euler with
+ * k = dt/tau in Q0.32). Returns u - x (the signal minus the state before the
+ * step), which is also the high-pass output u - x. */
+static inline int32_t fx_lag(int64_t *x, int32_t u, uint32_t k, uint32_t *sat)
+{
+    int32_t e = fx_sub(u, fx_hi(*x, sat), sat);
+    *x = fx_add64(*x, fx_winc(e, k), sat);
+    return e;
+}
+
+/* round(n / d) for d > 0, halves away from zero; |n| < 2^62. */
+static inline int64_t fx_divr64(int64_t n, int64_t d)
+{
+    return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+}
+
+/* round(sqrt(x)), exact to the nearest integer. */
+uint32_t fx_isqrt64(uint64_t x);
+
+/* CORDIC. Angles in Q3.29 radians, vectors in any consistent scale.
+ * fx_atan2(y, x): angle of (x, y) in (-pi, pi]; 0 for (0, 0). Error below
+ * 1e-7 rad (tests/test_fx.c). */
+int32_t fx_atan2(int32_t y, int32_t x);
+/* cos and sin of `ang` (Q3.29 rad, any value) in Q2.30. Error below 1e-8. */
+void fx_sincos(int32_t ang, int32_t *c, int32_t *s);
+
+/* Degrees Q9.22 <-> radians Q3.29, rounded. */
+int32_t fx_deg_to_ang(int32_t deg);
+int32_t fx_ang_to_deg(int32_t ang);
+
+#endif

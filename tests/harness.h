@@ -1,0 +1,45 @@
+/*
+ * Minimal test harness shared by every host test program.
+ *
+ * Each program counts checks with CHECK()/CHECK_NEAR() and ends with
+ * `return th_done("name");`, which prints "name: N passed, N failed" and
+ * returns the exit status (0 only when nothing failed). tests/run.sh runs
+ * all programs and prints the grand total in the same form.
+ */
+#ifndef TESTS_HARNESS_H
+#define TESTS_HARNESS_H
+
+#include <math.h>
+#include <stdio.h>
+
+static int th_pass_count;
+static int th_fail_count;
+
+#define CHECK(cond, ...)                                                    \
+    do {                                                                    \
+        if (cond) {                                                         \
+            th_pass_count++;                                                \
+        } else {                                                            \
+            th_fail_count++;                                                \
+            fprintf(stderr, "FAIL %s:%d: ", __FILE__, __LINE__);            \
+            fprintf(stderr, __VA_ARGS__);                                   \
+            fputc('\n', stderr);                                            \
+        }                                                                   \
+    } while (0)
+
+/* |a - b| <= tol, printing both values on failure. NaN fails. */
+#define CHECK_NEAR(a, b, tol, what)                                         \
+    do {                                                                    \
+        double th_a_ = (a), th_b_ = (b), th_t_ = (tol);                     \
+        CHECK(fabs(th_a_ - th_b_) <= th_t_,                                 \
+              "%s: %.9g vs %.9g (|diff| %.3g > %.3g)", (what), th_a_,       \
+              th_b_, fabs(th_a_ - th_b_), th_t_);                           \
+    } while (0)
+
+static int th_done(const char *name)
+{
+    printf("%s: %d passed, %d failed\n", name, th_pass_count, th_fail_count);
+    return th_fail_count ? 1 : 0;
+}
+
+#endif

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# msisim command line: usage errors (exit 2), bad input (exit 3, message with
+# file and line, no output file left behind), a normal run, the double
+# engine, and the third-party Fusion recording replayed with import options.
+set -u
+cd "$(dirname "$0")/.."
+M=build/host/msisim; S=build/host/synthride
+pass=0; fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+# expect RC PATTERN -- command...: exit status RC and stderr matching PATTERN
+expect() {
+    local rc=$1 pat=$2; shift 3
+    "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+    if [ "$got" != "$rc" ]; then bad "$* -> exit $got, want $rc ($(head -c 300 "$tmp/err"))"; return; fi
+    if [ -n "$pat" ] && ! grep -qE -- "$pat" "$tmp/err"; then bad "$* -> stderr lacks /$pat/: $(head -c 300 "$tmp/err")"; return; fi
+    ok
+}
+
+# --help
+if $M --help >"$tmp/help" 2>&1 && grep -q -- '--gravity' "$tmp/help" && grep -q -- '--hill-n' "$tmp/help" \
+   && grep -q -- '--cf-gain' "$tmp/help" && grep -q -- '--engine' "$tmp/help"; then ok; else bad "--help"; fi
+
+# usage errors
+expect 2 'imu FILE is required' -- $M
+expect 2 "unknown option '--bogus'" -- $M --imu x.csv --bogus 1
+expect 2 'hill-n' -- $M --imu x.csv --hill-n 5
+expect 2 'hill-n' -- $M --imu x.csv --hill-n 1.5
+expect 2 'gravity' -- $M --imu x.csv --gravity quaternion
+expect 2 'cf-gain' -- $M --imu x.csv --cf-gain 2
+expect 2 'engine' -- $M --imu x.csv --engine float
+expect 2 'acc-unit' -- $M --imu x.csv --acc-unit furlongs
+expect 2 'needs a value' -- $M --imu
+
+# a good ride
+$S --minutes 2 --seed 7 -o "$tmp/ride.csv"
+if $M --imu "$tmp/ride.csv" --out "$tmp/msi.csv" >"$tmp/sum" 2>"$tmp/err"; then ok; else bad "good run failed: $(cat "$tmp/err")"; fi
+head -n 1 "$tmp/msi.csv" | grep -q '^t,theta_vv,theta_g,msi_svc,msi_svcvv' && ok || bad "output header: $(head -n 1 "$tmp/msi.csv")"
+[ "$(wc -l <"$tmp/msi.csv")" = "$(wc -l <"$tmp/ride.csv")" ] && ok || bad "row count differs from input"
+awk -F, 'NR>1 && $2!=90 {exit 1}' "$tmp/msi.csv" && ok || bad "theta_vv is not 90 without video"
+awk -F, 'NR>1 && ($4<0 || $4>85 || $5<0 || $5>85) {exit 1}' "$tmp/msi.csv" && ok || bad "MSI outside [0, 85]"
+grep -q 'SVC-VV' "$tmp/sum" && ok || bad "summary missing: $(cat "$tmp/sum")"
+[ ! -e "$tmp/msi.csv.partial" ] && ok || bad "partial file left after success"
+# --out - writes CSV to stdout and the summary to stderr
+$M --imu "$tmp/ride.csv" --out - >"$tmp/stdout.csv" 2>"$tmp/err"
+cmp -s "$tmp/stdout.csv" "$tmp/msi.csv" && grep -q 'SVC-VV' "$tmp/err" && ok || bad "--out - differs from --out FILE"
+
+# double engine agrees with fixed point within 0.05 percentage points
+$M --imu "$tmp/ride.csv" --out "$tmp/msi_d.csv" --engine double >/dev/null 2>&1
+paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, 'NR>1 {d=$4-$15; if(d<0)d=-d; if(d>m)m=d; d=$5-$16; if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
+# gyro-only gravity runs and differs from cf on a rotating ride
+$M --imu "$tmp/ride.csv" --out "$tmp/msi_g.csv" --gravity gyro-only >/dev/null 2>&1 && ! cmp -s "$tmp/msi_g.csv" "$tmp/msi.csv" && ok || bad "--gravity gyro-only"
+$M --imu "$tmp/ride.csv" --out "$tmp/msi_n1.csv" --hill-n 1 >/dev/null 2>&1 && ! cmp -s "$tmp/msi_n1.csv" "$tmp/msi.csv" && ok || bad "--hill-n 1"
+
+# bad input: exit 3, FILE:LINE, nothing left that looks complete
+head -n 4 "$tmp/ride.csv" >"$tmp/bad.csv"; echo "0.04,1,2,x,4,5,6" >>"$tmp/bad.csv"; tail -n +6 "$tmp/ride.csv" | head -n 50 >>"$tmp/bad.csv"
+expect 3 'bad.csv:5:' -- $M --imu "$tmp/bad.csv" --out "$tmp/bad_out.csv"
+[ ! -e "$tmp/bad_out.csv" ] && [ ! -e "$tmp/bad_out.csv.partial" ] && ok || bad "output left behind after bad input"
+printf 't,ax,ay,az,wx,wy\n0,0,9.81,0,0,0\n' >"$tmp/nocol.csv"
+expect 3 'missing column "wz"' -- $M --imu "$tmp/nocol.csv"
+printf 't,ax,ay,az,wx,wy,wz\n0,0,9.81,0,0,0,0\n0.01,0,9.81,0,0,0\n' >"$tmp/short.csv"
+expect 3 'short.csv:3:' -- $M --imu "$tmp/short.csv"
+printf 't,ax,ay,az,wx,wy,wz\n0,0,9.81,0,0,0,0\n0.01,0,nan,0,0,0,0\n' >"$tmp/nan.csv"
+expect 3 'nan.csv:3:' -- $M --imu "$tmp/nan.csv"
+printf 't,ax,ay,az,wx,wy,wz\n0.02,0,9.81,0,0,0,0\n0.01,0,9.81,0,0,0,0\n' >"$tmp/back.csv"
+expect 3 'back.csv:3: time not increasing' -- $M --imu "$tmp/back.csv"
+printf 't,ax,ay,az,wx,wy,wz\n0,0,0.5,0,0,0,0\n' >"$tmp/weak.csv"
+expect 3 'first sample has \|f\|' -- $M --imu "$tmp/weak.csv"
+printf 't,ax,ay,az,wx,wy,wz\n' >"$tmp/empty.csv"
+expect 3 'no samples' -- $M --imu "$tmp/empty.csv"
+expect 3 'cannot open' -- $M --imu "$tmp/does_not_exist.csv"
+
+# the third-party x-io Fusion recording (tests/data, MIT), replayed with import options
+F=tests/data/fusion_sensor_data_slice.csv
+if $M --imu $F --out "$tmp/fusion.csv" --imu-col 't=Time (s)' \
+      --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)' --imu-col 'az=Accelerometer Z (g)' \
+      --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)' \
+      --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y >"$tmp/sum" 2>"$tmp/err"; then ok; else bad "fusion replay: $(cat "$tmp/err")"; fi
+[ "$(wc -l <"$tmp/fusion.csv")" = 1501 ] && ok || bad "fusion: $(wc -l <"$tmp/fusion.csv") lines, want 1501"
+# the board starts nearly level: theta_g within 5 deg of upright on the first row
+awk -F, 'NR==2 {d=$3-90; if(d<0)d=-d; exit !(d<5)}' "$tmp/fusion.csv" && ok || bad "fusion first theta_g: $(sed -n 2p "$tmp/fusion.csv")"
+# without the options the same file is rejected with a clear message
+expect 3 'missing column "t"' -- $M --imu $F
+
+echo "test_cli: $pass passed, $fail failed"
+[ "$fail" = 0 ]
