@@ -171,7 +171,8 @@ uint32_t fx_isqrt64(uint64_t x);
  * fx_atan2(y, x): angle of (x, y) in (-pi, pi]; 0 for (0, 0). Error below
  * 1e-7 rad (tests/test_fx.c). */
 int32_t fx_atan2(int32_t y, int32_t x);
-/* cos and sin of `ang` (Q3.29 rad, any value) in Q2.30. Error below 1e-8. */
+/* cos and sin of `ang` (Q3.29 rad, any value) in Q2.30. Error below 2e-8
+ * (measured 1.6e-8: truncation in the 30 shift-and-add steps). */
 void fx_sincos(int32_t ang, int32_t *c, int32_t *s);
 
 /* Degrees Q9.22 <-> radians Q3.29, rounded. */

@@ -29,25 +29,40 @@ void orient_qmul(const int32_t a[4], const int32_t b[4], int32_t r[4])
 
 void orient_qnormalize(int32_t q[4], uint32_t *sat)
 {
-    /* Sum of squares in Q.58 (each square pre-shifted by 2, so four
-     * int32 squares cannot overflow), |q| in Q.29, 1/|q| in Q2.30. */
+    /* Scale so that the largest component lies in [2^29, 2^30] (exact left
+     * shifts for small q), then: sum of squares in Q.58 (each square
+     * pre-shifted by 2, so four int32 squares cannot overflow), |q| in Q.29,
+     * 1/|q| in Q2.30. Works for any non-zero q. */
     uint64_t n2 = 0;
-    uint32_t n;
+    uint32_t n, m = 0;
     int64_t inv;
     int i;
+    unsigned sh = 0;
     for (i = 0; i < 4; i++) {
-        n2 += (uint64_t)((int64_t)q[i] * q[i]) >> 2;
+        uint32_t a = q[i] < 0 ? (uint32_t)0 - (uint32_t)q[i] : (uint32_t)q[i];
+        if (a > m) {
+            m = a;
+        }
     }
-    n = fx_isqrt64(n2);
-    if (n == 0) {
+    if (m == 0) {
         q[0] = ONE;
         q[1] = q[2] = q[3] = 0;
         fx_count(sat);
         return;
     }
-    inv = fx_divr64((int64_t)1 << 59, (int64_t)n);
+    while (m < ((uint32_t)1 << 29)) {
+        m <<= 1;
+        sh++;
+    }
     for (i = 0; i < 4; i++) {
-        q[i] = fx_mul(q[i], fx_sat32(inv, sat), 30, sat);
+        int32_t v = (int32_t)((uint32_t)q[i] << sh); /* |v| <= 2^30 */
+        q[i] = v;
+        n2 += (uint64_t)((int64_t)v * v) >> 2;
+    }
+    n = fx_isqrt64(n2); /* >= 2^28 */
+    inv = fx_divr64((int64_t)1 << 59, (int64_t)n); /* <= 2^31 */
+    for (i = 0; i < 4; i++) { /* |q_i inv| <= 2^61 -> <= 2^31 after >> 30 */
+        q[i] = fx_sat32(fx_rshr64((int64_t)q[i] * inv, 30), sat);
     }
 }
 
@@ -90,12 +105,20 @@ void orient_q_from_up(const int32_t f[3], int32_t q[4], uint32_t *sat)
     for (i = 0; i < 3; i++) { /* a = f/|f| in Q2.30 */
         a[i] = fx_sat32(fx_divr64((int64_t)f[i] * (ONE / 2), (int64_t)n), sat);
     }
-    /* halved so that 1 + a_y <= 2 stays inside Q2.30 */
-    q[0] = (int32_t)fx_rshr64((int64_t)ONE + a[1], 1);
+    /* Halved so that 1 + a_y <= 2 stays inside Q2.30. For a_y < 0 the sum
+     * 1 + a_y cancels; use the identity 1 + a_y = (a_x^2 + a_z^2)/(1 - a_y)
+     * of a unit vector instead, which keeps full relative precision when f
+     * points nearly straight down. */
+    if (a[1] >= 0) {
+        q[0] = (int32_t)fx_rshr64((int64_t)ONE + a[1], 1);
+    } else {
+        int64_t h2 = (int64_t)a[0] * a[0] + (int64_t)a[2] * a[2]; /* Q.60 */
+        q[0] = (int32_t)fx_divr64(fx_rshr64(h2, 1), (int64_t)ONE - a[1]);
+    }
     q[1] = (int32_t)fx_rshr64(-(int64_t)a[2], 1);
     q[2] = 0;
     q[3] = (int32_t)fx_rshr64((int64_t)a[0], 1);
-    if (q[0] == 0 && q[1] == 0 && q[3] == 0) { /* exactly down */
+    if (q[0] == 0 && q[1] == 0 && q[3] == 0) { /* straight down */
         q[1] = ONE;
     }
     orient_qnormalize(q, sat);
