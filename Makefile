@@ -15,7 +15,7 @@ B        := build/host
 CSTD     := -std=c99 -D_POSIX_C_SOURCE=200809L
 WARN     := -Wall -Wextra -Wpedantic -Werror
 CFLAGS   ?= -O2 -g
-HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS)
+HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
 
 # Debian packages the tests need (installed by tests/deps.sh when missing).
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi
