@@ -19,6 +19,7 @@ HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
 
 # Debian packages the tests need (installed by tests/deps.sh when missing).
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi
+DEMO_DEPS := gcc make libc6-dev
 
 MODEL_SRC := $(wildcard model/*.c)
 MODEL_HDR := $(wildcard model/*.h)
@@ -60,7 +61,8 @@ test: deps
 	@tests/run.sh $(UNIT_TESTS) $(SCRIPT_TESTS)
 
 DEMO_DIR := build/demo
-demo: deps
+demo:
+	@tests/deps.sh $(DEMO_DEPS)
 	@$(MAKE) --no-print-directory all
 	@mkdir -p $(DEMO_DIR)
 	@echo "demo: generating a 25 min synthetic wheelchair slalom ride (20 min driving, 5 min stopped)"

@@ -13,12 +13,8 @@ if [ "$(id -u)" != 0 ]; then
     exit 1
 fi
 export DEBIAN_FRONTEND=noninteractive
-stamp=/var/lib/apt/periodic/msi-apt-updated
-if [ ! -f "$stamp" ] || [ -z "$(ls -A /var/lib/apt/lists 2>/dev/null | grep -v -e lock -e partial)" ]; then
-    echo "deps: apt-get update"
-    apt-get update -qq
-    mkdir -p "$(dirname "$stamp")" && touch "$stamp"
-fi
+echo "deps: apt-get update"
+apt-get update -qq
 echo "deps: apt-get install -y$missing"
 # shellcheck disable=SC2086
 apt-get install -y -qq --no-install-recommends $missing >/dev/null
