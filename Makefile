@@ -3,7 +3,7 @@
 #   make          build the host tools into build/host/
 #   make demo     replay the built-in synthetic ride through msisim
 #   make test     install missing Debian packages (as root), build, run all tests
-#   make bench    print ns per 100 Hz model step (fixed and double)
+#   make bench    print ns per 100 Hz model step and per VVP frame (fixed, double)
 #
 # Everything builds from source with the Debian toolchain; nothing is
 # downloaded except Debian packages through apt-get (tests/deps.sh).
@@ -18,20 +18,20 @@ CFLAGS   ?= -O2 -g
 HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
 
 # Debian packages the tests need (installed by tests/deps.sh when missing).
-TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi
+TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg
 DEMO_DEPS := gcc make libc6-dev
 
 MODEL_SRC := $(wildcard model/*.c)
 MODEL_HDR := $(wildcard model/*.h)
 HOST_SRC  := host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
-             host_sim/synthride.c host_sim/y4m.c
+             host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c
 HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h)
 LIB_SRC   := $(MODEL_SRC) $(HOST_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 
 TOOLS     := $(B)/msisim $(B)/synthride
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c))
-SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh
+SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh
 
 .PHONY: all demo test bench deps clean
 
@@ -73,8 +73,13 @@ demo:
 	@$(B)/msisim --imu $(DEMO_DIR)/ride_imu.csv --out $(DEMO_DIR)/ride_msi_double.csv --engine double
 	@awk -F, 'NR>1 && ($$1*100)%30000==0 {printf "  t=%6.0f s  MSI SVC %7.3f %%  SVC-VV %7.3f %%  theta_g %7.2f deg\n",$$1,$$4,$$5,$$3}' $(DEMO_DIR)/ride_msi.csv
 
-bench: $(B)/bench_model
+$(B)/bench_vvp: tests/bench/bench_vvp.c $(LIB_SRC) $(DEPS_H)
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(WARN) -O2 -o $@ $< $(LIB_SRC) -lm
+
+bench: $(B)/bench_model $(B)/bench_vvp
 	@$(B)/bench_model
+	@$(B)/bench_vvp
 
 clean:
 	rm -rf build

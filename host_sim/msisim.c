@@ -12,8 +12,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../model/vvp.h"
 #include "engine.h"
 #include "imu_csv.h"
+#include "ref/vvp_ref.h"
+#include "y4m.h"
 
 #define EXIT_WRITE 1
 #define EXIT_USAGE 2
@@ -27,9 +30,17 @@ static void usage(FILE *o)
         "Runs the 6 DoF SVC (K_vc=5, K_vvc=0) and the 6 DoF SVC-VV (K_vc=2.5,\n"
         "K_vvc=2.5) models on an IMU recording, one model step (10 ms) per\n"
         "sample, and writes t,theta_vv,theta_g,msi_svc,msi_svcvv,... per sample.\n"
-        "Without video the visual vertical holds 90 deg (upright).\n"
+        "Without --video the visual vertical holds 90 deg (upright); with it, each\n"
+        "frame's theta_vv holds from the frame's time until the next frame's.\n"
         "\n"
         "  --imu FILE           IMU CSV (t,ax,ay,az,wx,wy,wz: s, m/s^2, rad/s)\n"
+        "  --video FILE|-       head-camera video, YUV4MPEG2 (luma used); '-' =\n"
+        "                       standard input, e.g. from ffmpeg -f yuv4mpegpipe\n"
+        "  --video-t0 S         IMU time of video frame 0 (default 0)\n"
+        "  --decimate K         visual vertical on K x K block means, 1..8\n"
+        "                       (default 2: 1000x400 -> 500x200; see docs/vvp.md)\n"
+        "  --vvp-border B       interior (default) or reflect101 Sobel border\n"
+        "                       (--engine double also selects the double VVP)\n"
         "  --out FILE|-         output CSV; '-' = standard output (then the\n"
         "                       summary goes to stderr)\n"
         "  --engine E           fixed (default: the firmware's fixed-point core)\n"
@@ -68,7 +79,9 @@ static int parse_double(const char *s, double *v)
 }
 
 typedef struct {
-    const char *imu, *out;
+    const char *imu, *out, *video;
+    double video_t0;
+    int decimate, border;
     engine_kind_t engine;
     engine_opts_t eo;
     imu_csv_opts_t io;
@@ -82,6 +95,8 @@ static int parse_args(int argc, char **argv, args_t *a)
     size_t k;
     memset(a, 0, sizeof *a);
     a->engine = ENGINE_FIXED;
+    a->decimate = 2;
+    a->border = VVP_BORDER_INTERIOR;
     engine_opts_default(&a->eo);
     imu_csv_opts_default(&a->io);
     for (i = 1; i < argc; i++) {
@@ -103,6 +118,25 @@ static int parse_args(int argc, char **argv, args_t *a)
             a->imu = v;
         } else if (!strcmp(o, "--out")) {
             a->out = v;
+        } else if (!strcmp(o, "--video")) {
+            a->video = v;
+        } else if (!strcmp(o, "--video-t0")) {
+            if (!parse_double(v, &a->video_t0)) {
+                return usage_error("--video-t0: '%s' is not a number", v);
+            }
+        } else if (!strcmp(o, "--decimate")) {
+            if (!parse_double(v, &d) || d != floor(d) || d < 1 || d > VVP_MAX_K) {
+                return usage_error("--decimate: '%s' is not an integer 1..8", v);
+            }
+            a->decimate = (int)d;
+        } else if (!strcmp(o, "--vvp-border")) {
+            if (!strcmp(v, "interior")) {
+                a->border = VVP_BORDER_INTERIOR;
+            } else if (!strcmp(v, "reflect101")) {
+                a->border = VVP_BORDER_REFLECT101;
+            } else {
+                return usage_error("--vvp-border: '%s' is not interior or reflect101", v);
+            }
         } else if (!strcmp(o, "--engine")) {
             if (!strcmp(v, "fixed")) {
                 a->engine = ENGINE_FIXED;
@@ -207,6 +241,138 @@ static int out_finish(out_t *o)
     return 0;
 }
 
+
+/* The head camera: frames are read lazily and each frame's theta_vv holds
+ * (zero-order hold) from its time stamp t0 + i/fps until the next frame's,
+ * the paper's up-sampling of the 30 Hz visual vertical to 100 Hz. */
+typedef struct {
+    int on, eof;
+    y4m_t y;
+    engine_kind_t kind;
+    vvp_t v;            /* fixed point, streamed row by row */
+    vvp_ref_t ref;      /* double reference, whole frame */
+    uint8_t *frame;     /* double engine: one luma frame */
+    uint8_t row[VVP_MAX_W];
+    double t0, next_t;  /* time of the next frame to read */
+    double theta;       /* held visual vertical, deg */
+    unsigned flags;     /* bit 0: the held frame had no usable edges */
+    long used, no_edges;
+} video_t;
+
+static video_t vid;
+
+static int video_open(video_t *w, const args_t *a, char *err, size_t n)
+{
+    y4m_opts_t o;
+    memset(w, 0, sizeof *w);
+    w->theta = 90.0;
+    if (!a->video) {
+        return 0;
+    }
+    y4m_opts_default(&o);
+    o.max_w = VVP_MAX_W;
+    o.max_h = VVP_MAX_H;
+    if (y4m_open(&w->y, a->video, &o, err, n) != 0) {
+        return -1;
+    }
+    w->on = 1;
+    w->kind = a->engine;
+    w->t0 = a->video_t0;
+    w->next_t = y4m_frame_time(&w->y, 0, w->t0);
+    if (w->y.width / a->decimate < 3 || w->y.height / a->decimate < 3) {
+        snprintf(err, n, "%s: %d x %d is too small for --decimate %d (need 3 x 3 "
+                 "decimated pixels)", a->video, w->y.width, w->y.height, a->decimate);
+        return -1;
+    }
+    if (w->kind == ENGINE_FIXED) {
+        vvp_config_t c;
+        vvp_config_default(&c, (uint16_t)w->y.width, (uint16_t)w->y.height);
+        c.k = (uint8_t)a->decimate;
+        c.border = (uint8_t)a->border;
+        if (vvp_init(&w->v, &c) != VVP_OK) {
+            snprintf(err, n, "%s: cannot configure the visual vertical for %d x %d",
+                     a->video, w->y.width, w->y.height);
+            return -1;
+        }
+    } else {
+        vvp_ref_cfg_t c;
+        c.k = a->decimate;
+        c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
+                                                      : VVP_REF_BORDER_INTERIOR;
+        vvp_ref_init(&w->ref, &c);
+        w->frame = malloc((size_t)w->y.width * (size_t)w->y.height);
+        if (!w->frame) {
+            snprintf(err, n, "out of memory for a %d x %d frame", w->y.width, w->y.height);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Read and process one frame. 1 done, 0 end of video, -1 error. */
+static int video_frame(video_t *w, char *err, size_t n)
+{
+    int rc = y4m_next_frame(&w->y, err, n), r;
+    if (rc <= 0) {
+        return rc;
+    }
+    if (w->kind == ENGINE_FIXED) {
+        vvp_result_t o;
+        vvp_frame_begin(&w->v);
+        for (r = 0; r < w->y.height; r++) {
+            if (y4m_read_row(&w->y, w->row, err, n) != 0) {
+                return -1;
+            }
+            vvp_row(&w->v, w->row);
+        }
+        vvp_frame_end(&w->v, &o);
+        w->theta = fxc_to(o.theta, FX_DEG_FRAC);
+        w->flags = (o.flags & VVP_FLAG_NO_EDGES) ? 1u : 0u;
+    } else {
+        vvp_ref_out_t o;
+        for (r = 0; r < w->y.height; r++) {
+            if (y4m_read_row(&w->y, w->frame + (size_t)r * (size_t)w->y.width, err, n) != 0) {
+                return -1;
+            }
+        }
+        vvp_ref_frame(&w->ref, w->frame, w->y.width, w->y.height, (size_t)w->y.width, &o);
+        w->theta = o.theta;
+        w->flags = o.no_edges ? 1u : 0u;
+    }
+    w->used++;
+    if (w->flags) {
+        w->no_edges++;
+    }
+    return 1;
+}
+
+/* Bring the held theta_vv up to IMU time t: process every frame stamped
+ * at or before t (1 ns tolerance for the decimal time stamps). */
+static int video_at(video_t *w, double t, char *err, size_t n)
+{
+    while (w->on && !w->eof && w->next_t <= t + 1e-9) {
+        int rc = video_frame(w, err, n);
+        if (rc < 0) {
+            return -1;
+        }
+        if (rc == 0) {
+            w->eof = 1;
+            break;
+        }
+        w->next_t = y4m_frame_time(&w->y, w->used, w->t0);
+    }
+    return 0;
+}
+
+static void video_close(video_t *w)
+{
+    if (w->on) {
+        y4m_close(&w->y);
+    }
+    free(w->frame);
+    w->frame = NULL;
+}
+
 int main(int argc, char **argv)
 {
     args_t a;
@@ -219,7 +385,7 @@ int main(int argc, char **argv)
     double t0 = 0, t_prev = 0, max_msi[2] = {0, 0}, last_msi[2] = {0, 0};
     double dt_max = 0;
     long n = 0, gaps = 0, no_tilt = 0;
-    const double theta_vv = 90.0;
+    double theta_vv = 90.0;
     int rc, j;
     FILE *summary;
 
@@ -234,8 +400,15 @@ int main(int argc, char **argv)
         fprintf(stderr, "msisim: %s\n", err);
         return EXIT_INPUT;
     }
+    if (video_open(&vid, &a, err, sizeof err) != 0) {
+        fprintf(stderr, "msisim: %s\n", err);
+        imu_csv_close(&r);
+        video_close(&vid);
+        return EXIT_INPUT;
+    }
     if (a.out && out_open(&out, a.out) != 0) {
         imu_csv_close(&r);
+        video_close(&vid);
         return EXIT_WRITE;
     }
     if (out.fp) {
@@ -243,6 +416,11 @@ int main(int argc, char **argv)
               out.fp);
     }
     while ((rc = imu_csv_next(&r, &s, err, sizeof err)) == 1) {
+        if (video_at(&vid, s.t, err, sizeof err) != 0) {
+            rc = -1;
+            break;
+        }
+        theta_vv = vid.theta;
         if (n == 0) {
             if (engine_start(&e, s.f, theta_vv) != 0) {
                 fprintf(stderr,
@@ -269,11 +447,12 @@ int main(int argc, char **argv)
         if (out.fp) {
             fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u\n",
                     s.t, theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv_norm[0],
-                    y.dv_norm[1], y.g[0], y.g[1], y.g[2], y.flags);
+                    y.dv_norm[1], y.g[0], y.g[1], y.g[2], y.flags | (vid.flags << 1));
         }
         n++;
     }
     imu_csv_close(&r);
+    video_close(&vid);
     if (rc < 0) {
         if (rc == -1) {
             fprintf(stderr, "msisim: %s\n", err);
@@ -298,6 +477,16 @@ int main(int argc, char **argv)
         fprintf(summary, "  model     MSI final   MSI max\n");
         fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", last_msi[0], max_msi[0]);
         fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", last_msi[1], max_msi[1]);
+        if (vid.on) {
+            fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps used, --decimate %d, "
+                    "%ld without usable edges\n", vid.used, vid.y.width, vid.y.height,
+                    (double)vid.y.fps_num / vid.y.fps_den, a.decimate, vid.no_edges);
+            if (vid.eof && vid.next_t < t_prev - 0.5) {
+                fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
+                        "recording (%.3f s); theta_vv held its last value\n",
+                        y4m_frame_time(&vid.y, vid.used > 0 ? vid.used - 1 : 0, vid.t0), t_prev);
+            }
+        }
         if (n > 1 && (rate < 95.0 || rate > 105.0)) {
             fprintf(stderr, "msisim: warning: %s is sampled at %.2f Hz; the model takes "
                     "one 10 ms step per sample, so its time axis is scaled by %.3f\n",

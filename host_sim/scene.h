@@ -1,0 +1,81 @@
+/*
+ * Synthetic head-camera scenes (host only): 8-bit luma frames of an indoor
+ * room, or of a tablet page of text, as seen by a head rolled so that world
+ * up appears in the image along theta_g (INTERFACES.md section 1). They feed
+ * the visual-vertical tests (docs/vvp.md).
+ *
+ * Geometry. Image coordinates (x right, y up) relative to the image centre,
+ * in pixels: x = col + 0.5 - W/2, y = H/2 - row - 0.5 (rows grow along -y).
+ * With t = theta_g, the image point (x, y) shows the world-plane point
+ *
+ *     P = (shift, 0) + p * (x * xh + y * yh),
+ *     xh = (sin t,  cos t),   yh = (-cos t, sin t),
+ *
+ * a rotation by 90 - t, so the image direction (cos t, sin t) shows world
+ * up (0, 1): world verticals appear at angle theta_g, a head rolled to its
+ * right (theta_g > 90) sees them above 90. p is the pixel pitch:
+ *   SCENE_ROOM:   world units are metres, the image height spans 3 m
+ *                 (p = 3 / H); eye height 1.2 m above the floor (world
+ *                 Y = 0 at the eye, the floor line at Y = -1.2).
+ *   SCENE_TABLET: world units are image heights (p = 1 / H).
+ * scene_pixel_to_world() gives this mapping for any (col, row).
+ *
+ * The world is generated procedurally and is unbounded: the room is a row
+ * of 1.8 m bays (bay k covers X in [1.8 k, 1.8 (k + 1)), contents drawn from
+ * a hash of (seed, k)), the tablet a row of pages, so any roll and any
+ * shift fill the whole image, and frames that differ only by `shift` show
+ * the same world panned (videos).
+ *
+ * Room: per bay a tall column spanning the whole height (strong contrast,
+ * a shaded side strip), then a door, a window (frame, mullion, transom) or a
+ * whiteboard (thin frame); the floor line at Y = -1.2. Clutter (tables with
+ * legs, wall shelves, diagonal rails and boards, boxes) is lower contrast
+ * and shorter; `clutter` scales how many (0 = none, about 3 per bay at 1).
+ * Mid-frequency value-noise texture (wall plaster, floor) and a smooth
+ * lighting variation are added per pixel.
+ * Tablet: light pages (margin, paragraphs) of dark horizontal word strokes;
+ * the text lines dominate the edges, so the edge direction is theta_g - 90
+ * (folded to [0, 180)), not theta_g. `clutter` is not used.
+ *
+ * Pixels: 4 x 4 supersampling per pixel (area antialiasing), texture, then
+ * Gaussian sensor noise (std-dev `noise`), rounded and clamped to 0..255.
+ * Deterministic: the same opts give the same bytes. The noise stream is
+ * seeded from seed, theta_g and shift, so frames of a video differ in noise.
+ */
+#ifndef HOST_SIM_SCENE_H
+#define HOST_SIM_SCENE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+enum { SCENE_ROOM = 0, SCENE_TABLET = 1 };
+
+/* Largest accepted width and height (pixels). */
+#define SCENE_MAX_DIM 16384
+
+typedef struct {
+    int width, height;     /* pixels, 1 .. SCENE_MAX_DIM */
+    double theta_g;        /* deg, direction of world up in the image (x right, y up) */
+    int kind;              /* SCENE_ROOM or SCENE_TABLET */
+    double clutter;        /* 0..1 amount of horizontal/diagonal clutter, default 0.3 */
+    double noise;          /* sensor noise std-dev in gray levels (>= 0), default 2 */
+    uint64_t seed;         /* layout and noise seed */
+    double shift;          /* horizontal pan in world units (|shift| <= 1e6), default 0 */
+} scene_opts_t;
+
+/* 640 x 480, theta_g 90, SCENE_ROOM, clutter 0.3, noise 2, seed 1, shift 0. */
+void scene_opts_default(scene_opts_t *o);
+
+/* Fill img (height rows of width bytes, row i at img + i * stride).
+ * Returns 0, or -1 on bad arguments (NULL pointers, size out of range,
+ * stride < width, unknown kind, non-finite theta_g or shift, clutter outside
+ * 0..1, negative or non-finite noise) or when memory runs out. */
+int scene_render(const scene_opts_t *o, uint8_t *img, size_t stride);
+
+/* World-plane point (*wx, *wy) shown at image position (col, row) in pixel
+ * units (pixel centres at col + 0.5, row + 0.5). Only width, height,
+ * theta_g, kind and shift are used. Returns 0, -1 on bad arguments. */
+int scene_pixel_to_world(const scene_opts_t *o, double col, double row,
+                         double *wx, double *wy);
+
+#endif

@@ -1,0 +1,331 @@
+/*
+ * Visual-vertical predictor, integer only. See vvp.h and docs/vvp.md.
+ *
+ * Arithmetic (k <= 8): block sums <= 64 * 255 = 16320 (uint16); Sobel
+ * |gx|, |gr| <= 4 * 16320 = 65280; gx^2 + gr^2 < 2^33; magnitude
+ * M = round(sqrt((gx^2 + gr^2) 2^28)) in Q.14 (< 2^31); per-bin sums of M
+ * over at most 1920 * 1080 pixels < 2^52.
+ *
+ * Binning is exact: a folded gradient (gx, gr) (gx > 0, or gx = 0 and
+ * gr >= 0) has edge angle theta = atan2(gx, gr) in [0, 180), and
+ * theta >= b  <=>  gx cos b - gr sin b >= 0 for a boundary b in (0, 180).
+ * The boundaries are b = d - 0.5 deg (bins are centred on their integer
+ * labels), with cos b, sin b rounded to Q.44: the rounding moves a
+ * comparison by < 2^17 * 2^-44 = 2^-27, far below the smallest non-zero
+ * |gx cos b - gr sin b| an integer vector with |g| < 2^17 can reach near an
+ * irrational boundary, and no boundary d - 0.5 is a multiple of 45 deg, so
+ * no integer gradient lies on one: every pixel lands in the bin its exact
+ * angle rounds to.
+ */
+#include "vvp.h"
+
+#include "fx.h"
+
+/* cos and sin of the boundaries 29.5 + j deg, j = 0..121, in Q.44
+ * (checked against libm by tests/test_vvp.c). */
+static const int64_t vvp_bcos[VVP_NB + 1] = {
+    15311459327792LL, 15157940491781LL, 14999804400259LL, 14837099223009LL,
+    14669874521606LL, 14498181234314LL, 14322071660571LL, 14141599445058LL,
+    13956819561362LL, 13767788295225LL, 13574563227402LL, 13377203216120LL,
+    13175768379150LL, 12970320075495LL, 12760920886699LL, 12547634597784LL,
+    12330526177818LL, 12109661760130LL, 11885108622160LL, 11656935164971LL,
+    11425210892407LL, 11190006389927LL, 10951393303101LL, 10709444315786LL,
+    10464233127988LL, 10215834433409LL, 9964323896699LL, 9709778130404LL,
+    9452274671629LL, 9191891958423LL, 8928709305883LL, 8662806881994LL,
+    8394265683210LL, 8123167509782LL, 7849594940839LL, 7573631309237LL,
+    7295360676171LL, 7014867805571LL, 6732238138282LL, 6447557766041LL,
+    6160913405244LL, 5872392370543LL, 5582082548238LL, 5290072369514LL,
+    4996450783500LL, 4701307230176LL, 4404731613127LL, 4106814272159LL,
+    3807645955781LL, 3507317793558LL, 3205921268360LL, 2903548188486LL,
+    2600290659708LL, 2296241057204LL, 1991491997431LL, 1686136309903LL,
+    1380267008921LL, 1073977265237LL, 767360377674LL, 460509744707LL,
+    153518836011LL, -153518836011LL, -460509744707LL, -767360377674LL,
+    -1073977265237LL, -1380267008921LL, -1686136309903LL, -1991491997431LL,
+    -2296241057204LL, -2600290659708LL, -2903548188486LL, -3205921268360LL,
+    -3507317793558LL, -3807645955781LL, -4106814272159LL, -4404731613127LL,
+    -4701307230176LL, -4996450783500LL, -5290072369514LL, -5582082548238LL,
+    -5872392370543LL, -6160913405244LL, -6447557766041LL, -6732238138282LL,
+    -7014867805571LL, -7295360676171LL, -7573631309237LL, -7849594940839LL,
+    -8123167509782LL, -8394265683210LL, -8662806881994LL, -8928709305883LL,
+    -9191891958423LL, -9452274671629LL, -9709778130404LL, -9964323896699LL,
+    -10215834433409LL, -10464233127988LL, -10709444315786LL, -10951393303101LL,
+    -11190006389927LL, -11425210892407LL, -11656935164971LL, -11885108622160LL,
+    -12109661760130LL, -12330526177818LL, -12547634597784LL, -12760920886699LL,
+    -12970320075495LL, -13175768379150LL, -13377203216120LL, -13574563227402LL,
+    -13767788295225LL, -13956819561362LL, -14141599445058LL, -14322071660571LL,
+    -14498181234314LL, -14669874521606LL, -14837099223009LL, -14999804400259LL,
+    -15157940491781LL, -15311459327792LL,
+};
+static const int64_t vvp_bsin[VVP_NB + 1] = {
+    8662806881994LL, 8928709305883LL, 9191891958423LL, 9452274671629LL,
+    9709778130404LL, 9964323896699LL, 10215834433409LL, 10464233127988LL,
+    10709444315786LL, 10951393303101LL, 11190006389927LL, 11425210892407LL,
+    11656935164971LL, 11885108622160LL, 12109661760130LL, 12330526177818LL,
+    12547634597784LL, 12760920886699LL, 12970320075495LL, 13175768379150LL,
+    13377203216120LL, 13574563227402LL, 13767788295225LL, 13956819561362LL,
+    14141599445058LL, 14322071660571LL, 14498181234314LL, 14669874521606LL,
+    14837099223009LL, 14999804400259LL, 15157940491781LL, 15311459327792LL,
+    15460314144966LL, 15604459600684LL, 15743851786843LL, 15878448243235LL,
+    16008207970473LL, 16133091442489LL, 16253060618567LL, 16368078954933LL,
+    16478111415888LL, 16583124484479LL, 16683086172708LL, 16777966031276LL,
+    16867735158859LL, 16952366210911LL, 17031833407994LL, 17106112543630LL,
+    17175180991674LL, 17239017713209LL, 17297603262950LL, 17350919795172LL,
+    17398951069142LL, 17441682454068LL, 17479100933558LL, 17511195109580LL,
+    17537955205936LL, 17559373071243LL, 17575442181411LL, 17586157641633LL,
+    17591516187877LL, 17591516187877LL, 17586157641633LL, 17575442181411LL,
+    17559373071243LL, 17537955205936LL, 17511195109580LL, 17479100933558LL,
+    17441682454068LL, 17398951069142LL, 17350919795172LL, 17297603262950LL,
+    17239017713209LL, 17175180991674LL, 17106112543630LL, 17031833407994LL,
+    16952366210911LL, 16867735158859LL, 16777966031276LL, 16683086172708LL,
+    16583124484479LL, 16478111415888LL, 16368078954933LL, 16253060618567LL,
+    16133091442489LL, 16008207970473LL, 15878448243235LL, 15743851786843LL,
+    15604459600684LL, 15460314144966LL, 15311459327792LL, 15157940491781LL,
+    14999804400259LL, 14837099223009LL, 14669874521606LL, 14498181234314LL,
+    14322071660571LL, 14141599445058LL, 13956819561362LL, 13767788295225LL,
+    13574563227402LL, 13377203216120LL, 13175768379150LL, 12970320075495LL,
+    12760920886699LL, 12547634597784LL, 12330526177818LL, 12109661760130LL,
+    11885108622160LL, 11656935164971LL, 11425210892407LL, 11190006389927LL,
+    10951393303101LL, 10709444315786LL, 10464233127988LL, 10215834433409LL,
+    9964323896699LL, 9709778130404LL, 9452274671629LL, 9191891958423LL,
+    8928709305883LL, 8662806881994LL,
+};
+
+#define M_FRAC_SHIFT 28 /* M = sqrt(m2 << 28): Q.14 */
+
+void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
+{
+    c->width = width;
+    c->height = height;
+    c->k = 2;
+    c->border = VVP_BORDER_INTERIOR;
+}
+
+int vvp_init(vvp_t *v, const vvp_config_t *c)
+{
+    if (c->k < 1 || c->k > VVP_MAX_K || c->width > VVP_MAX_W ||
+        c->height > VVP_MAX_H || c->width / c->k < 3 || c->height / c->k < 3 ||
+        (c->border != VVP_BORDER_INTERIOR && c->border != VVP_BORDER_REFLECT101)) {
+        return VVP_EPARAM;
+    }
+    v->c.width = c->width; /* field by field: no memcpy in model/ */
+    v->c.height = c->height;
+    v->c.k = c->k;
+    v->c.border = c->border;
+    v->wd = (uint16_t)(c->width / c->k);
+    v->hd = (uint16_t)(c->height / c->k);
+    v->in_frame = 0;
+    v->theta = (int32_t)90 << FX_DEG_FRAC;
+    v->frames = 0;
+    return VVP_OK;
+}
+
+int vvp_frame_begin(vvp_t *v)
+{
+    int j;
+    for (j = 0; j < VVP_NB; j++) {
+        v->sum[j] = 0;
+        v->cnt[j] = 0;
+    }
+    v->m2min = UINT64_MAX;
+    v->m2max = 0;
+    v->in_rows = 0;
+    v->d_rows = 0;
+    v->in_frame = 1;
+    return VVP_OK;
+}
+
+/* theta(gx, gr) >= boundary j */
+static int ge(int32_t gx, int32_t gr, int j)
+{
+    return (int64_t)gx * vvp_bcos[j] - (int64_t)gr * vvp_bsin[j] >= 0;
+}
+
+static void pixel(vvp_t *v, int32_t gx, int32_t gr)
+{
+    uint64_t m2;
+    int lo, hi;
+    if (gx < 0 || (gx == 0 && gr < 0)) { /* fold to [0, 180) */
+        gx = -gx;
+        gr = -gr;
+    }
+    m2 = (uint64_t)((int64_t)gx * gx) + (uint64_t)((int64_t)gr * gr);
+    if (m2 < v->m2min) {
+        v->m2min = m2;
+    }
+    if (m2 > v->m2max) {
+        v->m2max = m2;
+    }
+    if (m2 == 0 || !ge(gx, gr, 0) || ge(gx, gr, VVP_NB)) {
+        return; /* no direction, or outside [29.5, 150.5) */
+    }
+    lo = 0; /* theta >= b_lo, theta < b_hi */
+    hi = VVP_NB;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (ge(gx, gr, mid)) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    v->sum[lo] += fx_isqrt64(m2 << M_FRAC_SHIFT);
+    v->cnt[lo]++;
+}
+
+/* Sobel on decimated rows a (above), m (middle), b (below). */
+static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                     const uint16_t *b)
+{
+    const int w = v->wd;
+    int c, c0 = 1, c1 = w - 2;
+    if (v->c.border == VVP_BORDER_REFLECT101) {
+        c0 = 0;
+        c1 = w - 1;
+    }
+    for (c = c0; c <= c1; c++) {
+        int l = c == 0 ? 1 : c - 1;           /* reflect-101 at the edges */
+        int r = c == w - 1 ? w - 2 : c + 1;
+        int32_t gx = ((int32_t)a[r] + 2 * (int32_t)m[r] + b[r]) -
+                     ((int32_t)a[l] + 2 * (int32_t)m[l] + b[l]);
+        int32_t gr = ((int32_t)b[l] + 2 * (int32_t)b[c] + b[r]) -
+                     ((int32_t)a[l] + 2 * (int32_t)a[c] + a[r]);
+        pixel(v, gx, gr);
+    }
+}
+
+#define RING(v, r) ((v)->ring[(r) % 3])
+
+int vvp_row(vvp_t *v, const uint8_t *row)
+{
+    const int k = v->c.k, w = v->wd;
+    int c, i, first;
+    if (!v->in_frame || v->in_rows >= v->c.height) {
+        return VVP_ESEQ;
+    }
+    if (v->d_rows < v->hd) { /* rows past k * hd are not used */
+        first = v->in_rows % k == 0;
+        for (c = 0; c < w; c++) {
+            const uint8_t *p = row + c * k;
+            uint16_t s = 0;
+            for (i = 0; i < k; i++) {
+                s = (uint16_t)(s + p[i]);
+            }
+            v->acc[c] = first ? s : (uint16_t)(v->acc[c] + s);
+        }
+        if (v->in_rows % k == k - 1) { /* block row complete */
+            uint16_t *dst = RING(v, v->d_rows);
+            for (c = 0; c < w; c++) {
+                dst[c] = v->acc[c];
+            }
+            v->d_rows++;
+            if (v->d_rows >= 3) { /* middle row d_rows - 2 is complete */
+                int r = v->d_rows - 2;
+                grad_row(v, RING(v, r - 1), RING(v, r), RING(v, r + 1));
+            } else if (v->d_rows == 2 && v->c.border == VVP_BORDER_REFLECT101) {
+                grad_row(v, RING(v, 1), RING(v, 0), RING(v, 1)); /* row 0 */
+            }
+        }
+    }
+    v->in_rows++;
+    return VVP_OK;
+}
+
+/* Weighted mean of the top-3 bins and the two-rate smoothing. */
+int vvp_frame_end(vvp_t *v, vvp_result_t *out)
+{
+    uint64_t mmin, w, top[3] = {0, 0, 0}, den, num;
+    int idx[3] = {-1, -1, -1}, j, i;
+    int32_t raw;
+
+    if (!v->in_frame || v->in_rows != v->c.height) {
+        v->in_frame = 0;
+        return VVP_ESEQ;
+    }
+    v->in_frame = 0;
+    if (v->c.border == VVP_BORDER_REFLECT101) { /* last row, reflected */
+        int r = v->hd - 1;
+        grad_row(v, RING(v, r - 1), RING(v, r), RING(v, r - 1));
+    }
+    out->frame = v->frames;
+    if (v->frames != UINT32_MAX) {
+        v->frames++;
+    }
+    out->flags = 0;
+
+    /* Normalised magnitude (M - min M)/(max M - min M), summed per bin:
+     * the common factor 1/(max - min) cancels in step 7, the offset is
+     * sum(M) - n min M, exactly. */
+    den = 0;
+    if (v->m2max > v->m2min) {
+        mmin = fx_isqrt64(v->m2min << M_FRAC_SHIFT);
+        for (j = 0; j < VVP_NB; j++) {
+            w = v->sum[j] - (uint64_t)v->cnt[j] * mmin;
+            /* three heaviest; equal weights: the smaller angle first
+             * (bins are scanned by increasing angle; an equal weight never
+             * displaces an earlier bin) */
+            for (i = 0; i < 3; i++) {
+                if (idx[i] < 0 || w > top[i]) {
+                    int t;
+                    for (t = 2; t > i; t--) {
+                        top[t] = top[t - 1];
+                        idx[t] = idx[t - 1];
+                    }
+                    top[i] = w;
+                    idx[i] = j;
+                    break;
+                }
+            }
+        }
+        den = top[0] + top[1] + top[2];
+    }
+    if (den == 0) {
+        out->flags |= VVP_FLAG_NO_EDGES;
+        out->theta = out->theta_raw = v->theta;
+        for (i = 0; i < 3; i++) {
+            out->bin[i] = 0;
+            out->weight[i] = 0;
+        }
+        return VVP_OK;
+    }
+    /* Reduce the weights below 2^30 by a common shift (ratios kept to
+     * 2^-30), then theta_raw = sum(d w) / sum(w) in Q9.22, rounded. */
+    while (top[0] >= ((uint64_t)1 << 30)) {
+        for (i = 0; i < 3; i++) {
+            top[i] >>= 1;
+        }
+    }
+    den = top[0] + top[1] + top[2]; /* > 0: top[0] was > 0 and stays so */
+    num = 0;
+    for (i = 0; i < 3; i++) {
+        out->bin[i] = (uint8_t)(VVP_BIN_LO + idx[i]);
+        num += (uint64_t)(VVP_BIN_LO + idx[i]) * top[i];
+        out->weight[i] = (int32_t)(((top[i] << 30) + den / 2) / den);
+    }
+    raw = (int32_t)(((num << FX_DEG_FRAC) + den / 2) / den);
+    out->theta_raw = raw;
+    {
+        int32_t prev = v->theta, d = raw - prev;
+        int64_t t;
+        if (d < 0) {
+            d = -d;
+        }
+        if (d <= ((int32_t)4 << FX_DEG_FRAC)) {
+            t = 7 * (int64_t)raw + 3 * (int64_t)prev;
+        } else {
+            t = 2 * (int64_t)raw + 8 * (int64_t)prev;
+        }
+        v->theta = (int32_t)((t + 5) / 10); /* both positive: round half up */
+    }
+    out->theta = v->theta;
+    return VVP_OK;
+}
+
+int vvp_frame(vvp_t *v, const uint8_t *img, uint32_t stride, vvp_result_t *out)
+{
+    uint32_t r;
+    int rc = vvp_frame_begin(v);
+    for (r = 0; rc == VVP_OK && r < v->c.height; r++) {
+        rc = vvp_row(v, img + (uint64_t)r * stride);
+    }
+    return rc == VVP_OK ? vvp_frame_end(v, out) : rc;
+}

@@ -1,0 +1,117 @@
+/*
+ * Visual-vertical predictor (VVP): Algorithm 1 of the paper, integer only,
+ * streaming. Specification, readings of the paper and measured costs:
+ * docs/vvp.md.
+ *
+ * A frame is delivered row by row (a camera DMA line or a file reader can
+ * feed it): vvp_frame_begin(), then exactly `height` calls of vvp_row(),
+ * then vvp_frame_end(). Working memory is O(width): one row of k x k block
+ * sums being accumulated and the last three decimated rows, 8 bytes per
+ * decimated column; never a frame copy.
+ *
+ * Angle convention (INTERFACES.md section 1): degrees in the head's x-y
+ * plane from +x toward +y, upright 90; image columns along +x, image rows
+ * along -y. A head rolled to its right sees theta above 90 (like theta_g).
+ *
+ * Caller owns the vvp_t. No allocation, no I/O, no floating point.
+ */
+#ifndef MODEL_VVP_H
+#define MODEL_VVP_H
+
+#include <stdint.h>
+
+#include "fx.h"
+
+/* Compile-time maxima of the input frame; override with -D for a board
+ * (the static buffers scale with VVP_MAX_W). */
+#ifndef VVP_MAX_W
+#define VVP_MAX_W 1920
+#endif
+#ifndef VVP_MAX_H
+#define VVP_MAX_H 1080
+#endif
+#define VVP_MAX_K 8
+
+#define VVP_BIN_LO 30 /* first histogram bin used (deg) */
+#define VVP_BIN_HI 150 /* last histogram bin used (deg) */
+#define VVP_NB (VVP_BIN_HI - VVP_BIN_LO + 1) /* 121 bins */
+
+enum {
+    VVP_OK = 0,
+    VVP_EPARAM = -1, /* configuration out of range */
+    VVP_ESEQ = -2    /* rows and frame calls out of order / wrong count */
+};
+
+enum {
+    VVP_BORDER_INTERIOR = 0,  /* only pixels with a full 3x3 neighbourhood */
+    VVP_BORDER_REFLECT101 = 1 /* every pixel, OpenCV BORDER_REFLECT_101 */
+};
+
+/* Output flags. */
+#define VVP_FLAG_NO_EDGES 0x01u /* no usable gradient: theta held */
+
+typedef struct {
+    uint16_t width;  /* input pixels per row, 3k .. VVP_MAX_W */
+    uint16_t height; /* input rows per frame, 3k .. VVP_MAX_H */
+    uint8_t k;       /* decimation factor 1..VVP_MAX_K (k x k box mean) */
+    uint8_t border;  /* VVP_BORDER_* (default interior) */
+} vvp_config_t;
+
+typedef struct {
+    int32_t theta;     /* Q9.22 deg: smoothed visual vertical (held on
+                          VVP_FLAG_NO_EDGES frames) */
+    int32_t theta_raw; /* Q9.22 deg: weighted mean of the top 3 bins, before
+                          smoothing; the held theta on no-edge frames */
+    uint8_t bin[3];    /* top-3 bin labels in deg (30..150), heaviest first */
+    int32_t weight[3]; /* Q2.30: their weights / the sum of the three */
+    uint32_t flags;    /* VVP_FLAG_* */
+    uint32_t frame;    /* 0-based index of this frame since vvp_init */
+} vvp_result_t;
+
+typedef struct {
+    vvp_config_t c;
+    uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
+    uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
+    uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
+    uint16_t in_rows;            /* input rows received in this frame */
+    uint16_t d_rows;             /* decimated rows completed */
+    uint8_t in_frame;
+    /* histogram of the frame in progress (bins 30..150) */
+    uint64_t sum[VVP_NB];        /* sum of M (Q.14) per bin */
+    uint32_t cnt[VVP_NB];        /* pixels per bin */
+    uint64_t m2min, m2max;       /* min/max of gx^2 + gr^2 over the region */
+    int32_t theta;               /* Q9.22 deg: last output, 90 at start */
+    uint32_t frames;
+} vvp_t;
+
+/* Default configuration for a frame size: k = 2, interior border (the
+ * accuracy/cost trade-off of docs/vvp.md for 1000x400-class input). */
+void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height);
+
+/* Check c and reset: theta = 90, no frame in progress. VVP_OK or
+ * VVP_EPARAM (v untouched). */
+int vvp_init(vvp_t *v, const vvp_config_t *c);
+
+/* Start a frame (an unfinished frame is discarded). */
+int vvp_frame_begin(vvp_t *v);
+
+/* One input row of `width` bytes. VVP_ESEQ if no frame is in progress or
+ * all `height` rows have been given. */
+int vvp_row(vvp_t *v, const uint8_t *row);
+
+/* Finish the frame and fill *out. VVP_ESEQ if fewer than `height` rows
+ * were given (the frame is discarded, theta unchanged). */
+int vvp_frame_end(vvp_t *v, vvp_result_t *out);
+
+/* Convenience: a whole frame in memory, row i at img + i * stride. */
+int vvp_frame(vvp_t *v, const uint8_t *img, uint32_t stride, vvp_result_t *out);
+
+/* Static working memory in bytes actually used for a configuration:
+ * 8 * floor(width / k) for the row buffers (the arrays are sized for
+ * VVP_MAX_W). */
+static inline uint32_t vvp_row_memory(const vvp_config_t *c)
+{
+    return 8u * (uint32_t)(c->width / c->k);
+}
+
+#endif

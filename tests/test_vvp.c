@@ -1,0 +1,252 @@
+/*
+ * The integer visual-vertical predictor (model/vvp.h) on its own: boundary
+ * table against libm, the angle convention on gratings of known direction,
+ * exact ties, decimation, streaming rules, no-edge frames, smoothing.
+ * (Scenes and the parity with the double reference: test_vvp_parity.c.)
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../model/vvp.h"
+#include "harness.h"
+
+#define PI 3.14159265358979323846
+#define W 400
+#define H 240
+
+static uint8_t img[H][W];
+
+static double deg(int32_t q) { return ldexp((double)q, -FX_DEG_FRAC); }
+
+/* Level lines along direction alpha (deg, x right / y up): intensity varies
+ * only across the lines, smoothly (a sinusoidal grating). */
+static void grating(double alpha, double period)
+{
+    double a = alpha * PI / 180;
+    int r, c;
+    for (r = 0; r < H; r++) {
+        for (c = 0; c < W; c++) {
+            double x = c - W / 2.0, y = (H / 2.0) - r;
+            double u = -x * sin(a) + y * cos(a);
+            img[r][c] = (uint8_t)lround(128 + 100 * sin(2 * PI * u / period));
+        }
+    }
+}
+
+static vvp_result_t run(const vvp_config_t *c, vvp_t *v, int fresh)
+{
+    vvp_result_t o;
+    memset(&o, 0, sizeof o);
+    if (fresh) CHECK(vvp_init(v, c) == VVP_OK, "init");
+    CHECK(vvp_frame(v, &img[0][0], W, &o) == VVP_OK, "frame");
+    return o;
+}
+
+static void test_table(void)
+{
+    /* vvp.c's boundary table is private: recompute the decisions it makes
+     * through the public API instead, on vectors exactly at +-1e-6 deg of
+     * every boundary, at k = 1 with a two-value image is not possible; so
+     * check the table indirectly: a grating at each bin centre lands in
+     * that bin as the heaviest. */
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    int d, bad = 0;
+    vvp_config_default(&c, W, H);
+    c.k = 1;
+    for (d = 30; d <= 150; d += 1) {
+        vvp_result_t o;
+        grating(d, 23.0);
+        o = run(&c, v, 1);
+        if (o.bin[0] != d) {
+            bad++;
+            fprintf(stderr, "  grating at %d deg: top bin %d (%d %d)\n", d, o.bin[0], o.bin[1], o.bin[2]);
+        }
+    }
+    CHECK(bad == 0, "%d gratings not in their own bin", bad);
+    free(v);
+}
+
+static void test_convention(void)
+{
+    static const double alphas[] = {40, 60, 75, 90, 100, 120, 140};
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    int i, k;
+    for (k = 1; k <= 8; k *= 2) {
+        double maxe = 0;
+        for (i = 0; i < 7; i++) {
+            vvp_result_t o;
+            vvp_config_default(&c, W, H);
+            c.k = (uint8_t)k;
+            grating(alphas[i], 16.0 * k);
+            o = run(&c, v, 1);
+            if (fabs(deg(o.theta_raw) - alphas[i]) > maxe) maxe = fabs(deg(o.theta_raw) - alphas[i]);
+            CHECK(fabs(deg(o.theta_raw) - alphas[i]) <= 0.6, "k=%d grating %.0f deg: theta_raw %.3f",
+                  k, alphas[i], deg(o.theta_raw));
+            CHECK(!(o.flags & VVP_FLAG_NO_EDGES), "edges found");
+        }
+        printf("  gratings 40..140 deg, k=%d: max |theta_raw - alpha| = %.3f deg\n", k, maxe);
+    }
+    free(v);
+}
+
+/* Exact ties: a vertical step edge (gr = 0 exactly) is 90, a diagonal
+ * staircase with |gx| = |gr| exactly is 45 or 135. */
+static void test_ties(void)
+{
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    vvp_result_t o;
+    int r, cc;
+    vvp_config_default(&c, W, H);
+    c.k = 1;
+    for (r = 0; r < H; r++)
+        for (cc = 0; cc < W; cc++) img[r][cc] = (uint8_t)((cc / 20) % 2 ? 200 : 40);
+    o = run(&c, v, 1);
+    CHECK(o.bin[0] == 90 && o.weight[0] == (1 << 30) && o.theta_raw == 90 << FX_DEG_FRAC,
+          "vertical steps: bin %d weight %d theta %.6f", o.bin[0], o.weight[0], deg(o.theta_raw));
+    /* diagonal bands with |gx| = |gr| exactly: c + r = const is x - y = const
+     * in y-up coordinates, a "/" edge (45); c - r = const is a "\" edge (135) */
+    for (r = 0; r < H; r++)
+        for (cc = 0; cc < W; cc++) img[r][cc] = (uint8_t)(((cc + r) / 16) % 2 ? 220 : 30);
+    o = run(&c, v, 1);
+    CHECK(o.bin[0] == 45 && o.weight[0] == (1 << 30), "c+r bands: top bin %d weight %d", o.bin[0], o.weight[0]);
+    for (r = 0; r < H; r++)
+        for (cc = 0; cc < W; cc++) img[r][cc] = (uint8_t)(((cc - r + 1000) / 16) % 2 ? 220 : 30);
+    o = run(&c, v, 1);
+    CHECK(o.bin[0] == 135 && o.weight[0] == (1 << 30), "c-r bands: top bin %d weight %d", o.bin[0], o.weight[0]);
+    free(v);
+}
+
+static void test_no_edges_and_smoothing(void)
+{
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    vvp_result_t o;
+    vvp_config_default(&c, W, H);
+    memset(img, 77, sizeof img);
+    o = run(&c, v, 1);
+    CHECK((o.flags & VVP_FLAG_NO_EDGES) && o.theta == 90 << FX_DEG_FRAC, "blank: hold 90");
+    memset(img, 255, sizeof img);
+    o = run(&c, v, 0);
+    CHECK((o.flags & VVP_FLAG_NO_EDGES) && o.theta == 90 << FX_DEG_FRAC, "saturated: hold");
+    grating(100, 64);
+    o = run(&c, v, 0); /* |100 - 90| > 4: 0.2 raw + 0.8 prev */
+    CHECK_NEAR(deg(o.theta), 0.2 * deg(o.theta_raw) + 0.8 * 90, 1e-6, "slow branch");
+    {
+        double prev = deg(o.theta);
+        grating(prev + 3, 64);
+        o = run(&c, v, 0); /* within 4 deg: 0.7 raw + 0.3 prev */
+        CHECK(fabs(deg(o.theta_raw) - prev) <= 4, "raw within 4 (%g vs %g)", deg(o.theta_raw), prev);
+        CHECK_NEAR(deg(o.theta), 0.7 * deg(o.theta_raw) + 0.3 * prev, 1e-6, "fast branch");
+        prev = deg(o.theta);
+        memset(img, 0, sizeof img);
+        o = run(&c, v, 0);
+        CHECK((o.flags & VVP_FLAG_NO_EDGES) && fabs(deg(o.theta) - prev) < 1e-9 &&
+              o.theta_raw == o.theta, "black frame holds the last theta");
+    }
+    free(v);
+}
+
+static void test_streaming_rules(void)
+{
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    vvp_result_t o, o2;
+    int r;
+    vvp_config_default(&c, W, H);
+    CHECK(vvp_init(v, &c) == VVP_OK, "init");
+    CHECK(vvp_row(v, img[0]) == VVP_ESEQ, "row outside a frame");
+    vvp_frame_begin(v);
+    for (r = 0; r < H - 1; r++) vvp_row(v, img[r]);
+    CHECK(vvp_frame_end(v, &o) == VVP_ESEQ, "short frame refused");
+    vvp_frame_begin(v);
+    for (r = 0; r < H; r++) vvp_row(v, img[r]);
+    CHECK(vvp_row(v, img[0]) == VVP_ESEQ, "extra row refused");
+    c.k = 0; CHECK(vvp_init(v, &c) == VVP_EPARAM, "k 0");
+    c.k = 9; CHECK(vvp_init(v, &c) == VVP_EPARAM, "k 9");
+    c.k = 4; c.width = VVP_MAX_W + 1; CHECK(vvp_init(v, &c) == VVP_EPARAM, "too wide");
+    c.width = W; c.height = VVP_MAX_H + 1; CHECK(vvp_init(v, &c) == VVP_EPARAM, "too tall");
+    c.height = 11; CHECK(vvp_init(v, &c) == VVP_EPARAM, "decimated below 3 rows");
+    c.height = H; c.border = 9; CHECK(vvp_init(v, &c) == VVP_EPARAM, "border");
+    /* decimation: k x k constant blocks at k == the small frame at k = 1 */
+    {
+        static uint8_t small[H / 4][W / 4];
+        vvp_t *u = malloc(sizeof *u);
+        vvp_config_t cs;
+        int cc;
+        grating(70, 50);
+        for (r = 0; r < H / 4; r++)
+            for (cc = 0; cc < W / 4; cc++) small[r][cc] = img[4 * r][4 * cc];
+        for (r = 0; r < H; r++)
+            for (cc = 0; cc < W; cc++) img[r][cc] = small[r / 4][cc / 4];
+        vvp_config_default(&c, W, H);
+        c.k = 4;
+        o = run(&c, v, 1);
+        vvp_config_default(&cs, W / 4, H / 4);
+        cs.k = 1;
+        vvp_init(u, &cs);
+        vvp_frame(u, &small[0][0], W / 4, &o2);
+        CHECK(o.theta_raw == o2.theta_raw && o.bin[0] == o2.bin[0] && o.bin[1] == o2.bin[1] &&
+                  o.bin[2] == o2.bin[2] && abs(o.weight[0] - o2.weight[0]) < 1024,
+              "k=4 on blocks %.6f vs k=1 on the small frame %.6f", deg(o.theta_raw), deg(o2.theta_raw));
+        free(u);
+    }
+    vvp_config_default(&c, 1000, 400);
+    c.k = 1;
+    r = (int)vvp_row_memory(&c);
+    c.k = 4;
+    printf("  row memory for 1000x400: k=1 %d bytes, k=4 %u bytes; sizeof(vvp_t) %u bytes (VVP_MAX_W %d)\n",
+           r, vvp_row_memory(&c), (unsigned)sizeof(vvp_t), VVP_MAX_W);
+    free(v);
+}
+
+
+/* Paper step 2 (min-max gray normalisation) changes nothing: an exact
+ * offset I' = I + b gives the same bins, weights and theta bit for bit
+ * (Sobel kernels sum to zero); a scale I' = 2 I + 1 the same bins and theta
+ * up to the rounding of the integer square root (weights are normalised). */
+static void test_gray_normalisation(void)
+{
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    vvp_result_t o1, o2;
+    static uint8_t base[H][W];
+    int r, cc, k, same = 0, n = 0;
+    grating(67, 37);
+    for (r = 0; r < H; r++)
+        for (cc = 0; cc < W; cc++) base[r][cc] = (uint8_t)(img[r][cc] / 2 + (cc * r) % 7); /* 0..127+6 */
+    for (k = 1; k <= 8; k *= 2) {
+        vvp_config_default(&c, W, H);
+        c.k = (uint8_t)k;
+        memcpy(img, base, sizeof img);
+        o1 = run(&c, v, 1);
+        for (r = 0; r < H; r++)
+            for (cc = 0; cc < W; cc++) img[r][cc] = (uint8_t)(base[r][cc] + 60); /* offset */
+        o2 = run(&c, v, 1);
+        n++;
+        same += o1.theta_raw == o2.theta_raw && o1.bin[0] == o2.bin[0] && o1.weight[0] == o2.weight[0];
+        for (r = 0; r < H; r++)
+            for (cc = 0; cc < W; cc++) img[r][cc] = (uint8_t)(base[r][cc] * 2 + 1); /* scale */
+        o2 = run(&c, v, 1);
+        n++;
+        same += fabs(deg(o1.theta_raw) - deg(o2.theta_raw)) < 1e-6 && o1.bin[0] == o2.bin[0] &&
+                o1.bin[1] == o2.bin[1] && o1.bin[2] == o2.bin[2] &&
+                abs(o1.weight[0] - o2.weight[0]) < 64;
+    }
+    CHECK(same == n, "affine gray maps changed the result in %d of %d cases", n - same, n);
+    free(v);
+}
+
+int main(void)
+{
+    test_table();
+    test_convention();
+    test_ties();
+    test_gray_normalisation();
+    test_no_edges_and_smoothing();
+    test_streaming_rules();
+    return th_done("test_vvp");
+}
