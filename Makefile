@@ -24,7 +24,8 @@ DEMO_DEPS := gcc make libc6-dev
 MODEL_SRC := $(wildcard model/*.c)
 MODEL_HDR := $(wildcard model/*.h)
 HOST_SRC  := host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
-             host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c
+             host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c \
+             host_sim/errmsg.c
 HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h)
 LIB_SRC   := $(MODEL_SRC) $(HOST_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h

@@ -1,5 +1,6 @@
 /* IMU recording importer; see imu_csv.h for the format and the messages. */
 #include "imu_csv.h"
+#include "errmsg.h"
 
 #include <errno.h>
 #include <math.h>
@@ -13,19 +14,6 @@
 static const char *const key_names[IMU_CSV_NCOL] = {"t",  "ax", "ay", "az",
                                                     "wx", "wy", "wz"};
 
-/* printf into err when the caller gave room for it. */
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 /* Line error "FILE:LINE: message"; also stops the reader. */
 static int line_err(imu_csv_t *r, char *err, size_t errlen, const char *fmt,
                     ...)
@@ -36,7 +24,7 @@ static int line_err(imu_csv_t *r, char *err, size_t errlen, const char *fmt,
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    set_err(err, errlen, "%s:%ld: %s", r->name, r->line, msg);
+    errmsg_set(err, errlen, "%s:%ld: %s", r->name, r->line, msg);
     r->state = 2;
     return -1;
 }
@@ -122,45 +110,45 @@ static int check_opts(const imu_csv_opts_t *o, char *msg, size_t msglen)
     int i, j;
 
     if (!(isfinite(o->time_scale) && o->time_scale > 0.0)) {
-        set_err(msg, msglen, "time_scale must be finite and > 0, not %g",
+        errmsg_set(msg, msglen, "time_scale must be finite and > 0, not %g",
                 o->time_scale);
         return -1;
     }
     if (!(isfinite(o->acc_scale) && o->acc_scale != 0.0)) {
-        set_err(msg, msglen, "acc_scale must be finite and non-zero");
+        errmsg_set(msg, msglen, "acc_scale must be finite and non-zero");
         return -1;
     }
     if (!(isfinite(o->gyro_scale) && o->gyro_scale != 0.0)) {
-        set_err(msg, msglen, "gyro_scale must be finite and non-zero");
+        errmsg_set(msg, msglen, "gyro_scale must be finite and non-zero");
         return -1;
     }
     for (i = 0; i < 3; i++) {
         int s = o->remap_src[i];
         if (s < 0 || s > 2 || seen[s]) {
-            set_err(msg, msglen, "remap_src must be a permutation of 0,1,2");
+            errmsg_set(msg, msglen, "remap_src must be a permutation of 0,1,2");
             return -1;
         }
         seen[s] = 1;
         if (o->remap_sign[i] != 1 && o->remap_sign[i] != -1) {
-            set_err(msg, msglen, "remap_sign must be +1 or -1");
+            errmsg_set(msg, msglen, "remap_sign must be +1 or -1");
             return -1;
         }
     }
     for (i = 0; i < IMU_CSV_NCOL; i++) {
         const char *b = o->col[i], *e;
         if (b == NULL) {
-            set_err(msg, msglen, "no column name for %s", key_names[i]);
+            errmsg_set(msg, msglen, "no column name for %s", key_names[i]);
             return -1;
         }
         e = b + strlen(b);
         trim(&b, &e);
         if (b == e) {
-            set_err(msg, msglen, "empty column name for %s", key_names[i]);
+            errmsg_set(msg, msglen, "empty column name for %s", key_names[i]);
             return -1;
         }
         for (j = 0; j < i; j++) {
             if (name_eq(b, e, o->col[j])) {
-                set_err(msg, msglen, "%s and %s both use column \"%.*s\"",
+                errmsg_set(msg, msglen, "%s and %s both use column \"%.*s\"",
                         key_names[j], key_names[i], (int)(e - b), b);
                 return -1;
             }
@@ -201,7 +189,7 @@ static int parse_remap(const char *v, int src[3], int sign[3], char *err,
             p++;
         }
         if (*p < 'x' || *p > 'z') {
-            set_err(err, errlen,
+            errmsg_set(err, errlen,
                     "axis-remap: expected x, y or z at \"%s\" in \"%s\" "
                     "(form: x=-y,y=z,z=x)",
                     p, v);
@@ -212,7 +200,7 @@ static int parse_remap(const char *v, int src[3], int sign[3], char *err,
             p++;
         }
         if (*p != '=') {
-            set_err(err, errlen, "axis-remap: expected '=' after %c in \"%s\"",
+            errmsg_set(err, errlen, "axis-remap: expected '=' after %c in \"%s\"",
                     'x' + h, v);
             return -1;
         }
@@ -224,7 +212,7 @@ static int parse_remap(const char *v, int src[3], int sign[3], char *err,
             s = *p++ == '-' ? -1 : 1;
         }
         if (*p < 'x' || *p > 'z') {
-            set_err(err, errlen,
+            errmsg_set(err, errlen,
                     "axis-remap: expected raw axis x, y or z after %c= in "
                     "\"%s\"",
                     'x' + h, v);
@@ -232,13 +220,13 @@ static int parse_remap(const char *v, int src[3], int sign[3], char *err,
         }
         a = *p++ - 'x';
         if (lhs_seen[h]) {
-            set_err(err, errlen,
+            errmsg_set(err, errlen,
                     "axis-remap: head axis %c given twice in \"%s\"", 'x' + h,
                     v);
             return -1;
         }
         if (rhs_seen[a]) {
-            set_err(err, errlen, "axis-remap: raw axis %c used twice in \"%s\"",
+            errmsg_set(err, errlen, "axis-remap: raw axis %c used twice in \"%s\"",
                     'x' + a, v);
             return -1;
         }
@@ -253,7 +241,7 @@ static int parse_remap(const char *v, int src[3], int sign[3], char *err,
             break;
         }
         if (*p != ',' || items == 3) {
-            set_err(err, errlen, "axis-remap: unexpected \"%s\" in \"%s\"", p,
+            errmsg_set(err, errlen, "axis-remap: unexpected \"%s\" in \"%s\"", p,
                     v);
             return -1;
         }
@@ -261,7 +249,7 @@ static int parse_remap(const char *v, int src[3], int sign[3], char *err,
     }
     for (i = 0; i < 3; i++) {
         if (!lhs_seen[i]) {
-            set_err(err, errlen, "axis-remap: head axis %c missing in \"%s\"",
+            errmsg_set(err, errlen, "axis-remap: head axis %c missing in \"%s\"",
                     'x' + i, v);
             return -1;
         }
@@ -273,11 +261,11 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
                 char *err, size_t errlen)
 {
     if (name == NULL) {
-        set_err(err, errlen, "option name missing");
+        errmsg_set(err, errlen, "option name missing");
         return -1;
     }
     if (value == NULL) {
-        set_err(err, errlen, "%s: needs a value", name);
+        errmsg_set(err, errlen, "%s: needs a value", name);
         return -1;
     }
     if (strcmp(name, "imu-col") == 0) {
@@ -286,7 +274,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
         int k;
 
         if (eq == NULL) {
-            set_err(err, errlen, "imu-col: expected KEY=NAME, got \"%s\"",
+            errmsg_set(err, errlen, "imu-col: expected KEY=NAME, got \"%s\"",
                     value);
             return -1;
         }
@@ -298,7 +286,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
             }
         }
         if (k == IMU_CSV_NCOL) {
-            set_err(err, errlen,
+            errmsg_set(err, errlen,
                     "imu-col: unknown key \"%.*s\" (want t,ax,ay,az,wx,wy,wz)",
                     (int)(ke - kb), kb);
             return -1;
@@ -307,7 +295,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
         ne = nb + strlen(nb);
         trim(&nb, &ne);
         if (nb == ne) {
-            set_err(err, errlen, "imu-col: empty column name for %s",
+            errmsg_set(err, errlen, "imu-col: empty column name for %s",
                     key_names[k]);
             return -1;
         }
@@ -323,7 +311,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
         } else if (strcmp(value, "us") == 0) {
             s = 1e-6;
         } else {
-            set_err(err, errlen,
+            errmsg_set(err, errlen,
                     "time-unit: unknown unit \"%s\" (want s, ms, us)", value);
             return -1;
         }
@@ -337,7 +325,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
         } else if (strcmp(value, "g") == 0) {
             s = IMU_CSV_G0;
         } else {
-            set_err(err, errlen, "acc-unit: unknown unit \"%s\" (want mps2, g)",
+            errmsg_set(err, errlen, "acc-unit: unknown unit \"%s\" (want mps2, g)",
                     value);
             return -1;
         }
@@ -351,7 +339,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
         } else if (strcmp(value, "dps") == 0) {
             s = IMU_CSV_DEG2RAD;
         } else {
-            set_err(err, errlen,
+            errmsg_set(err, errlen,
                     "gyro-unit: unknown unit \"%s\" (want rads, dps)", value);
             return -1;
         }
@@ -369,7 +357,7 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
         }
         return 0;
     }
-    set_err(err, errlen,
+    errmsg_set(err, errlen,
             "unknown option \"%s\" (want imu-col, time-unit, acc-unit, "
             "gyro-unit, axis-remap)",
             name);
@@ -446,7 +434,7 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
              strcmp(path, "-") == 0 ? "<stdin>" : path);
 
     if (check_opts(o, msg, sizeof msg) != 0) {
-        set_err(err, errlen, "%s: invalid options: %s", r->name, msg);
+        errmsg_set(err, errlen, "%s: invalid options: %s", r->name, msg);
         return -1;
     }
     r->time_scale = o->time_scale;
@@ -462,7 +450,7 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
     } else {
         r->fp = fopen(path, "r");
         if (r->fp == NULL) {
-            set_err(err, errlen, "%s: cannot open: %s", r->name,
+            errmsg_set(err, errlen, "%s: cannot open: %s", r->name,
                     strerror(errno));
             return -1;
         }
@@ -529,7 +517,7 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
         return 0;
     }
     if (r->state != 0 || r->fp == NULL) {
-        set_err(err, errlen, "%s:%ld: reader stopped after an earlier error",
+        errmsg_set(err, errlen, "%s:%ld: reader stopped after an earlier error",
                 r->name, r->line);
         return -1;
     }

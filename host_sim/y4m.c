@@ -1,5 +1,6 @@
 /* YUV4MPEG2 reader; see y4m.h for the format and the messages. */
 #include "y4m.h"
+#include "errmsg.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -12,19 +13,6 @@
 static const char accepted_c[] =
     "8-bit mono, 420jpeg, 420paldv, 420mpeg2, 420, 422 or 444 only";
 
-/* printf into err when the caller gave room for it. */
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 /* "FILE: message"; stops the reader. */
 static int file_err(y4m_t *r, char *err, size_t errlen, const char *fmt, ...)
 {
@@ -34,7 +22,7 @@ static int file_err(y4m_t *r, char *err, size_t errlen, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    set_err(err, errlen, "%s: %s", r->name, msg);
+    errmsg_set(err, errlen, "%s: %s", r->name, msg);
     r->state = 3;
     return -1;
 }
@@ -48,7 +36,7 @@ static int frame_err(y4m_t *r, char *err, size_t errlen, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    set_err(err, errlen, "%s: frame %ld: %s", r->name, r->frame, msg);
+    errmsg_set(err, errlen, "%s: frame %ld: %s", r->name, r->frame, msg);
     r->state = 3;
     return -1;
 }
@@ -401,7 +389,7 @@ int y4m_next_frame(y4m_t *r, char *err, size_t errlen)
     int c;
 
     if (r->fp == NULL || r->state == 3) {
-        set_err(err, errlen, "%s: reader stopped after an earlier error",
+        errmsg_set(err, errlen, "%s: reader stopped after an earlier error",
                 r->name);
         return -1;
     }
@@ -471,17 +459,17 @@ int y4m_next_frame(y4m_t *r, char *err, size_t errlen)
 int y4m_read_row(y4m_t *r, uint8_t *row, char *err, size_t errlen)
 {
     if (r->fp == NULL || r->state == 3) {
-        set_err(err, errlen, "%s: reader stopped after an earlier error",
+        errmsg_set(err, errlen, "%s: reader stopped after an earlier error",
                 r->name);
         return -1;
     }
     if (r->state != 1) {
-        set_err(err, errlen, "%s: no frame started (call y4m_next_frame "
+        errmsg_set(err, errlen, "%s: no frame started (call y4m_next_frame "
                 "first)", r->name);
         return -1;
     }
     if (r->row >= r->height) {
-        set_err(err, errlen, "%s: frame %ld: no row left (all %d read)",
+        errmsg_set(err, errlen, "%s: frame %ld: no row left (all %d read)",
                 r->name, r->frame, r->height);
         return -1;
     }

@@ -7,10 +7,7 @@
 # and its sources must include nothing but <stdint.h> and model headers.
 set -u
 cd "$(dirname "$0")/.."
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+. tests/lib.sh
 
 for f in model/*.c; do
     if gcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror -mgeneral-regs-only -Imodel -c "$f" -o "$tmp/x86_$(basename "$f").o" 2>"$tmp/err"; then ok; else bad "$f: -mgeneral-regs-only build: $(cat "$tmp/err")"; fi
@@ -32,5 +29,4 @@ for f in model/*.c model/*.h; do   # comments stripped by the preprocessor
     gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null | grep -qE '\b(float|double|long double)\b' && fp="$fp $f"
 done
 if [ -z "$fp" ]; then ok; else bad "float/double in the code of:$fp"; fi
-echo "check_model: $pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish check_model

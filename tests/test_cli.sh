@@ -5,19 +5,7 @@
 set -u
 cd "$(dirname "$0")/.."
 M=build/host/msisim; S=build/host/synthride
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-
-# expect RC PATTERN -- command...: exit status RC and stderr matching PATTERN
-expect() {
-    local rc=$1 pat=$2; shift 3
-    "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-    if [ "$got" != "$rc" ]; then bad "$* -> exit $got, want $rc ($(head -c 300 "$tmp/err"))"; return; fi
-    if [ -n "$pat" ] && ! grep -qE -- "$pat" "$tmp/err"; then bad "$* -> stderr lacks /$pat/: $(head -c 300 "$tmp/err")"; return; fi
-    ok
-}
+. tests/lib.sh
 
 # --help
 if $M --help >"$tmp/help" 2>&1 && grep -q -- '--gravity' "$tmp/help" && grep -q -- '--hill-n' "$tmp/help" \
@@ -84,5 +72,4 @@ awk -F, 'NR==2 {d=$3-90; if(d<0)d=-d; exit !(d<5)}' "$tmp/fusion.csv" && ok || b
 # without the options the same file is rejected with a clear message
 expect 3 'missing column "t"' -- $M --imu $F
 
-echo "test_cli: $pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish test_cli

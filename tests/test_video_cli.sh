@@ -6,17 +6,7 @@
 set -u
 cd "$(dirname "$0")/.."
 M=build/host/msisim; S=build/host/synthride
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-expect() {
-    local rc=$1 pat=$2; shift 3
-    "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-    if [ "$got" != "$rc" ]; then bad "$* -> exit $got, want $rc ($(head -c 300 "$tmp/err"))"; return; fi
-    if [ -n "$pat" ] && ! grep -qE -- "$pat" "$tmp/err"; then bad "$* -> stderr lacks /$pat/: $(head -c 300 "$tmp/err")"; return; fi
-    ok
-}
+. tests/lib.sh
 
 $S --minutes 0.1 --seed 3 -o "$tmp/imu.csv"     # 6 s of IMU at 100 Hz
 IMG=tests/data/camera_320x240.png
@@ -76,5 +66,4 @@ expect 3 'cannot open' -- $M --imu "$tmp/imu.csv" --video "$tmp/none.y4m"
 expect 2 'decimate' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --decimate 9
 expect 2 'vvp-border' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --vvp-border wrap
 
-echo "test_video_cli: $pass passed, $fail failed"
-[ "$fail" = 0 ]
+finish test_video_cli

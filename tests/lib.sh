@@ -1,0 +1,21 @@
+# Shared helpers for the shell tests (sourced). Counts checks and prints
+# the harness line "NAME: N passed, N failed" from finish.
+pass=0; fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+# expect RC PATTERN -- command...: exit status RC and stderr matching PATTERN
+expect() {
+    local rc=$1 pat=$2; shift 3
+    "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+    if [ "$got" != "$rc" ]; then bad "$* -> exit $got, want $rc ($(head -c 300 "$tmp/err"))"; return; fi
+    if [ -n "$pat" ] && ! grep -qE -- "$pat" "$tmp/err"; then bad "$* -> stderr lacks /$pat/: $(head -c 300 "$tmp/err")"; return; fi
+    ok
+}
+
+# finish NAME: print the result line and exit non-zero on any failure
+finish() {
+    echo "$1: $pass passed, $fail failed"
+    [ "$fail" = 0 ]
+}
