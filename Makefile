@@ -12,13 +12,15 @@ CC       ?= gcc
 ARM_CC   ?= arm-none-eabi-gcc
 ARM_NM   ?= arm-none-eabi-nm
 B        := build/host
-CSTD     := -std=c99 -D_POSIX_C_SOURCE=200809L
+CSTD     := -std=c99 -D_DEFAULT_SOURCE
 WARN     := -Wall -Wextra -Wpedantic -Werror
 CFLAGS   ?= -O2 -g
 HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
 
 # Debian packages the tests need (installed by tests/deps.sh when missing).
-TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg
+TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
+             python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
+             util-linux
 DEMO_DEPS := gcc make libc6-dev
 
 MODEL_SRC := $(wildcard model/*.c)
@@ -26,13 +28,17 @@ MODEL_HDR := $(wildcard model/*.h)
 HOST_SRC  := host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
              host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c \
              host_sim/errmsg.c
-HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h)
-LIB_SRC   := $(MODEL_SRC) $(HOST_SRC)
+HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h firmware/*.h hal/*.h hal/linux/*.h)
+FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_socket.c \
+             host_sim/candump_parse.c
+LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 
-TOOLS     := $(B)/msisim $(B)/synthride
+TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c))
-SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh
+SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
+                tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
+                tests/test_can_uml.sh
 
 .PHONY: all demo test bench deps clean
 
@@ -41,6 +47,10 @@ all: $(TOOLS)
 $(B)/msisim: host_sim/msisim.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ host_sim/msisim.c $(LIB_SRC) -lm
+
+$(B)/msimon: host_sim/msimon.c $(LIB_SRC) $(DEPS_H)
+	@mkdir -p $(@D)
+	$(HOSTCC) -o $@ host_sim/msimon.c $(LIB_SRC) -lm
 
 $(B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
 	@mkdir -p $(@D)

@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../firmware/app.h"
+#include "../hal/linux/replay.h"
 #include "../model/vvp.h"
 #include "engine.h"
 #include "imu_csv.h"
@@ -25,7 +27,8 @@
 static void usage(FILE *o)
 {
     fputs(
-        "usage: msisim --imu FILE.csv [--out FILE.csv|-] [options]\n"
+        "usage: msisim --imu FILE.csv [--video FILE.y4m|-] [--out FILE.csv|-]\n"
+        "              [--candump FILE.log] [--can IFACE] [options]\n"
         "\n"
         "Runs the 6 DoF SVC (K_vc=5, K_vvc=0) and the 6 DoF SVC-VV (K_vc=2.5,\n"
         "K_vvc=2.5) models on an IMU recording, one model step (10 ms) per\n"
@@ -40,10 +43,17 @@ static void usage(FILE *o)
         "  --decimate K         visual vertical on K x K block means, 1..8\n"
         "                       (default 2: 1000x400 -> 500x200; see docs/vvp.md)\n"
         "  --vvp-border B       interior (default) or reflect101 Sobel border\n"
+        "CAN output (the firmware's frames, docs/can.md and docs/msi.dbc):\n"
+        "  --candump FILE|-     write them as a candump -L log, time stamps from\n"
+        "                       the recording\n"
+        "  --can IFACE          send them on a SocketCAN interface (e.g. vcan0)\n"
+        "  --can-base ID        first of the four identifiers (default 0x4D0)\n"
+        "  --can-name NAME      interface name written in the log (default can0;\n"
+        "                       with --can, that interface's name)\n"
         "                       (--engine double also selects the double VVP)\n"
         "  --out FILE|-         output CSV; '-' = standard output (then the\n"
         "                       summary goes to stderr)\n"
-        "  --engine E           fixed (default: the firmware's fixed-point core)\n"
+        "  --engine E           fixed (default: the firmware loop and fixed-point core)\n"
         "                       or double (the double-precision reference)\n"
         "  --gravity G          cf (default: quaternion complementary filter)\n"
         "                       or gyro-only (dg/dt = -w x g, renormalised)\n"
@@ -79,7 +89,8 @@ static int parse_double(const char *s, double *v)
 }
 
 typedef struct {
-    const char *imu, *out, *video;
+    const char *imu, *out, *video, *candump, *can, *can_name;
+    long can_base;
     double video_t0;
     int decimate, border;
     engine_kind_t engine;
@@ -96,6 +107,8 @@ static int parse_args(int argc, char **argv, args_t *a)
     memset(a, 0, sizeof *a);
     a->engine = ENGINE_FIXED;
     a->decimate = 2;
+    a->can_base = MSI_CAN_BASE_DEFAULT;
+    a->can_name = "can0";
     a->border = VVP_BORDER_INTERIOR;
     engine_opts_default(&a->eo);
     imu_csv_opts_default(&a->io);
@@ -118,6 +131,22 @@ static int parse_args(int argc, char **argv, args_t *a)
             a->imu = v;
         } else if (!strcmp(o, "--out")) {
             a->out = v;
+        } else if (!strcmp(o, "--candump")) {
+            a->candump = v;
+        } else if (!strcmp(o, "--can")) {
+            a->can = v;
+        } else if (!strcmp(o, "--can-name")) {
+            if (strlen(v) == 0 || strlen(v) > 15 || strchr(v, ' ')) {
+                return usage_error("--can-name: '%s' is not an interface name (1..15 chars)", v);
+            }
+            a->can_name = v;
+        } else if (!strcmp(o, "--can-base")) {
+            char *end;
+            errno = 0;
+            a->can_base = strtol(v, &end, 0);
+            if (errno || end == v || *end || a->can_base < 0 || a->can_base > 0x7FC) {
+                return usage_error("--can-base: '%s' is not an 11-bit identifier 0..0x7FC", v);
+            }
         } else if (!strcmp(o, "--video")) {
             a->video = v;
         } else if (!strcmp(o, "--video-t0")) {
@@ -181,6 +210,13 @@ static int parse_args(int argc, char **argv, args_t *a)
     if (!a->imu) {
         return usage_error("%s", "--imu FILE is required");
     }
+    if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {
+        return usage_error("%s", "--candump and --can send the firmware's frames: they need "
+                                 "--engine fixed");
+    }
+    if (a->candump && a->out && !strcmp(a->candump, "-") && !strcmp(a->out, "-")) {
+        return usage_error("%s", "--out - and --candump - cannot both use standard output");
+    }
     return 0;
 }
 
@@ -242,28 +278,25 @@ static int out_finish(out_t *o)
 }
 
 
-/* The head camera: frames are read lazily and each frame's theta_vv holds
- * (zero-order hold) from its time stamp t0 + i/fps until the next frame's,
- * the paper's up-sampling of the 30 Hz visual vertical to 100 Hz. */
+/* The head camera for --engine double (the fixed engine runs the firmware
+ * loop, firmware/app.c, with the same zero-order hold): frames are read
+ * lazily, each frame's theta_vv holds from its time stamp t0 + i/fps until
+ * the next frame's. */
 typedef struct {
     int on, eof;
     y4m_t y;
-    engine_kind_t kind;
-    vvp_t v;            /* fixed point, streamed row by row */
-    vvp_ref_t ref;      /* double reference, whole frame */
-    uint8_t *frame;     /* double engine: one luma frame */
-    uint8_t row[VVP_MAX_W];
-    double t0, next_t;  /* time of the next frame to read */
-    double theta;       /* held visual vertical, deg */
-    unsigned flags;     /* bit 0: the held frame had no usable edges */
+    vvp_ref_t ref;
+    uint8_t *frame; /* one luma frame */
+    double t0, next_t;
+    double theta;   /* held visual vertical, deg */
+    unsigned flags; /* bit 0: the held frame had no usable edges */
     long used, no_edges;
 } video_t;
-
-static video_t vid;
 
 static int video_open(video_t *w, const args_t *a, char *err, size_t n)
 {
     y4m_opts_t o;
+    vvp_ref_cfg_t c;
     memset(w, 0, sizeof *w);
     w->theta = 90.0;
     if (!a->video) {
@@ -276,35 +309,16 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
         return -1;
     }
     w->on = 1;
-    w->kind = a->engine;
     w->t0 = a->video_t0;
     w->next_t = y4m_frame_time(&w->y, 0, w->t0);
-    if (w->y.width / a->decimate < 3 || w->y.height / a->decimate < 3) {
-        snprintf(err, n, "%s: %d x %d is too small for --decimate %d (need 3 x 3 "
-                 "decimated pixels)", a->video, w->y.width, w->y.height, a->decimate);
+    c.k = a->decimate;
+    c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
+                                                  : VVP_REF_BORDER_INTERIOR;
+    vvp_ref_init(&w->ref, &c);
+    w->frame = malloc((size_t)w->y.width * (size_t)w->y.height);
+    if (!w->frame) {
+        snprintf(err, n, "out of memory for a %d x %d frame", w->y.width, w->y.height);
         return -1;
-    }
-    if (w->kind == ENGINE_FIXED) {
-        vvp_config_t c;
-        vvp_config_default(&c, (uint16_t)w->y.width, (uint16_t)w->y.height);
-        c.k = (uint8_t)a->decimate;
-        c.border = (uint8_t)a->border;
-        if (vvp_init(&w->v, &c) != VVP_OK) {
-            snprintf(err, n, "%s: cannot configure the visual vertical for %d x %d",
-                     a->video, w->y.width, w->y.height);
-            return -1;
-        }
-    } else {
-        vvp_ref_cfg_t c;
-        c.k = a->decimate;
-        c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
-                                                      : VVP_REF_BORDER_INTERIOR;
-        vvp_ref_init(&w->ref, &c);
-        w->frame = malloc((size_t)w->y.width * (size_t)w->y.height);
-        if (!w->frame) {
-            snprintf(err, n, "out of memory for a %d x %d frame", w->y.width, w->y.height);
-            return -1;
-        }
     }
     return 0;
 }
@@ -312,33 +326,19 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
 /* Read and process one frame. 1 done, 0 end of video, -1 error. */
 static int video_frame(video_t *w, char *err, size_t n)
 {
+    vvp_ref_out_t o;
     int rc = y4m_next_frame(&w->y, err, n), r;
     if (rc <= 0) {
         return rc;
     }
-    if (w->kind == ENGINE_FIXED) {
-        vvp_result_t o;
-        vvp_frame_begin(&w->v);
-        for (r = 0; r < w->y.height; r++) {
-            if (y4m_read_row(&w->y, w->row, err, n) != 0) {
-                return -1;
-            }
-            vvp_row(&w->v, w->row);
+    for (r = 0; r < w->y.height; r++) {
+        if (y4m_read_row(&w->y, w->frame + (size_t)r * (size_t)w->y.width, err, n) != 0) {
+            return -1;
         }
-        vvp_frame_end(&w->v, &o);
-        w->theta = fxc_to(o.theta, FX_DEG_FRAC);
-        w->flags = (o.flags & VVP_FLAG_NO_EDGES) ? 1u : 0u;
-    } else {
-        vvp_ref_out_t o;
-        for (r = 0; r < w->y.height; r++) {
-            if (y4m_read_row(&w->y, w->frame + (size_t)r * (size_t)w->y.width, err, n) != 0) {
-                return -1;
-            }
-        }
-        vvp_ref_frame(&w->ref, w->frame, w->y.width, w->y.height, (size_t)w->y.width, &o);
-        w->theta = o.theta;
-        w->flags = o.no_edges ? 1u : 0u;
     }
+    vvp_ref_frame(&w->ref, w->frame, w->y.width, w->y.height, (size_t)w->y.width, &o);
+    w->theta = o.theta;
+    w->flags = o.no_edges ? 1u : 0u;
     w->used++;
     if (w->flags) {
         w->no_edges++;
@@ -346,11 +346,11 @@ static int video_frame(video_t *w, char *err, size_t n)
     return 1;
 }
 
-/* Bring the held theta_vv up to IMU time t: process every frame stamped
- * at or before t (1 ns tolerance for the decimal time stamps). */
+/* Process every frame stamped at or before t (times rounded to 1 us, as
+ * the firmware loop's). */
 static int video_at(video_t *w, double t, char *err, size_t n)
 {
-    while (w->on && !w->eof && w->next_t <= t + 1e-9) {
+    while (w->on && !w->eof && llround(w->next_t * 1e6) <= llround(t * 1e6)) {
         int rc = video_frame(w, err, n);
         if (rc < 0) {
             return -1;
@@ -373,72 +373,207 @@ static void video_close(video_t *w)
     w->frame = NULL;
 }
 
+/* One output row. */
+typedef struct {
+    double t, theta_vv, theta_g, msi[2], dv[2], g[3];
+    unsigned flags;
+} row_t;
+
+/* The simulation: the firmware loop on the Linux HAL (fixed engine), or the
+ * double reference engine with the double VVP. */
+typedef struct {
+    int fixed;
+    hal_linux_t hal;
+    hal_t h;
+    app_t app;
+    imu_csv_t r;
+    engine_t e;
+    video_t vid;
+    long n;
+    const char *imu_name;
+} sim_t;
+
+static sim_t sim;
+
+/* 0, or an exit status with the message printed. */
+static int sim_open(sim_t *m, const args_t *a)
+{
+    char err[512];
+    m->fixed = a->engine == ENGINE_FIXED;
+    m->n = 0;
+    m->imu_name = a->imu;
+    if (m->fixed) {
+        app_config_t c;
+        app_config_default(&c);
+        c.model.hill_n = (uint8_t)a->eo.hill_n;
+        c.model.gravity = (uint8_t)a->eo.gravity;
+        c.model.cf_alpha = (int32_t)llround(a->eo.cf_alpha * (1 << FX_GAIN_FRAC));
+        c.camera = a->video != NULL;
+        c.vvp_k = (uint8_t)a->decimate;
+        c.vvp_border = (uint8_t)a->border;
+        c.can_base = (uint16_t)a->can_base;
+        if (app_init(&m->app, &c) != 0) {
+            fprintf(stderr, "msisim: %s\n", m->app.err);
+            return EXIT_USAGE;
+        }
+        hal_linux_init(&m->hal);
+        if (hal_linux_open_imu(&m->hal, a->imu, &a->io) != 0 ||
+            (a->video && hal_linux_open_camera(&m->hal, a->video, a->video_t0) != 0)) {
+            fprintf(stderr, "msisim: %s\n", m->hal.err);
+            hal_linux_close(&m->hal);
+            return EXIT_INPUT;
+        }
+        if (a->video && (m->hal.cam.width / a->decimate < 3 ||
+                         m->hal.cam.height / a->decimate < 3)) {
+            fprintf(stderr, "msisim: %s: %d x %d is too small for --decimate %d (need 3 x 3 "
+                    "decimated pixels)\n", a->video, m->hal.cam.width, m->hal.cam.height,
+                    a->decimate);
+            hal_linux_close(&m->hal);
+            return EXIT_INPUT;
+        }
+        if (a->can && hal_linux_open_can(&m->hal, a->can) != 0) {
+            fprintf(stderr, "msisim: %s\n", m->hal.err);
+            hal_linux_close(&m->hal);
+            return EXIT_INPUT;
+        }
+        hal_linux_bind(&m->hal, &m->h);
+        return 0;
+    }
+    if (engine_init(&m->e, ENGINE_DOUBLE, &a->eo) != 0) {
+        fprintf(stderr, "msisim: model options out of range\n");
+        return EXIT_USAGE;
+    }
+    if (imu_csv_open(&m->r, a->imu, &a->io, err, sizeof err) != 0) {
+        fprintf(stderr, "msisim: %s\n", err);
+        return EXIT_INPUT;
+    }
+    if (video_open(&m->vid, a, err, sizeof err) != 0) {
+        fprintf(stderr, "msisim: %s\n", err);
+        imu_csv_close(&m->r);
+        video_close(&m->vid);
+        return EXIT_INPUT;
+    }
+    if (m->vid.on && (m->vid.y.width / a->decimate < 3 || m->vid.y.height / a->decimate < 3)) {
+        fprintf(stderr, "msisim: %s: %d x %d is too small for --decimate %d (need 3 x 3 "
+                "decimated pixels)\n", a->video, m->vid.y.width, m->vid.y.height, a->decimate);
+        imu_csv_close(&m->r);
+        video_close(&m->vid);
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* 1 row, 0 end, -1 error (message in err). */
+static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
+{
+    int i;
+    if (m->fixed) {
+        int rc = app_poll(&m->app, &m->h);
+        const app_t *a = &m->app;
+        if (rc == APP_END) {
+            return 0;
+        }
+        if (rc != APP_STEPPED) {
+            if (!a->started && a->err) {
+                snprintf(err, n, "%s: %s (is the accelerometer unit right? see --acc-unit)",
+                         m->imu_name, a->err);
+            } else {
+                snprintf(err, n, "%s", a->err ? a->err : m->h.last_error(m->h.ctx));
+            }
+            return -1;
+        }
+        y->t = m->hal.last_t;
+        y->theta_vv = fxc_to(a->theta_vv, FX_DEG_FRAC);
+        y->theta_g = fxc_to(a->out.theta_g, FX_DEG_FRAC);
+        for (i = 0; i < 2; i++) {
+            y->msi[i] = fxc_to(a->out.msi[i], FX_PCT_FRAC);
+            y->dv[i] = fxc_to(a->out.dv_norm[i], FX_ACC_FRAC);
+        }
+        for (i = 0; i < 3; i++) {
+            y->g[i] = fxc_to(a->out.g[i], FX_ACC_FRAC);
+        }
+        y->flags = a->out.flags | ((unsigned)a->vvp_no_edges << 1);
+    } else {
+        imu_csv_row_t s;
+        engine_out_t o;
+        int rc = imu_csv_next(&m->r, &s, err, n);
+        if (rc <= 0) {
+            return rc;
+        }
+        if (video_at(&m->vid, s.t, err, n) != 0) {
+            return -1;
+        }
+        if (m->n == 0 && engine_start(&m->e, s.f, m->vid.theta) != 0) {
+            snprintf(err, n, "%s: first IMU sample has |f| < 1 m/s^2: no initial gravity "
+                     "direction (is the accelerometer unit right? see --acc-unit)", m->imu_name);
+            return -1;
+        }
+        engine_step(&m->e, s.f, s.w, m->vid.theta, &o);
+        y->t = s.t;
+        y->theta_vv = m->vid.theta;
+        y->theta_g = o.theta_g;
+        for (i = 0; i < 2; i++) {
+            y->msi[i] = o.msi[i];
+            y->dv[i] = o.dv_norm[i];
+        }
+        for (i = 0; i < 3; i++) {
+            y->g[i] = o.g[i];
+        }
+        y->flags = o.flags | (m->vid.flags << 1);
+    }
+    m->n++;
+    return 1;
+}
+
+static void sim_close(sim_t *m)
+{
+    if (m->fixed) {
+        hal_linux_close(&m->hal);
+    } else {
+        imu_csv_close(&m->r);
+        video_close(&m->vid);
+    }
+}
+
 int main(int argc, char **argv)
 {
     args_t a;
-    imu_csv_t r;
-    imu_csv_row_t s;
-    engine_t e;
-    engine_out_t y;
-    out_t out = {0};
+    row_t y;
+    out_t out = {0}, dump = {0};
     char err[512];
     double t0 = 0, t_prev = 0, max_msi[2] = {0, 0}, last_msi[2] = {0, 0};
     double dt_max = 0;
     long n = 0, gaps = 0, no_tilt = 0;
-    double theta_vv = 90.0;
     int rc, j;
     FILE *summary;
 
     if ((rc = parse_args(argc, argv, &a)) != 0) {
         return rc;
     }
-    if (engine_init(&e, a.engine, &a.eo) != 0) {
-        fprintf(stderr, "msisim: model options out of range\n");
-        return EXIT_USAGE;
+    if ((rc = sim_open(&sim, &a)) != 0) {
+        return rc;
     }
-    if (imu_csv_open(&r, a.imu, &a.io, err, sizeof err) != 0) {
-        fprintf(stderr, "msisim: %s\n", err);
-        return EXIT_INPUT;
-    }
-    if (video_open(&vid, &a, err, sizeof err) != 0) {
-        fprintf(stderr, "msisim: %s\n", err);
-        imu_csv_close(&r);
-        video_close(&vid);
-        return EXIT_INPUT;
-    }
-    if (a.out && out_open(&out, a.out) != 0) {
-        imu_csv_close(&r);
-        video_close(&vid);
+    if ((a.out && out_open(&out, a.out) != 0) || (a.candump && out_open(&dump, a.candump) != 0)) {
+        out_abort(&out);
+        sim_close(&sim);
         return EXIT_WRITE;
+    }
+    if (dump.fp) {
+        hal_linux_set_candump(&sim.hal, dump.fp, a.can ? a.can : a.can_name);
     }
     if (out.fp) {
         fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags\n",
               out.fp);
     }
-    while ((rc = imu_csv_next(&r, &s, err, sizeof err)) == 1) {
-        if (video_at(&vid, s.t, err, sizeof err) != 0) {
-            rc = -1;
-            break;
-        }
-        theta_vv = vid.theta;
+    while ((rc = sim_next(&sim, &y, err, sizeof err)) == 1) {
         if (n == 0) {
-            if (engine_start(&e, s.f, theta_vv) != 0) {
-                fprintf(stderr,
-                        "msisim: %s: first sample has |f| = %.3f m/s^2 < 1: no "
-                        "initial gravity direction (is the accelerometer unit "
-                        "right? see --acc-unit)\n",
-                        a.imu, sqrt(s.f[0] * s.f[0] + s.f[1] * s.f[1] + s.f[2] * s.f[2]));
-                rc = -2;
-                break;
-            }
-            t0 = s.t;
+            t0 = y.t;
         } else {
-            double dt = s.t - t_prev;
+            double dt = y.t - t_prev;
             if (dt > dt_max) dt_max = dt;
             if (dt > 0.015) gaps++;
         }
-        t_prev = s.t;
-        engine_step(&e, s.f, s.w, theta_vv, &y);
+        t_prev = y.t;
         for (j = 0; j < 2; j++) {
             if (y.msi[j] > max_msi[j]) max_msi[j] = y.msi[j];
             last_msi[j] = y.msi[j];
@@ -446,46 +581,56 @@ int main(int argc, char **argv)
         if (y.flags & SVC_FLAG_NO_TILT) no_tilt++;
         if (out.fp) {
             fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u\n",
-                    s.t, theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv_norm[0],
-                    y.dv_norm[1], y.g[0], y.g[1], y.g[2], y.flags | (vid.flags << 1));
+                    y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
+                    y.g[0], y.g[1], y.g[2], y.flags);
         }
         n++;
     }
-    imu_csv_close(&r);
-    video_close(&vid);
-    if (rc < 0) {
-        if (rc == -1) {
+    if (rc < 0 || n == 0) {
+        if (rc < 0) {
             fprintf(stderr, "msisim: %s\n", err);
+        } else {
+            fprintf(stderr, "msisim: %s: no samples after the header\n", a.imu);
         }
         out_abort(&out);
+        out_abort(&dump);
+        sim_close(&sim);
         return EXIT_INPUT;
     }
-    if (n == 0) {
-        fprintf(stderr, "msisim: %s: no samples after the header\n", a.imu);
+    if ((out.fp && out_finish(&out) != 0) || (dump.fp && out_finish(&dump) != 0)) {
         out_abort(&out);
-        return EXIT_INPUT;
-    }
-    if (out.fp && out_finish(&out) != 0) {
+        sim_close(&sim);
         return EXIT_WRITE;
     }
-    summary = (out.fp == stdout || (a.out && !strcmp(a.out, "-"))) ? stderr : stdout;
+    summary = (a.out && !strcmp(a.out, "-")) || (a.candump && !strcmp(a.candump, "-"))
+                  ? stderr : stdout;
     {
         double dur = t_prev - t0, rate = n > 1 ? (double)(n - 1) / dur : 0;
+        uint32_t sat = sim.fixed ? svc_saturations(&sim.app.m) + (uint32_t)sim.hal.clamped : 0;
         fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d\n",
-                n, dur, rate, a.engine == ENGINE_FIXED ? "fixed" : "double",
+                n, dur, rate, sim.fixed ? "fixed" : "double",
                 a.eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a.eo.hill_n);
         fprintf(summary, "  model     MSI final   MSI max\n");
         fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", last_msi[0], max_msi[0]);
         fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", last_msi[1], max_msi[1]);
-        if (vid.on) {
+        if (a.video) {
+            const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
+            long used = sim.fixed ? (long)sim.app.frames : sim.vid.used;
+            long noe = sim.fixed ? (long)sim.app.frames_no_edges : sim.vid.no_edges;
+            int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
+            double last = y4m_frame_time(v, used > 0 ? used - 1 : 0, a.video_t0);
             fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps used, --decimate %d, "
-                    "%ld without usable edges\n", vid.used, vid.y.width, vid.y.height,
-                    (double)vid.y.fps_num / vid.y.fps_den, a.decimate, vid.no_edges);
-            if (vid.eof && vid.next_t < t_prev - 0.5) {
+                    "%ld without usable edges\n", used, v->width, v->height,
+                    (double)v->fps_num / v->fps_den, a.decimate, noe);
+            if (eof && last < t_prev - 0.5) {
                 fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
-                        "recording (%.3f s); theta_vv held its last value\n",
-                        y4m_frame_time(&vid.y, vid.used > 0 ? vid.used - 1 : 0, vid.t0), t_prev);
+                        "recording (%.3f s); theta_vv held its last value\n", last, t_prev);
             }
+        }
+        if (sim.fixed && (a.candump || a.can)) {
+            fprintf(summary, "  CAN: %u frames sent%s%s, %u dropped, base 0x%03X\n",
+                    sim.app.tx_sent, a.candump ? " to " : "", a.candump ? a.candump : "",
+                    sim.app.tx_dropped, (unsigned)a.can_base);
         }
         if (n > 1 && (rate < 95.0 || rate > 105.0)) {
             fprintf(stderr, "msisim: warning: %s is sampled at %.2f Hz; the model takes "
@@ -500,11 +645,11 @@ int main(int argc, char **argv)
             fprintf(stderr, "msisim: warning: %ld samples with |f| < 1 m/s^2: gravity "
                     "tilt correction skipped there\n", no_tilt);
         }
-        if (engine_saturations(&e)) {
+        if (sat) {
             fprintf(stderr, "msisim: warning: %u fixed-point saturation events "
-                    "(inputs beyond the Q formats of docs/model.md)\n",
-                    engine_saturations(&e));
+                    "(inputs beyond the Q formats of docs/model.md)\n", sat);
         }
     }
+    sim_close(&sim);
     return 0;
 }

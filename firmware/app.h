@@ -1,0 +1,74 @@
+/*
+ * The firmware's application loop: the same code on the board and in the
+ * host simulation (msisim), driven through a hal_t.
+ *
+ * Each IMU sample steps both models (model/svc.h) once (10 ms). Before the
+ * step, every camera frame stamped at or before the sample's time is run
+ * through the visual-vertical predictor (model/vvp.h) row by row, so the
+ * newest frame's theta_vv holds until the next one (zero-order hold). On a
+ * fixed schedule of sample time the CAN frames of firmware/can_msi.h go
+ * out; a full queue or bus-off drops the frame and counts it, never
+ * blocking the loop.
+ *
+ * No allocation, no I/O except through the HAL.
+ */
+#ifndef FIRMWARE_APP_H
+#define FIRMWARE_APP_H
+
+#include <stdint.h>
+
+#include "../hal/hal.h"
+#include "../model/svc.h"
+#include "../model/vvp.h"
+#include "can_msi.h"
+
+typedef struct {
+    svc_params_t model;   /* svc_params_default() */
+    uint8_t camera;       /* 1: the HAL has a camera */
+    uint8_t vvp_k;        /* decimation 1..8 */
+    uint8_t vvp_border;   /* VVP_BORDER_* */
+    uint16_t can_base;    /* first of the 4 identifiers (default 0x4D0) */
+    uint16_t can_period_ms; /* MSI/ANGLES/CONFLICT period (default 100) */
+    uint16_t hb_period_ms;  /* HEARTBEAT period (default 1000) */
+} app_config_t;
+
+enum {
+    APP_STEPPED = 0, /* one sample consumed, outputs in app_t.out */
+    APP_IDLE = 1,    /* nothing to do (live ports) */
+    APP_END = 2,     /* replay finished */
+    APP_ERR = -1     /* HAL error (hal->last_error) or model start refused */
+};
+
+typedef struct {
+    app_config_t cfg;
+    svc_t m;
+    vvp_t vvp;
+    msi_can_tx_t tx;
+    /* outputs of the last step */
+    svc_output_t out;
+    int32_t theta_vv;       /* Q9.22 deg, held camera value (90 without) */
+    uint8_t status;         /* MSI_ST_* of the last step */
+    uint8_t vvp_no_edges;   /* last frame had no usable edges */
+    /* timing */
+    int64_t t_us, t_start_us, t_cam_us; /* last sample, first, last frame */
+    int64_t next_can_us, next_hb_us;
+    uint8_t started, cam_ready;
+    uint8_t clamped_seen;   /* an IMU value was clamped since start */
+    /* counters (saturating) */
+    uint32_t steps, frames, frames_no_edges;
+    uint32_t imu_errors, cam_errors, tx_dropped, tx_sent;
+    const char *err; /* the loop's own reason for APP_ERR (NULL: see HAL) */
+} app_t;
+
+/* Defaults: paper parameters, no camera, k = 2, interior, base 0x4D0,
+ * 100 ms / 1000 ms. */
+void app_config_default(app_config_t *c);
+
+/* Check the configuration (model parameters, CAN base). 0 or -1. */
+int app_init(app_t *a, const app_config_t *c);
+
+/* Consume at most one IMU sample (and the camera frames due before it),
+ * step the models, send the CAN frames that are due. */
+int app_poll(app_t *a, const hal_t *h);
+
+#endif

@@ -1,0 +1,148 @@
+/*
+ * CAN frame encoder/decoder; layout in can_msi.h and docs/can.md.
+ */
+#include "can_msi.h"
+
+#include "../model/fx.h"
+
+#define MSI_RAW_MAX 50000  /* 100 % at 0.002 % */
+#define THETA_RAW_MAX 18000 /* 180 deg at 0.01 deg */
+
+uint8_t msi_can_crc8_update(uint8_t crc, const uint8_t *p, size_t n)
+{
+    size_t i;
+    int b;
+    for (i = 0; i < n; i++) {
+        crc ^= p[i];
+        for (b = 0; b < 8; b++) {
+            crc = (uint8_t)((crc & 0x80u) ? (uint8_t)(crc << 1) ^ 0x1Du : (uint8_t)(crc << 1));
+        }
+    }
+    return crc;
+}
+
+uint8_t msi_can_crc(uint32_t id, const uint8_t data[8])
+{
+    uint8_t idb[2];
+    uint8_t crc;
+    idb[0] = (uint8_t)(id & 0xFFu);
+    idb[1] = (uint8_t)((id >> 8) & 0xFFu);
+    crc = msi_can_crc8_update(0xFFu, idb, 2);
+    crc = msi_can_crc8_update(crc, data, 7);
+    return (uint8_t)(crc ^ 0xFFu);
+}
+
+int msi_can_init(msi_can_tx_t *tx, uint16_t base)
+{
+    int i;
+    if (base > 0x7FFu - (MSI_CAN_NFRAMES - 1)) {
+        return -1;
+    }
+    tx->base = base;
+    for (i = 0; i < MSI_CAN_NFRAMES; i++) {
+        tx->counter[i] = 0;
+    }
+    return 0;
+}
+
+/* round(v * num / 2^frac), clamped to [lo, hi]. */
+static int32_t scale(int32_t v, int32_t num, unsigned frac, int32_t lo, int32_t hi)
+{
+    int64_t r = fx_rshr64((int64_t)v * num, frac);
+    return (int32_t)(r < lo ? lo : (r > hi ? hi : r));
+}
+
+static void put16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+}
+
+static uint32_t get16(const uint8_t *p) { return (uint32_t)p[0] | ((uint32_t)p[1] << 8); }
+
+static uint8_t sat8(uint32_t v) { return (uint8_t)(v > 255u ? 255u : v); }
+
+void msi_can_encode(msi_can_tx_t *tx, int kind, const msi_can_signals_t *s,
+                    const msi_can_health_t *h, can_frame_t *f)
+{
+    int i;
+    for (i = 0; i < 8; i++) {
+        f->data[i] = 0;
+    }
+    f->id = (uint32_t)tx->base + (uint32_t)kind;
+    f->dlc = 8;
+    switch (kind) {
+    case MSI_CAN_MSI: /* Q8.23 % -> 0.002 %: x 500 / 2^23 */
+        put16(&f->data[0], (uint32_t)scale(s->msi[0], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
+        put16(&f->data[2], (uint32_t)scale(s->msi[1], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
+        f->data[4] = (uint8_t)(s->status & 0x7Fu);
+        break;
+    case MSI_CAN_ANGLES: /* Q9.22 deg -> 0.01 deg, two's complement */
+        put16(&f->data[0], (uint32_t)(uint16_t)(int16_t)scale(s->theta_vv, 100, FX_DEG_FRAC,
+                                                             -THETA_RAW_MAX, THETA_RAW_MAX));
+        put16(&f->data[2], (uint32_t)(uint16_t)(int16_t)scale(s->theta_g, 100, FX_DEG_FRAC,
+                                                             -THETA_RAW_MAX, THETA_RAW_MAX));
+        break;
+    case MSI_CAN_CONFLICT: /* Q10.21 m/s^2 -> 0.001 m/s^2 */
+        put16(&f->data[0], (uint32_t)scale(s->dv[0], 1000, FX_ACC_FRAC, 0, 65535));
+        put16(&f->data[2], (uint32_t)scale(s->dv[1], 1000, FX_ACC_FRAC, 0, 65535));
+        break;
+    default: /* MSI_CAN_HEARTBEAT */
+        f->data[0] = (uint8_t)(h->uptime_s & 0xFFu);
+        f->data[1] = (uint8_t)((h->uptime_s >> 8) & 0xFFu);
+        f->data[2] = (uint8_t)((h->uptime_s > 0xFFFFFFu ? 0xFFFFFFu : h->uptime_s) >> 16);
+        if (h->uptime_s > 0xFFFFFFu) { /* saturate, don't wrap */
+            f->data[0] = f->data[1] = 0xFFu;
+        }
+        f->data[3] = sat8(h->tx_dropped);
+        f->data[4] = sat8(h->imu_errors);
+        f->data[5] = sat8(h->cam_errors);
+        break;
+    }
+    f->data[6] = (uint8_t)(tx->counter[kind] & 0x0Fu);
+    tx->counter[kind] = (uint8_t)((tx->counter[kind] + 1u) & 0x0Fu);
+    f->data[7] = msi_can_crc(f->id, f->data);
+}
+
+int msi_can_decode(const can_frame_t *f, uint16_t base, msi_can_decoded_t *d)
+{
+    const uint8_t *p = f->data;
+    int kind;
+    d->kind = -1;
+    if (f->id < base || f->id - base >= MSI_CAN_NFRAMES || f->dlc != 8) {
+        return -1; /* unsigned compare: flagged (extended) ids cannot wrap */
+    }
+    kind = (int)(f->id - base);
+    d->kind = kind;
+    d->counter = (uint8_t)(p[6] & 0x0Fu);
+    d->crc_ok = msi_can_crc(f->id, p) == p[7];
+    d->range_ok = (p[6] & 0xF0u) == 0;
+    switch (kind) {
+    case MSI_CAN_MSI:
+        d->msi_raw[0] = (uint16_t)get16(&p[0]);
+        d->msi_raw[1] = (uint16_t)get16(&p[2]);
+        d->status = p[4];
+        d->range_ok = d->range_ok && d->msi_raw[0] <= MSI_RAW_MAX &&
+                      d->msi_raw[1] <= MSI_RAW_MAX && (p[4] & 0x80u) == 0 && p[5] == 0;
+        break;
+    case MSI_CAN_ANGLES:
+        d->theta_raw[0] = (int16_t)(uint16_t)get16(&p[0]);
+        d->theta_raw[1] = (int16_t)(uint16_t)get16(&p[2]);
+        d->range_ok = d->range_ok && d->theta_raw[0] >= -THETA_RAW_MAX &&
+                      d->theta_raw[0] <= THETA_RAW_MAX && d->theta_raw[1] >= -THETA_RAW_MAX &&
+                      d->theta_raw[1] <= THETA_RAW_MAX && p[4] == 0 && p[5] == 0;
+        break;
+    case MSI_CAN_CONFLICT:
+        d->dv_raw[0] = (uint16_t)get16(&p[0]);
+        d->dv_raw[1] = (uint16_t)get16(&p[2]);
+        d->range_ok = d->range_ok && p[4] == 0 && p[5] == 0;
+        break;
+    default:
+        d->uptime_s = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
+        d->tx_dropped = p[3];
+        d->imu_errors = p[4];
+        d->cam_errors = p[5];
+        break;
+    }
+    return kind;
+}

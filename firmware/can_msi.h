@@ -1,0 +1,95 @@
+/*
+ * The helmet's CAN frames: layout, encoder and decoder (docs/can.md and
+ * docs/msi.dbc describe the same layout for users and DBC tools).
+ *
+ * Classic CAN, 11-bit identifiers from a configurable base (default 0x4D0),
+ * DLC 8, multi-byte signals little-endian (Intel). Every frame carries a
+ * 4-bit rolling counter (byte 6, bits 0-3; per identifier, incremented for
+ * every frame generated, so a receiver sees frames dropped anywhere) and a
+ * CRC-8 in byte 7: CRC-8/SAE-J1850 (polynomial 0x1D, initial value 0xFF,
+ * final XOR 0xFF, no reflection; check value 0x4B for "123456789") over the
+ * identifier's two bytes (low byte, then high byte) followed by bytes 0..6.
+ *
+ *   base + 0  MSI        100 ms  MSI_SVC u16 0.002 %, MSI_SVCVV u16 0.002 %,
+ *                                status flags (byte 4)
+ *   base + 1  ANGLES     100 ms  THETA_VV s16 0.01 deg, THETA_G s16 0.01 deg
+ *   base + 2  CONFLICT   100 ms  DV_SVC u16 0.001 m/s^2, DV_SVCVV u16 0.001 m/s^2
+ *   base + 3  HEARTBEAT 1000 ms  UPTIME u24 s, TX_DROPPED u8, IMU_ERRORS u8,
+ *                                CAM_ERRORS u8 (counters saturate at 255)
+ *
+ * Values outside a signal's range are clamped to the range before encoding.
+ * No allocation, no I/O; the same code runs on the board and the host.
+ */
+#ifndef FIRMWARE_CAN_MSI_H
+#define FIRMWARE_CAN_MSI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../hal/hal.h" /* can_frame_t */
+
+#define MSI_CAN_BASE_DEFAULT 0x4D0u
+#define MSI_CAN_NFRAMES 4
+
+enum { MSI_CAN_MSI = 0, MSI_CAN_ANGLES = 1, MSI_CAN_CONFLICT = 2, MSI_CAN_HEARTBEAT = 3 };
+
+/* Status flags, MSI frame byte 4 (one DBC signal per bit). */
+#define MSI_ST_INIT 0x01u       /* model initialising (first 10 s after start) */
+#define MSI_ST_IMU_STALE 0x02u  /* no IMU sample for more than 50 ms */
+#define MSI_ST_CAM_NONE 0x04u   /* no camera: theta_vv is the 90 deg default */
+#define MSI_ST_CAM_STALE 0x08u  /* camera configured, no frame for > 200 ms */
+#define MSI_ST_CAM_NO_EDGES 0x10u /* last frame had no usable edges (held) */
+#define MSI_ST_SATURATED 0x20u  /* a fixed-point saturation since start */
+#define MSI_ST_NO_TILT 0x40u    /* |f| < 1 m/s^2 at the last step */
+
+/* Signals in the model's fixed-point formats. */
+typedef struct {
+    int32_t msi[2];   /* Q8.23 %: SVC, SVC-VV */
+    int32_t theta_vv; /* Q9.22 deg */
+    int32_t theta_g;  /* Q9.22 deg */
+    int32_t dv[2];    /* Q10.21 m/s^2 */
+    uint8_t status;   /* MSI_ST_* */
+} msi_can_signals_t;
+
+typedef struct {
+    uint32_t uptime_s;
+    uint32_t tx_dropped, imu_errors, cam_errors;
+} msi_can_health_t;
+
+/* Encoder state: base identifier and one rolling counter per frame. */
+typedef struct {
+    uint16_t base;
+    uint8_t counter[MSI_CAN_NFRAMES];
+} msi_can_tx_t;
+
+/* CRC-8/SAE-J1850 of n bytes, continuing from crc (start with 0xFF); the
+ * final XOR is applied by msi_can_crc(). */
+uint8_t msi_can_crc8_update(uint8_t crc, const uint8_t *p, size_t n);
+/* The frame CRC: over id (2 bytes, little-endian) and data[0..6]. */
+uint8_t msi_can_crc(uint32_t id, const uint8_t data[8]);
+
+/* base must leave room for 4 identifiers below 0x800: 0 or -1. */
+int msi_can_init(msi_can_tx_t *tx, uint16_t base);
+/* Build one frame of kind MSI_CAN_MSI/ANGLES/CONFLICT from s, or the
+ * heartbeat from h; advances that frame's counter. */
+void msi_can_encode(msi_can_tx_t *tx, int kind, const msi_can_signals_t *s,
+                    const msi_can_health_t *h, can_frame_t *f);
+
+/* Decoded frame, physical units as integers of the DBC's raw values. */
+typedef struct {
+    int kind;             /* MSI_CAN_*, or -1: not one of ours */
+    uint8_t counter;      /* 0..15 */
+    uint8_t crc_ok;       /* 1 if byte 7 matches */
+    uint8_t range_ok;     /* 1 if every signal is inside its DBC range */
+    uint16_t msi_raw[2];  /* 0.002 % */
+    int16_t theta_raw[2]; /* 0.01 deg: theta_vv, theta_g */
+    uint16_t dv_raw[2];   /* 0.001 m/s^2 */
+    uint8_t status;
+    uint32_t uptime_s;
+    uint8_t tx_dropped, imu_errors, cam_errors;
+} msi_can_decoded_t;
+
+/* Decode f against base. Returns kind (>= 0) or -1 (not ours, or DLC != 8). */
+int msi_can_decode(const can_frame_t *f, uint16_t base, msi_can_decoded_t *d);
+
+#endif

@@ -1,0 +1,177 @@
+/*
+ * hal/linux replay port; see replay.h.
+ */
+#include "replay.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "../../host_sim/candump_parse.h"
+#include "../../host_sim/engine.h" /* fxc_from: SI -> Q, rounded, clamped */
+
+void hal_linux_init(hal_linux_t *p)
+{
+    memset(p, 0, sizeof *p);
+    strcpy(p->ifname, "can0");
+}
+
+int hal_linux_open_imu(hal_linux_t *p, const char *path, const imu_csv_opts_t *o)
+{
+    if (imu_csv_open(&p->imu, path, o, p->err, sizeof p->err) != 0) {
+        return -1;
+    }
+    p->imu_on = 1;
+    return 0;
+}
+
+int hal_linux_open_camera(hal_linux_t *p, const char *path, double t0)
+{
+    y4m_opts_t o;
+    y4m_opts_default(&o);
+    o.max_w = VVP_MAX_W;
+    o.max_h = VVP_MAX_H;
+    if (y4m_open(&p->cam, path, &o, p->err, sizeof p->err) != 0) {
+        return -1;
+    }
+    p->cam_on = 1;
+    p->cam_t0 = t0;
+    return 0;
+}
+
+void hal_linux_set_candump(hal_linux_t *p, FILE *fp, const char *ifname)
+{
+    p->candump = fp;
+    if (ifname) {
+        snprintf(p->ifname, sizeof p->ifname, "%s", ifname);
+    }
+}
+
+int hal_linux_open_can(hal_linux_t *p, const char *ifname)
+{
+    if (can_socket_open(&p->sock, ifname, p->err, sizeof p->err) != 0) {
+        return -1;
+    }
+    p->sock_on = 1;
+    snprintf(p->ifname, sizeof p->ifname, "%s", ifname);
+    return 0;
+}
+
+static int64_t to_us(double t) { return (int64_t)llround(t * 1e6); }
+
+static int imu_read(void *ctx, hal_imu_sample_t *s)
+{
+    hal_linux_t *p = ctx;
+    imu_csv_row_t r;
+    uint32_t sat = 0;
+    int rc, i;
+    if (!p->imu_on) {
+        return HAL_END;
+    }
+    rc = imu_csv_next(&p->imu, &r, p->err, sizeof p->err);
+    if (rc == 0) {
+        return HAL_END;
+    }
+    if (rc < 0) {
+        return HAL_ERR;
+    }
+    s->t_us = to_us(r.t);
+    for (i = 0; i < 3; i++) {
+        s->f[i] = fxc_from(r.f[i], FX_ACC_FRAC, &sat);
+        s->w[i] = fxc_from(r.w[i], FX_RATE_FRAC, &sat);
+    }
+    s->clamped = sat != 0;
+    if (sat) {
+        p->clamped++;
+    }
+    p->last_t = r.t;
+    return HAL_OK;
+}
+
+static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
+{
+    hal_linux_t *p = ctx;
+    int64_t t;
+    int rc;
+    if (!p->cam_on || p->cam_eof) {
+        return HAL_NONE;
+    }
+    t = to_us(y4m_frame_time(&p->cam, p->cam_next, p->cam_t0));
+    if (t > up_to_us) {
+        return HAL_NONE;
+    }
+    rc = y4m_next_frame(&p->cam, p->err, sizeof p->err);
+    if (rc == 0) {
+        p->cam_eof = 1;
+        return HAL_NONE;
+    }
+    if (rc < 0) {
+        return HAL_ERR;
+    }
+    p->cam_next++;
+    fr->t_us = t;
+    fr->width = (uint16_t)p->cam.width;
+    fr->height = (uint16_t)p->cam.height;
+    return HAL_OK;
+}
+
+static int cam_row(void *ctx, const uint8_t **row)
+{
+    hal_linux_t *p = ctx;
+    if (y4m_read_row(&p->cam, p->row, p->err, sizeof p->err) != 0) {
+        return HAL_ERR;
+    }
+    *row = p->row;
+    return HAL_OK;
+}
+
+static int can_send(void *ctx, const can_frame_t *f, int64_t t_us)
+{
+    hal_linux_t *p = ctx;
+    int rc = HAL_OK;
+    if (p->candump) {
+        char line[128];
+        candump_format(line, sizeof line, (uint64_t)(t_us < 0 ? 0 : t_us), p->ifname, f);
+        if (fputs(line, p->candump) < 0 || fputc('\n', p->candump) < 0) {
+            snprintf(p->err, sizeof p->err, "candump log: write error");
+            rc = HAL_ERR;
+        }
+    }
+    if (p->sock_on) {
+        int s = can_socket_send(&p->sock, f->id, f->dlc, f->data, p->err, sizeof p->err);
+        if (s == 1) {
+            rc = HAL_CAN_FULL;
+        } else if (s < 0) {
+            rc = HAL_ERR;
+        }
+    }
+    if (rc == HAL_OK) {
+        p->can_frames++;
+    }
+    return rc;
+}
+
+static const char *last_error(void *ctx) { return ((hal_linux_t *)ctx)->err; }
+
+void hal_linux_bind(hal_linux_t *p, hal_t *h)
+{
+    h->ctx = p;
+    h->imu_read = imu_read;
+    h->cam_begin = cam_begin;
+    h->cam_row = cam_row;
+    h->can_send = can_send;
+    h->last_error = last_error;
+}
+
+void hal_linux_close(hal_linux_t *p)
+{
+    if (p->imu_on) {
+        imu_csv_close(&p->imu);
+    }
+    if (p->cam_on) {
+        y4m_close(&p->cam);
+    }
+    if (p->sock_on) {
+        can_socket_close(&p->sock);
+    }
+    p->imu_on = p->cam_on = p->sock_on = 0;
+}

@@ -1,0 +1,50 @@
+/*
+ * hal/linux: the host port. Replays an IMU recording (CSV, INTERFACES.md
+ * section 2) and optionally a camera recording (YUV4MPEG2, section 3), and
+ * sends CAN frames to a candump -L log and/or a SocketCAN interface.
+ * Used by msisim; the firmware loop (firmware/app.c) sees only the hal_t.
+ */
+#ifndef HAL_LINUX_REPLAY_H
+#define HAL_LINUX_REPLAY_H
+
+#include <stdio.h>
+
+#include "../../host_sim/imu_csv.h"
+#include "../../host_sim/y4m.h"
+#include "../../model/vvp.h"
+#include "../hal.h"
+#include "can_socket.h"
+
+typedef struct {
+    imu_csv_t imu;
+    int imu_on;
+    y4m_t cam;
+    int cam_on, cam_eof, cam_in_frame;
+    double cam_t0;          /* s: time of frame 0 */
+    long cam_next;          /* index of the next frame to start */
+    uint8_t row[VVP_MAX_W];
+    FILE *candump;          /* NULL: no log */
+    char ifname[16];        /* interface name written in the log */
+    can_socket_t sock;
+    int sock_on;
+    double last_t;          /* s, last IMU sample as in the file */
+    unsigned long clamped;  /* samples with a value clamped to its Q format */
+    unsigned long can_frames;
+    char err[512];
+} hal_linux_t;
+
+/* Initialise (nothing open). */
+void hal_linux_init(hal_linux_t *p);
+/* Open the IMU recording. 0 or -1 (message in p->err). */
+int hal_linux_open_imu(hal_linux_t *p, const char *path, const imu_csv_opts_t *o);
+/* Open the camera recording ("-" = stdin); frame i is at t0 + i / fps. */
+int hal_linux_open_camera(hal_linux_t *p, const char *path, double t0);
+/* Log CAN frames to fp in candump -L format, naming interface ifname. */
+void hal_linux_set_candump(hal_linux_t *p, FILE *fp, const char *ifname);
+/* Send CAN frames on a SocketCAN interface too. 0 or -1. */
+int hal_linux_open_can(hal_linux_t *p, const char *ifname);
+/* Fill h with this port's functions. */
+void hal_linux_bind(hal_linux_t *p, hal_t *h);
+void hal_linux_close(hal_linux_t *p);
+
+#endif

@@ -1,0 +1,264 @@
+/*
+ * candump -L line parser and writer; format in candump_parse.h.
+ */
+#include "candump_parse.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+static void seterr(char *err, size_t errlen, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+static void seterr(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (err == NULL || errlen == 0) {
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+/* Value of hex digit c (either case), or -1. */
+static int hexval(char c)
+{
+    if (c >= '0' && c <= '9') {
+        return c - '0';
+    }
+    if (c >= 'a' && c <= 'f') {
+        return c - 'a' + 10;
+    }
+    if (c >= 'A' && c <= 'F') {
+        return c - 'A' + 10;
+    }
+    return -1;
+}
+
+static int is_end(char c) { return c == '\0' || c == '\n' || c == '\r'; }
+
+/* Spaces only (candump pads with spaces; tabs are not part of the format). */
+static const char *skip_spaces(const char *p)
+{
+    while (*p == ' ') {
+        p++;
+    }
+    return p;
+}
+
+/* "(S.UUUUUU)" -> *t_us; returns the position after ')' or NULL. */
+static const char *parse_time(const char *p, uint64_t *t_us)
+{
+    uint64_t s = 0, us = 0;
+    int n = 0;
+    if (*p++ != '(') {
+        return NULL;
+    }
+    while (*p >= '0' && *p <= '9') {
+        if (++n > 14) {
+            return NULL;
+        }
+        s = s * 10u + (uint64_t)(*p++ - '0');
+    }
+    if (n == 0 || *p++ != '.') {
+        return NULL;
+    }
+    for (n = 0; n < 6; n++) {
+        if (p[n] < '0' || p[n] > '9') {
+            return NULL;
+        }
+        us = us * 10u + (uint64_t)(p[n] - '0');
+    }
+    p += 6;
+    if (*p++ != ')') {
+        return NULL;
+    }
+    if (s > (UINT64_MAX - us) / 1000000u) {
+        return NULL;
+    }
+    *t_us = s * 1000000u + us;
+    return p;
+}
+
+int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
+{
+    const char *p = line, *q;
+    size_t len;
+    uint32_t id = 0;
+    int ndig, i, hi, lo;
+
+    memset(r, 0, sizeof *r);
+    p = skip_spaces(p);
+    if (is_end(*p)) {
+        seterr(err, errlen, "empty line");
+        return -1;
+    }
+    p = parse_time(p, &r->t_us);
+    if (p == NULL) {
+        seterr(err, errlen, "bad timestamp: expected (SECONDS.MICROSECONDS)");
+        return -1;
+    }
+    if (*p != ' ') {
+        seterr(err, errlen, is_end(*p) ? "missing interface name"
+                                       : "bad timestamp: expected (SECONDS.MICROSECONDS)");
+        return -1;
+    }
+    p = skip_spaces(p);
+    for (q = p; !is_end(*q) && *q != ' '; q++) {
+    }
+    len = (size_t)(q - p);
+    if (len == 0) {
+        seterr(err, errlen, "missing interface name");
+        return -1;
+    }
+    if (len >= CANDUMP_IFNAME_MAX) {
+        seterr(err, errlen, "interface name longer than %d characters", CANDUMP_IFNAME_MAX - 1);
+        return -1;
+    }
+    memcpy(r->ifname, p, len);
+    r->ifname[len] = '\0';
+    p = skip_spaces(q);
+    if (is_end(*p)) {
+        seterr(err, errlen, "missing frame after the interface name");
+        return -1;
+    }
+
+    /* identifier */
+    for (ndig = 0; hexval(p[ndig]) >= 0; ndig++) {
+        if (ndig < 8) {
+            id = (id << 4) | (uint32_t)hexval(p[ndig]);
+        }
+    }
+    if ((ndig != 3 && ndig != 8) || p[ndig] != '#') {
+        seterr(err, errlen, "bad identifier: expected 3 or 8 hex digits and '#'");
+        return -1;
+    }
+    if (ndig == 3) {
+        if (id > CANDUMP_SFF_MASK) {
+            seterr(err, errlen, "standard identifier 0x%03X above 0x7FF", (unsigned)id);
+            return -1;
+        }
+    } else if (id & CANDUMP_ERR_FLAG) {
+        if (id & ~(CANDUMP_ERR_FLAG | CANDUMP_EFF_MASK)) {
+            seterr(err, errlen, "extended identifier 0x%08X above 0x1FFFFFFF", (unsigned)id);
+            return -1;
+        }
+        r->error = 1; /* as can-utils: an error frame is not flagged EFF */
+    } else {
+        if (id > CANDUMP_EFF_MASK) {
+            seterr(err, errlen, "extended identifier 0x%08X above 0x1FFFFFFF", (unsigned)id);
+            return -1;
+        }
+        id |= CANDUMP_EFF_FLAG;
+        r->extended = 1;
+    }
+    p += ndig + 1;
+    if (*p == '#') {
+        seterr(err, errlen, "CAN FD frames are not supported");
+        return -1;
+    }
+
+    /* data, or R[len] */
+    if (*p == 'R') {
+        id |= CANDUMP_RTR_FLAG;
+        r->rtr = 1;
+        p++;
+        if (!is_end(*p) && *p != ' ') {
+            if (*p < '0' || *p > '8') {
+                seterr(err, errlen, "bad remote frame length '%c' (expected 0..8)", *p);
+                return -1;
+            }
+            r->f.dlc = (uint8_t)(*p - '0');
+            p++;
+        }
+    } else {
+        for (i = 0; !is_end(*p) && *p != ' '; i++) {
+            hi = hexval(p[0]);
+            if (hi < 0) {
+                seterr(err, errlen, "bad data digit '%c'", p[0]);
+                return -1;
+            }
+            if (is_end(p[1]) || p[1] == ' ') {
+                seterr(err, errlen, "odd number of data digits");
+                return -1;
+            }
+            lo = hexval(p[1]);
+            if (lo < 0) {
+                seterr(err, errlen, "bad data digit '%c'", p[1]);
+                return -1;
+            }
+            if (i >= 8) {
+                seterr(err, errlen, "more than 8 data bytes");
+                return -1;
+            }
+            r->f.data[i] = (uint8_t)(hi << 4 | lo);
+            p += 2;
+        }
+        r->f.dlc = (uint8_t)i;
+    }
+    r->f.id = id;
+
+    /* optional direction of candump -x, then the end of the line */
+    q = skip_spaces(p);
+    if (q != p && (*q == 'R' || *q == 'T') && (is_end(q[1]) || q[1] == ' ')) {
+        q = skip_spaces(q + 1);
+    }
+    if (*q == '\r') {
+        q++;
+    }
+    if (*q == '\n') {
+        q++;
+    }
+    if (*q != '\0') {
+        seterr(err, errlen, "unexpected text after the frame: \"%.20s\"", p);
+        return -1;
+    }
+    return 0;
+}
+
+int candump_format(char *buf, size_t n, uint64_t t_us, const char *ifname,
+                   const can_frame_t *f)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    char frame[32];
+    size_t k = 0, len = strlen(ifname);
+    int i, w;
+    uint32_t id = f->id;
+
+    if (f->dlc > 8 || len == 0 || len >= CANDUMP_IFNAME_MAX || strchr(ifname, ' ') != NULL) {
+        if (n > 0) {
+            buf[0] = '\0';
+        }
+        return -1;
+    }
+    if (id & CANDUMP_ERR_FLAG) {
+        k = (size_t)sprintf(frame, "%08X", (unsigned)(id & (CANDUMP_ERR_FLAG | CANDUMP_EFF_MASK)));
+    } else if (id & CANDUMP_EFF_FLAG) {
+        k = (size_t)sprintf(frame, "%08X", (unsigned)(id & CANDUMP_EFF_MASK));
+    } else {
+        k = (size_t)sprintf(frame, "%03X", (unsigned)(id & CANDUMP_SFF_MASK));
+    }
+    frame[k++] = '#';
+    if (id & CANDUMP_RTR_FLAG) {
+        frame[k++] = 'R';
+        if (f->dlc > 0) {
+            frame[k++] = hex[f->dlc];
+        }
+    } else {
+        for (i = 0; i < f->dlc; i++) {
+            frame[k++] = hex[f->data[i] >> 4];
+            frame[k++] = hex[f->data[i] & 0x0Fu];
+        }
+    }
+    frame[k] = '\0';
+    w = snprintf(buf, n, "(%010llu.%06llu) %s %s", (unsigned long long)(t_us / 1000000u),
+                 (unsigned long long)(t_us % 1000000u), ifname, frame);
+    if (w < 0 || (size_t)w >= n) {
+        return -1;
+    }
+    return w;
+}

@@ -1,0 +1,882 @@
+/*
+ * msimon: watch the helmet's CAN frames (firmware/can_msi.h, docs/msi.dbc)
+ * in a candump -L log, on standard input (candump -L vcan0 | msimon) or on
+ * a SocketCAN interface, show the values and report transmission problems.
+ * Usage and output formats: msimon --help.
+ *
+ * Exit status: 0 no problem seen, 1 a problem was seen (counter gap, CRC,
+ * range, DLC or silence), 2 usage error, 3 unreadable input or malformed
+ * log line.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/socket.h>
+
+#include "../firmware/can_msi.h"
+#include "candump_parse.h"
+
+#define EXIT_PROBLEM 1
+#define EXIT_USAGE 2
+#define EXIT_INPUT 3
+
+/* DBC ranges, as checked by msi_can_decode() (can_msi.c keeps its own). */
+#define MSI_RAW_MAX 50000u  /* 100 % at 0.002 % */
+#define THETA_RAW_MAX 18000 /* 180 deg at 0.01 deg */
+
+#define LINE_MAX_LEN 255   /* longest accepted log line, without newline */
+#define READ_BUF 65536     /* input buffer of the line reader */
+#define HIST_LEN 30        /* sparkline: characters, one per HIST_BLOCK frames */
+#define HIST_BLOCK 10      /* MSI frames per sparkline character (~1 s) */
+#define NRECENT 4          /* problems kept for the live view */
+#define REFRESH_US 100000u /* live view: at most 10 redraws per second */
+
+static const char *const kind_name[MSI_CAN_NFRAMES] = {"MSI", "ANGLES", "CONFLICT",
+                                                       "HEARTBEAT"};
+static const char *const flag_name[8] = {"INIT",         "IMU_STALE", "CAM_NONE", "CAM_STALE",
+                                         "CAM_NO_EDGES", "SATURATED", "NO_TILT",  "BIT7"};
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_flag = 1;
+}
+
+static void usage(FILE *o)
+{
+    fputs(
+        "usage: msimon [--base ID] [--csv] [--timeout S] [--iface IFACE | FILE | -]\n"
+        "\n"
+        "Decodes the helmet's four CAN frames (MSI, ANGLES, CONFLICT, HEARTBEAT at\n"
+        "base+0..3, docs/msi.dbc) and reports transmission problems.\n"
+        "\n"
+        "Input: FILE, a candump -L log; '-' or nothing: standard input (e.g.\n"
+        "  candump -L vcan0 | msimon); --iface IFACE: a SocketCAN interface.\n"
+        "  Frames with other identifiers, extended, remote and error frames are\n"
+        "  counted and ignored; all interfaces of a log are treated as one bus.\n"
+        "\n"
+        "Options:\n"
+        "  --base ID     identifier of the MSI frame, 0..0x7FC (default 0x4D0)\n"
+        "  --csv         write CSV instead of the text or live view\n"
+        "  --timeout S   report the sender silent after S seconds without a frame\n"
+        "                of ours (default 1.0): on log time stamps, and for live\n"
+        "                input (pipe, terminal, --iface) also on the wall clock;\n"
+        "                the end of a log is not a silence\n"
+        "  -h, --help    this text\n"
+        "\n"
+        "Output (stdout), one record per MSI frame with a valid CRC; theta and dv\n"
+        "are the latest values received before it, MSI and dv in %/m/s^2 with 3\n"
+        "decimals, angles in degrees with 2 (raw value * DBC factor, exactly):\n"
+        "  terminal: a live view redrawn in place (ANSI), at most 10 times a second\n"
+        "  otherwise one line of KEY=VALUE fields, '-' for not yet received, e.g.\n"
+        "    t=1700000000.100000 msi_svc=12.346 msi_svcvv=10.000 theta_vv=90.00\n"
+        "    theta_g=89.50 flags=INIT,CAM_NONE             (one line; flags '-': none)\n"
+        "    flag names: INIT IMU_STALE CAM_NONE CAM_STALE CAM_NO_EDGES SATURATED\n"
+        "    NO_TILT (BIT7: reserved bit set)\n"
+        "  --csv: header t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status\n"
+        "    t in s, status the flag byte in decimal, empty field: not yet received\n"
+        "\n"
+        "Problems go to stderr as 'msimon: T: MESSAGE', T the frame time in s:\n"
+        "  counter gap on 0x4D1 ANGLES: 2 frames missing (counter 5 after 2)\n"
+        "  CRC error on ID NAME ...        range error on ID NAME: WHAT\n"
+        "  DLC error on ID NAME: DLC 5, expected 8\n"
+        "  sender silent: no frame of ours for 3.000 s (since T0)\n"
+        "A frame with a CRC error is not used; an out-of-range frame is shown as\n"
+        "received. At the end: 'msimon: summary: ...' on stderr.\n"
+        "\n"
+        "Exit status: 0 no problem, 1 problems seen, 2 usage error, 3 unreadable\n"
+        "input or malformed log line (message gives FILE:LINE).\n",
+        o);
+}
+
+static int usage_error(const char *fmt, const char *arg)
+{
+    fputs("msimon: ", stderr);
+    fprintf(stderr, fmt, arg);
+    fputs("\n(try msimon --help)\n", stderr);
+    return EXIT_USAGE;
+}
+
+/* ---- formatting ---------------------------------------------------------- */
+
+/* v / 10^ndec with exactly ndec decimals, e.g. (-5, 2) -> "-0.05". */
+static const char *fmt_dec(char *buf, size_t n, long v, int ndec)
+{
+    long p = 1, a = v < 0 ? -v : v;
+    int i;
+    for (i = 0; i < ndec; i++) {
+        p *= 10;
+    }
+    snprintf(buf, n, "%s%ld.%0*ld", v < 0 ? "-" : "", a / p, ndec, a % p);
+    return buf;
+}
+
+static const char *fmt_t(char *buf, size_t n, uint64_t t_us)
+{
+    snprintf(buf, n, "%llu.%06llu", (unsigned long long)(t_us / 1000000u),
+             (unsigned long long)(t_us % 1000000u));
+    return buf;
+}
+
+/* Flag names joined by sep, or "-" when none. */
+static const char *fmt_flags(char *buf, size_t n, unsigned st, const char *sep)
+{
+    size_t k = 0;
+    int b;
+    buf[0] = '\0';
+    for (b = 0; b < 8; b++) {
+        if (st & (1u << b)) {
+            k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%s", k ? sep : "", flag_name[b]);
+        }
+    }
+    if (k == 0) {
+        snprintf(buf, n, "-");
+    }
+    return buf;
+}
+
+static uint64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+static uint64_t real_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+/* ---- monitor state ------------------------------------------------------- */
+
+typedef struct {
+    /* options */
+    uint16_t base;
+    int csv, tty;
+    uint64_t timeout_us;
+    const char *name; /* input, for the live view */
+    /* per frame kind */
+    int have_cnt[MSI_CAN_NFRAMES];
+    uint8_t cnt[MSI_CAN_NFRAMES];    /* last counter seen */
+    int have[MSI_CAN_NFRAMES];       /* 1: last[] holds a frame with a good CRC */
+    msi_can_decoded_t last[MSI_CAN_NFRAMES];
+    /* silence */
+    int have_ref;      /* 1: ref_t is set */
+    uint64_t ref_t;    /* log time of the last frame of ours, or of the first line */
+    int have_ours;     /* 1: a frame of ours was seen */
+    int silent;        /* 1: this silence was reported already */
+    int silent_wall;   /* 1: ... and by the wall clock (report the end) */
+    uint64_t ours_mono; /* wall (monotonic) time of the last frame of ours */
+    uint64_t t_last;   /* time of the last frame, any id */
+    /* counts */
+    unsigned long decoded, other, gaps, missing, crc, range, dlc, silences;
+    /* live view */
+    uint16_t hist[2][HIST_LEN]; /* block maxima of msi_raw, oldest first */
+    int nhist, nblock;
+    uint16_t blockmax[2];
+    char recent[NRECENT][160];
+    int nrecent;
+    int dirty;
+    uint64_t drawn_mono;
+} mon_t;
+
+static unsigned long problems(const mon_t *m)
+{
+    return m->gaps + m->crc + m->range + m->dlc + m->silences;
+}
+
+static void problem(mon_t *m, uint64_t t_us, unsigned long *counter, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static void problem(mon_t *m, uint64_t t_us, unsigned long *counter, const char *fmt, ...)
+{
+    char msg[128], ts[32];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    fmt_t(ts, sizeof ts, t_us);
+    fprintf(stderr, "msimon: %s: %s\n", ts, msg);
+    (*counter)++;
+    if (m->nrecent == NRECENT) {
+        memmove(m->recent[0], m->recent[1], sizeof m->recent[0] * (NRECENT - 1));
+        m->nrecent--;
+    }
+    snprintf(m->recent[m->nrecent++], sizeof m->recent[0], "%s %s", ts, msg);
+    m->dirty = 1;
+}
+
+/* First reason why a frame of ours fails msi_can_decode()'s range check. */
+static void range_reason(const can_frame_t *f, const msi_can_decoded_t *d, char *buf, size_t n)
+{
+    const uint8_t *p = f->data;
+    int i;
+    if (p[6] & 0xF0u) {
+        snprintf(buf, n, "reserved bits of byte 6 set (0x%02X)", p[6]);
+        return;
+    }
+    switch (d->kind) {
+    case MSI_CAN_MSI:
+        for (i = 0; i < 2; i++) {
+            if (d->msi_raw[i] > MSI_RAW_MAX) {
+                snprintf(buf, n, "%s raw %u > %u (100 %%)", i ? "MSI_SVCVV" : "MSI_SVC",
+                         (unsigned)d->msi_raw[i], MSI_RAW_MAX);
+                return;
+            }
+        }
+        if (p[4] & 0x80u) {
+            snprintf(buf, n, "reserved status bit 7 set");
+            return;
+        }
+        break;
+    case MSI_CAN_ANGLES:
+        for (i = 0; i < 2; i++) {
+            if (d->theta_raw[i] > THETA_RAW_MAX || d->theta_raw[i] < -THETA_RAW_MAX) {
+                snprintf(buf, n, "%s raw %d outside +-%d (180 deg)", i ? "THETA_G" : "THETA_VV",
+                         d->theta_raw[i], THETA_RAW_MAX);
+                return;
+            }
+        }
+        break;
+    default:
+        break;
+    }
+    if (d->kind != MSI_CAN_HEARTBEAT && (p[4] != 0 || p[5] != 0)) {
+        snprintf(buf, n, "reserved bytes 4..5 not zero (%02X %02X)", p[4], p[5]);
+        return;
+    }
+    snprintf(buf, n, "signal out of range");
+}
+
+static void print_record(const mon_t *m, uint64_t t_us)
+{
+    const msi_can_decoded_t *s = &m->last[MSI_CAN_MSI], *a = &m->last[MSI_CAN_ANGLES],
+                            *c = &m->last[MSI_CAN_CONFLICT];
+    char ts[32], v[7][24], fl[96];
+    int ha = m->have[MSI_CAN_ANGLES], hc = m->have[MSI_CAN_CONFLICT];
+    const char *none = m->csv ? "" : "-";
+
+    fmt_t(ts, sizeof ts, t_us);
+    fmt_dec(v[0], sizeof v[0], 2L * s->msi_raw[0], 3);
+    fmt_dec(v[1], sizeof v[1], 2L * s->msi_raw[1], 3);
+    if (ha) {
+        fmt_dec(v[2], sizeof v[2], a->theta_raw[0], 2);
+        fmt_dec(v[3], sizeof v[3], a->theta_raw[1], 2);
+    } else {
+        snprintf(v[2], sizeof v[2], "%s", none);
+        snprintf(v[3], sizeof v[3], "%s", none);
+    }
+    if (hc) {
+        fmt_dec(v[4], sizeof v[4], c->dv_raw[0], 3);
+        fmt_dec(v[5], sizeof v[5], c->dv_raw[1], 3);
+    } else {
+        snprintf(v[4], sizeof v[4], "%s", none);
+        snprintf(v[5], sizeof v[5], "%s", none);
+    }
+    if (m->csv) {
+        printf("%s,%s,%s,%s,%s,%s,%s,%u\n", ts, v[0], v[1], v[2], v[3], v[4], v[5],
+               (unsigned)s->status);
+    } else {
+        printf("t=%s msi_svc=%s msi_svcvv=%s theta_vv=%s theta_g=%s flags=%s\n", ts, v[0], v[1],
+               v[2], v[3], fmt_flags(fl, sizeof fl, s->status, ","));
+    }
+}
+
+/* ---- live view ----------------------------------------------------------- */
+
+static void bar(char *buf, int width, unsigned raw)
+{
+    int k = (int)(((unsigned long)raw * (unsigned long)width + MSI_RAW_MAX / 2) / MSI_RAW_MAX), i;
+    for (i = 0; i < width; i++) {
+        buf[i] = i < k ? '#' : '.';
+    }
+    buf[width] = '\0';
+}
+
+static void sparkline(char *buf, const mon_t *m, int model)
+{
+    static const char ramp[] = " .:-=+*#%@"; /* 0 .. 100 % in 10 steps */
+    int i;
+    for (i = 0; i < m->nhist; i++) {
+        unsigned r = m->hist[model][i];
+        int k = (int)((r * 9u + MSI_RAW_MAX / 2) / MSI_RAW_MAX);
+        buf[i] = ramp[k > 9 ? 9 : k];
+    }
+    buf[m->nhist] = '\0';
+}
+
+/* Redraw: cursor home, each line cleared to its end, rest of screen cleared. */
+static void draw(mon_t *m, int silent_now)
+{
+    const msi_can_decoded_t *s = &m->last[MSI_CAN_MSI], *a = &m->last[MSI_CAN_ANGLES],
+                            *c = &m->last[MSI_CAN_CONFLICT], *h = &m->last[MSI_CAN_HEARTBEAT];
+    char ts[32], b[2][24], sp[2][HIST_LEN + 1], v[4][24], fl[96];
+    int i;
+    static const char *const model[2] = {"SVC   ", "SVC-VV"};
+#define EOL "\033[K\n"
+
+    fputs(m->drawn_mono == 0 ? "\033[H\033[2J" : "\033[H", stdout);
+    printf("msimon  %s  base 0x%03X  last frame %s%s" EOL, m->name, (unsigned)m->base,
+           m->t_last ? fmt_t(ts, sizeof ts, m->t_last) : "-",
+           silent_now ? "  ** SENDER SILENT **" : "");
+    for (i = 0; i < 2; i++) {
+        if (m->have[MSI_CAN_MSI]) {
+            bar(b[i], 20, s->msi_raw[i]);
+            sparkline(sp[i], m, i);
+            printf("MSI %s %8s %%  [%s]  %s" EOL, model[i],
+                   fmt_dec(v[0], sizeof v[0], 2L * s->msi_raw[i], 3), b[i], sp[i]);
+        } else {
+            printf("MSI %s        - %%" EOL, model[i]);
+        }
+    }
+    printf("              bar 0..100 %%, history 1 char per %d frames (~1 s)" EOL, HIST_BLOCK);
+    if (m->have[MSI_CAN_ANGLES]) {
+        printf("theta_vv %8s deg   theta_g %8s deg" EOL,
+               fmt_dec(v[0], sizeof v[0], a->theta_raw[0], 2),
+               fmt_dec(v[1], sizeof v[1], a->theta_raw[1], 2));
+    } else {
+        printf("theta_vv        - deg   theta_g        - deg" EOL);
+    }
+    if (m->have[MSI_CAN_CONFLICT]) {
+        printf("|dv| SVC %8s m/s^2 SVC-VV  %8s m/s^2" EOL,
+               fmt_dec(v[2], sizeof v[2], c->dv_raw[0], 3),
+               fmt_dec(v[3], sizeof v[3], c->dv_raw[1], 3));
+    } else {
+        printf("|dv| SVC        - m/s^2 SVC-VV         - m/s^2" EOL);
+    }
+    printf("status   %s" EOL, m->have[MSI_CAN_MSI] ? fmt_flags(fl, sizeof fl, s->status, " ") : "-");
+    if (m->have[MSI_CAN_HEARTBEAT]) {
+        printf("heartbeat uptime %lu s  tx_dropped %u  imu_errors %u  cam_errors %u" EOL,
+               (unsigned long)h->uptime_s, (unsigned)h->tx_dropped, (unsigned)h->imu_errors,
+               (unsigned)h->cam_errors);
+    } else {
+        printf("heartbeat -" EOL);
+    }
+    printf("frames   %lu decoded, %lu other ignored" EOL, m->decoded, m->other);
+    printf("problems %lu counter gaps (%lu missing), %lu CRC, %lu range, %lu DLC, %lu silences" EOL,
+           m->gaps, m->missing, m->crc, m->range, m->dlc, m->silences);
+    for (i = 0; i < m->nrecent; i++) {
+        printf("  %.76s" EOL, m->recent[i]);
+    }
+    fputs("\033[J", stdout);
+    fflush(stdout);
+#undef EOL
+    m->dirty = 0;
+    m->drawn_mono = mono_us();
+}
+
+/* ---- frame processing ---------------------------------------------------- */
+
+/* Silence check at time t (log time stamps). */
+static void check_silence(mon_t *m, uint64_t t)
+{
+    char ts[32];
+    if (!m->have_ref) {
+        m->have_ref = 1;
+        m->ref_t = t;
+        return;
+    }
+    if (!m->silent && t > m->ref_t && t - m->ref_t > m->timeout_us) {
+        m->silent = 1;
+        problem(m, t, &m->silences, "sender silent: no frame of ours for %.3f s (since %s)",
+                (double)(t - m->ref_t) / 1e6, fmt_t(ts, sizeof ts, m->ref_t));
+    }
+}
+
+static void frame(mon_t *m, uint64_t t, const can_frame_t *f)
+{
+    msi_can_decoded_t d;
+    int kind;
+    uint8_t want;
+    char why[96], ts[32];
+
+    m->t_last = t;
+    check_silence(m, t);
+    /* flagged ids must not reach msi_can_decode(): it expects 11-bit ids */
+    if ((f->id & (CANDUMP_EFF_FLAG | CANDUMP_RTR_FLAG | CANDUMP_ERR_FLAG)) || f->id < m->base ||
+        f->id >= (uint32_t)m->base + MSI_CAN_NFRAMES) {
+        m->other++;
+        return;
+    }
+    kind = (int)(f->id - m->base);
+    if (m->silent_wall) {
+        fprintf(stderr, "msimon: %s: sender back after %.3f s\n", fmt_t(ts, sizeof ts, t),
+                (double)(mono_us() - m->ours_mono) / 1e6);
+    }
+    m->have_ours = 1;
+    m->ref_t = t;
+    m->silent = m->silent_wall = 0;
+    m->ours_mono = mono_us();
+    m->dirty = 1;
+    if (f->dlc != 8) {
+        problem(m, t, &m->dlc, "DLC error on 0x%03X %s: DLC %u, expected 8", (unsigned)f->id,
+                kind_name[kind], (unsigned)f->dlc);
+        if (m->have_cnt[kind]) { /* it arrived: keep the counter sequence */
+            m->cnt[kind] = (uint8_t)((m->cnt[kind] + 1u) & 0x0Fu);
+        }
+        return;
+    }
+    if (msi_can_decode(f, m->base, &d) != kind) {
+        m->other++; /* cannot happen: id and DLC checked above */
+        return;
+    }
+    m->decoded++;
+    if (!d.crc_ok) {
+        problem(m, t, &m->crc, "CRC error on 0x%03X %s: byte 7 is 0x%02X, expected 0x%02X",
+                (unsigned)f->id, kind_name[kind], f->data[7],
+                msi_can_crc(f->id, f->data));
+        /* the frame arrived: count it for the counter sequence, use nothing else */
+        if (m->have_cnt[kind]) {
+            m->cnt[kind] = (uint8_t)((m->cnt[kind] + 1u) & 0x0Fu);
+        }
+        return;
+    }
+    if (m->have_cnt[kind]) {
+        want = (uint8_t)((m->cnt[kind] + 1u) & 0x0Fu);
+        if (d.counter == m->cnt[kind]) {
+            m->missing += 15;
+            problem(m, t, &m->gaps,
+                    "counter gap on 0x%03X %s: counter %u repeated (duplicate, or 15 frames missing)",
+                    (unsigned)f->id, kind_name[kind], (unsigned)d.counter);
+        } else if (d.counter != want) {
+            unsigned miss = (unsigned)((d.counter - want) & 0x0F);
+            m->missing += miss;
+            problem(m, t, &m->gaps, "counter gap on 0x%03X %s: %u frame%s missing (counter %u after %u)",
+                    (unsigned)f->id, kind_name[kind], miss, miss == 1 ? "" : "s",
+                    (unsigned)d.counter, (unsigned)m->cnt[kind]);
+        }
+    }
+    m->have_cnt[kind] = 1;
+    m->cnt[kind] = d.counter;
+    if (!d.range_ok) {
+        range_reason(f, &d, why, sizeof why);
+        problem(m, t, &m->range, "range error on 0x%03X %s: %s", (unsigned)f->id,
+                kind_name[kind], why);
+    }
+    m->last[kind] = d;
+    m->have[kind] = 1;
+    if (kind == MSI_CAN_MSI) {
+        int i;
+        for (i = 0; i < 2; i++) {
+            uint16_t r = d.msi_raw[i] > MSI_RAW_MAX ? (uint16_t)MSI_RAW_MAX : d.msi_raw[i];
+            if (m->nblock == 0 || r > m->blockmax[i]) {
+                m->blockmax[i] = r;
+            }
+        }
+        if (++m->nblock == HIST_BLOCK || m->nhist == 0) {
+            if (m->nhist == HIST_LEN) {
+                memmove(m->hist[0], m->hist[0] + 1, sizeof m->hist[0][0] * (HIST_LEN - 1));
+                memmove(m->hist[1], m->hist[1] + 1, sizeof m->hist[1][0] * (HIST_LEN - 1));
+                m->nhist--;
+            }
+            m->hist[0][m->nhist] = m->blockmax[0];
+            m->hist[1][m->nhist] = m->blockmax[1];
+            m->nhist++;
+            m->nblock = 0;
+        }
+        if (!m->tty || m->csv) {
+            print_record(m, t);
+        }
+    }
+}
+
+/* Wall-clock silence (live input): called when nothing arrived in time. */
+static void wall_silence(mon_t *m)
+{
+    char ts[32];
+    if (m->silent) {
+        return;
+    }
+    m->silent = m->silent_wall = 1;
+    if (m->have_ours) {
+        problem(m, real_us(), &m->silences,
+                "sender silent: no frame of ours for more than %.3f s (last at %s)",
+                (double)m->timeout_us / 1e6, fmt_t(ts, sizeof ts, m->ref_t));
+    } else {
+        problem(m, real_us(), &m->silences,
+                "sender silent: no frame of ours in the first %.3f s", (double)m->timeout_us / 1e6);
+    }
+}
+
+/* ---- input --------------------------------------------------------------- */
+
+typedef struct {
+    int fd;
+    int live;     /* 1: not a regular file: watch the wall clock too */
+    int is_can;   /* 1: CAN_RAW socket */
+    int eof;
+    size_t pos, len;
+    long line;
+    char buf[READ_BUF];
+} input_t;
+
+/* Wait until fd is readable or timeout_us passed (UINT64_MAX: forever).
+ * 1 readable, 0 timeout or signal, -1 error. */
+static int wait_input(const input_t *in, uint64_t timeout_us)
+{
+    struct pollfd p;
+    int ms, rc;
+    if (!in->live) {
+        return 1;
+    }
+    ms = timeout_us == UINT64_MAX ? -1
+         : timeout_us > 3600000000u ? 3600000 : (int)((timeout_us + 999u) / 1000u);
+    p.fd = in->fd;
+    p.events = POLLIN;
+    rc = poll(&p, 1, ms);
+    if (rc < 0) {
+        return errno == EINTR ? 0 : -1;
+    }
+    return rc > 0;
+}
+
+/* Next line of a log into out[LINE_MAX_LEN + 1] (newline removed).
+ * 1 line, 0 end of input, -1 error (message in err), -2 no complete line
+ * available now (call again after wait_input()). */
+static int next_line(input_t *in, char *out, char *err, size_t errlen)
+{
+    for (;;) {
+        char *nl = memchr(in->buf + in->pos, '\n', in->len - in->pos);
+        size_t n = nl ? (size_t)(nl - (in->buf + in->pos)) : in->len - in->pos;
+        ssize_t r;
+        if (nl || (in->eof && n > 0)) {
+            in->line++;
+            if (n > LINE_MAX_LEN) {
+                snprintf(err, errlen, "line longer than %d bytes", LINE_MAX_LEN);
+                return -1;
+            }
+            if (memchr(in->buf + in->pos, '\0', n) != NULL) {
+                snprintf(err, errlen, "NUL byte in line");
+                return -1;
+            }
+            memcpy(out, in->buf + in->pos, n);
+            out[n] = '\0';
+            in->pos += n + (nl ? 1 : 0);
+            return 1;
+        }
+        if (in->eof) {
+            return 0;
+        }
+        if (n > LINE_MAX_LEN) {
+            in->line++;
+            snprintf(err, errlen, "line longer than %d bytes", LINE_MAX_LEN);
+            return -1;
+        }
+        if (in->pos > 0) {
+            memmove(in->buf, in->buf + in->pos, n);
+            in->len = n;
+            in->pos = 0;
+        }
+        if (in->live) {
+            struct pollfd p;
+            p.fd = in->fd;
+            p.events = POLLIN;
+            if (poll(&p, 1, 0) <= 0) {
+                return -2;
+            }
+        }
+        r = read(in->fd, in->buf + in->len, sizeof in->buf - in->len);
+        if (r < 0) {
+            if (errno == EINTR) {
+                return -2;
+            }
+            snprintf(err, errlen, "read error: %s", strerror(errno));
+            in->line++;
+            return -1;
+        }
+        if (r == 0) {
+            in->eof = 1;
+        }
+        in->len += (size_t)r;
+    }
+}
+
+static int open_iface(input_t *in, const char *ifname)
+{
+    struct sockaddr_can addr;
+    unsigned idx;
+    int fd;
+
+    if (strlen(ifname) >= IFNAMSIZ) {
+        fprintf(stderr, "msimon: %s: interface name longer than %d characters\n", ifname,
+                IFNAMSIZ - 1);
+        return -1;
+    }
+    fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    if (fd < 0) {
+        if (errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT) {
+            fprintf(stderr, "msimon: %s: PF_CAN not supported by this kernel\n", ifname);
+        } else {
+            fprintf(stderr, "msimon: %s: cannot open a CAN socket: %s\n", ifname, strerror(errno));
+        }
+        return -1;
+    }
+    idx = if_nametoindex(ifname);
+    if (idx == 0) {
+        fprintf(stderr, "msimon: %s: no such interface\n", ifname);
+        close(fd);
+        return -1;
+    }
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = (int)idx;
+    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
+        fprintf(stderr, "msimon: %s: cannot bind: %s\n", ifname, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    in->fd = fd;
+    in->live = 1;
+    in->is_can = 1;
+    return 0;
+}
+
+/* One frame from the CAN socket: 1 frame, -2 none now, -1 error. */
+static int next_can(input_t *in, can_frame_t *f, char *err, size_t errlen)
+{
+    struct can_frame cf;
+    ssize_t r;
+    struct pollfd p;
+    p.fd = in->fd;
+    p.events = POLLIN;
+    if (poll(&p, 1, 0) <= 0) {
+        return -2;
+    }
+    r = read(in->fd, &cf, sizeof cf);
+    if (r < 0) {
+        if (errno == EINTR || errno == EAGAIN) {
+            return -2;
+        }
+        snprintf(err, errlen, "read error: %s", strerror(errno));
+        return -1;
+    }
+    if ((size_t)r != sizeof cf) {
+        snprintf(err, errlen, "short read from CAN socket (%ld bytes)", (long)r);
+        return -1;
+    }
+    /* SocketCAN's id flags are the CANDUMP_*_FLAG values */
+    f->id = cf.can_id;
+    f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
+    memcpy(f->data, cf.data, 8);
+    return 1;
+}
+
+/* ---- main ---------------------------------------------------------------- */
+
+static int parse_args(int argc, char **argv, mon_t *m, const char **path, const char **iface)
+{
+    int i;
+    for (i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        char *end;
+        if (strcmp(o, "-h") == 0 || strcmp(o, "--help") == 0) {
+            usage(stdout);
+            exit(0);
+        } else if (strcmp(o, "--csv") == 0) {
+            m->csv = 1;
+        } else if (strcmp(o, "--base") == 0 || strcmp(o, "--timeout") == 0 ||
+                   strcmp(o, "--iface") == 0) {
+            if (v == NULL) {
+                return usage_error("%s needs a value", o);
+            }
+            i++;
+            if (strcmp(o, "--base") == 0) {
+                msi_can_tx_t tx;
+                unsigned long b;
+                errno = 0;
+                b = strtoul(v, &end, 0);
+                if (errno || end == v || *end || v[0] == '-' || b > 0xFFFFu ||
+                    msi_can_init(&tx, (uint16_t)b) != 0) {
+                    return usage_error("--base: '%s' is not an identifier 0..0x7FC", v);
+                }
+                m->base = (uint16_t)b;
+            } else if (strcmp(o, "--timeout") == 0) {
+                double s;
+                errno = 0;
+                s = strtod(v, &end);
+                if (errno || end == v || *end || !(s > 0) || s > 3600) {
+                    return usage_error("--timeout: '%s' is not a number of seconds in (0, 3600]", v);
+                }
+                m->timeout_us = (uint64_t)llround(s * 1e6);
+                if (m->timeout_us == 0) {
+                    m->timeout_us = 1;
+                }
+            } else {
+                if (*iface != NULL) {
+                    return usage_error("%s", "--iface given twice");
+                }
+                *iface = v;
+            }
+        } else if (strcmp(o, "--") == 0) {
+            if (i + 2 < argc) {
+                return usage_error("unexpected argument '%s'", argv[i + 2]);
+            }
+            if (i + 1 < argc) {
+                if (*path != NULL) {
+                    return usage_error("unexpected argument '%s'", argv[i + 1]);
+                }
+                *path = argv[i + 1];
+            }
+            break;
+        } else if (o[0] == '-' && o[1] != '\0') {
+            return usage_error("unknown option '%s'", o);
+        } else if (*path != NULL) {
+            return usage_error("unexpected argument '%s' (one input only)", o);
+        } else {
+            *path = o;
+        }
+    }
+    if (*path != NULL && *iface != NULL) {
+        return usage_error("%s", "give either --iface or a FILE, not both");
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static input_t in; /* 64 KiB buffer: not on the stack */
+    static mon_t m;
+    const char *path = NULL, *iface = NULL;
+    char line[LINE_MAX_LEN + 1], err[160];
+    candump_rec_t rec;
+    can_frame_t f;
+    struct sigaction sa;
+    struct stat st;
+    int rc;
+
+    m.base = MSI_CAN_BASE_DEFAULT;
+    m.timeout_us = 1000000u;
+    rc = parse_args(argc, argv, &m, &path, &iface);
+    if (rc != 0) {
+        return rc;
+    }
+    m.tty = isatty(STDOUT_FILENO);
+
+    if (iface != NULL) {
+        if (open_iface(&in, iface) != 0) {
+            return EXIT_INPUT;
+        }
+        m.name = iface;
+    } else if (path == NULL || strcmp(path, "-") == 0) {
+        in.fd = STDIN_FILENO;
+        m.name = "<stdin>";
+    } else {
+        in.fd = open(path, O_RDONLY);
+        if (in.fd < 0) {
+            fprintf(stderr, "msimon: %s: cannot open: %s\n", path, strerror(errno));
+            return EXIT_INPUT;
+        }
+        m.name = path;
+    }
+    if (!in.is_can) {
+        if (fstat(in.fd, &st) != 0) {
+            fprintf(stderr, "msimon: %s: %s\n", m.name, strerror(errno));
+            return EXIT_INPUT;
+        }
+        if (S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "msimon: %s: read error: %s\n", m.name, strerror(EISDIR));
+            return EXIT_INPUT;
+        }
+        in.live = !S_ISREG(st.st_mode);
+    }
+
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal; /* no SA_RESTART: poll() returns on ^C */
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    if (m.csv) {
+        printf("t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status\n");
+    }
+    if (in.live && !m.tty) {
+        setvbuf(stdout, NULL, _IOLBF, 0); /* a pipe of a live bus: line by line */
+    }
+    m.ours_mono = mono_us();
+    while (!stop_flag) {
+        uint64_t now, t;
+        if (in.is_can) {
+            rc = next_can(&in, &f, err, sizeof err);
+        } else {
+            rc = next_line(&in, line, err, sizeof err);
+        }
+        if (rc == 0) {
+            break;
+        }
+        if (rc == -1) {
+            if (in.is_can) {
+                fprintf(stderr, "msimon: %s: %s\n", m.name, err);
+            } else {
+                fprintf(stderr, "msimon: %s:%ld: %s\n", m.name, in.line, err);
+            }
+            return EXIT_INPUT;
+        }
+        if (rc == 1) {
+            if (in.is_can) {
+                t = real_us();
+            } else {
+                if (candump_parse(line, &rec, err, sizeof err) != 0) {
+                    fprintf(stderr, "msimon: %s:%ld: %s\n", m.name, in.line, err);
+                    return EXIT_INPUT;
+                }
+                t = rec.t_us;
+                f = rec.f;
+            }
+            frame(&m, t, &f);
+        }
+        now = mono_us();
+        if (in.live && !m.silent && now - m.ours_mono > m.timeout_us) {
+            wall_silence(&m);
+        }
+        if (m.tty && !m.csv && m.dirty && now - m.drawn_mono >= REFRESH_US) {
+            draw(&m, m.silent);
+        }
+        if (rc == -2) { /* nothing complete to read: sleep until input or a deadline */
+            uint64_t wait = UINT64_MAX;
+            if (!m.silent) {
+                uint64_t due = m.ours_mono + m.timeout_us + 1000u;
+                wait = due > now ? due - now : 0;
+            }
+            if (m.tty && !m.csv && m.dirty) {
+                uint64_t due = m.drawn_mono + REFRESH_US;
+                uint64_t w2 = due > now ? due - now : 0;
+                wait = w2 < wait ? w2 : wait;
+            }
+            if (wait_input(&in, wait) < 0) {
+                fprintf(stderr, "msimon: %s: poll: %s\n", m.name, strerror(errno));
+                return EXIT_INPUT;
+            }
+        }
+    }
+    if (m.tty && !m.csv) {
+        draw(&m, 0);
+    }
+    fflush(stdout);
+    fprintf(stderr,
+            "msimon: summary: %lu frames decoded, %lu counter gaps (%lu frames missing), "
+            "%lu CRC errors, %lu range errors, %lu DLC errors, %lu silences; "
+            "%lu other frames ignored\n",
+            m.decoded, m.gaps, m.missing, m.crc, m.range, m.dlc, m.silences, m.other);
+    return problems(&m) ? EXIT_PROBLEM : 0;
+}

@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""Independent decode of msisim's CAN output with python3-canmatrix.
+
+usage: can_dbc_check.py DBC CANDUMP.log MSISIM.csv [--video]
+
+Every frame of the candump -L log is decoded with canmatrix from the DBC and
+compared with the msisim CSV row at the same time stamp, within one
+quantisation step (the DBC factor) per signal. Also checked independently
+of the C code: the CRC-8/SAE-J1850 of every frame, the 4-bit counters (no
+gap, per identifier), the schedule (MSI/ANGLES/CONFLICT every 100 ms,
+HEARTBEAT every 1000 ms) and the status bits that the CSV also carries.
+Prints "can_dbc_check: N passed, N failed".
+"""
+import csv
+import sys
+
+import canmatrix
+import canmatrix.formats
+
+
+def crc8_j1850(data):
+    crc = 0xFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+def main():
+    dbc, log, csv_path = sys.argv[1:4]
+    video = "--video" in sys.argv[4:]
+    db = canmatrix.formats.loadp_flat(dbc)
+    rows = {}
+    with open(csv_path) as f:
+        for r in csv.DictReader(f):
+            rows[round(float(r["t"]) * 1e6)] = r
+    passed = failed = 0
+    fails = []
+
+    def check(ok, what):
+        nonlocal passed, failed
+        if ok:
+            passed += 1
+        else:
+            failed += 1
+            if len(fails) < 20:
+                fails.append(what)
+
+    last_counter, last_time, counts = {}, {}, {}
+    step = {"MSI_SVC": 0.002, "MSI_SVCVV": 0.002, "THETA_VV": 0.01, "THETA_G": 0.01,
+            "DV_SVC": 0.001, "DV_SVCVV": 0.001}
+    col = {"MSI_SVC": "msi_svc", "MSI_SVCVV": "msi_svcvv", "THETA_VV": "theta_vv",
+           "THETA_G": "theta_g", "DV_SVC": "dv_svc", "DV_SVCVV": "dv_svcvv"}
+    with open(log) as f:
+        for n, line in enumerate(f, 1):
+            ts, iface, frame = line.split()
+            t_us = round(float(ts.strip("()")) * 1e6)
+            ident, data = frame.split("#")
+            ident = int(ident, 16)
+            data = bytes.fromhex(data)
+            fr = db.frame_by_id(canmatrix.ArbitrationId(ident))
+            check(fr is not None and len(data) == 8, f"line {n}: unknown id or DLC {line.strip()}")
+            if fr is None:
+                continue
+            crc = crc8_j1850(bytes([ident & 0xFF, ident >> 8]) + data[:7])
+            check(crc == data[7], f"line {n}: CRC {data[7]:02X}, expected {crc:02X}")
+            sig = fr.decode(bytearray(data))
+            cnt = int(sig[fr.name + "_COUNTER"].raw_value)
+            if ident in last_counter:
+                check(cnt == (last_counter[ident] + 1) % 16, f"line {n}: counter gap {last_counter[ident]} -> {cnt}")
+                period = 1000000 if fr.name == "HEARTBEAT" else 100000
+                check(t_us - last_time[ident] == period, f"line {n}: {fr.name} period {t_us - last_time[ident]} us")
+            last_counter[ident], last_time[ident] = cnt, t_us
+            counts[fr.name] = counts.get(fr.name, 0) + 1
+            row = rows.get(t_us)
+            check(row is not None, f"line {n}: no CSV row at t = {t_us} us")
+            if row is None:
+                continue
+            for name, v in sig.items():
+                if name in col:
+                    want = float(row[col[name]])
+                    got = float(v.phys_value)
+                    check(abs(got - want) <= step[name] * (1 + 1e-9),
+                          f"line {n}: {name} {got} vs CSV {want}")
+            if fr.name == "MSI":
+                flags = int(row["flags"])
+                check(int(sig["ST_NO_TILT"].raw_value) == (flags & 1), f"line {n}: ST_NO_TILT")
+                check(int(sig["ST_CAM_NO_EDGES"].raw_value) == ((flags >> 1) & 1), f"line {n}: ST_CAM_NO_EDGES")
+                check(int(sig["ST_CAM_NONE"].raw_value) == (0 if video else 1), f"line {n}: ST_CAM_NONE")
+    duration = (max(rows) - min(rows)) / 1e6 if rows else 0
+    for name, per in (("MSI", 0.1), ("ANGLES", 0.1), ("CONFLICT", 0.1), ("HEARTBEAT", 1.0)):
+        want = int(duration / per + 1e-9) + 1
+        check(counts.get(name, 0) == want, f"{name}: {counts.get(name, 0)} frames, expected {want}")
+    for m in fails:
+        print("FAIL:", m, file=sys.stderr)
+    print(f"  decoded {sum(counts.values())} frames ({counts}) with canmatrix")
+    print(f"can_dbc_check: {passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

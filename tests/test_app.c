@@ -1,0 +1,265 @@
+/*
+ * The firmware loop (firmware/app.c) and the CAN encoder (firmware/can_msi.c)
+ * against a fake HAL: CRC check value, scaling and clamping, counters, the
+ * 100 ms / 1 s schedule and frame order, status flags (INIT, IMU_STALE,
+ * CAM_NONE / CAM_STALE / CAM_NO_EDGES), a full TX queue and bus-off being
+ * dropped and counted without stalling the loop, and the camera ZOH.
+ */
+#include <string.h>
+
+#include "../firmware/app.h"
+#include "harness.h"
+
+#define MAXF 4096
+
+typedef struct {
+    long n_imu, i;          /* samples to give, next index */
+    int64_t gap_at, gap_us; /* sample index after which time jumps */
+    int camera;             /* frames every 33.333 ms while t < cam_until */
+    int64_t cam_until_us;
+    int blank;              /* frames are blank (no edges) */
+    long next_frame;
+    int rows_left;
+    uint8_t row[64];
+    int64_t t_now;
+    can_frame_t sent[MAXF];
+    int64_t sent_t[MAXF];
+    int nsent;
+    int fail_every;         /* every n-th send: FULL (odd n) */
+    int bus_off_from;       /* sends from this index on: BUS_OFF (0 = never) */
+    int calls;
+} fake_t;
+
+static int64_t sample_t(const fake_t *f, long i)
+{
+    return (int64_t)i * 10000 + (i > f->gap_at ? f->gap_us : 0);
+}
+
+static int f_imu(void *c, hal_imu_sample_t *s)
+{
+    fake_t *f = c;
+    if (f->i >= f->n_imu) return HAL_END;
+    s->t_us = sample_t(f, f->i);
+    s->f[0] = 0;
+    s->f[1] = FX_G0;
+    s->f[2] = 0;
+    s->w[0] = s->w[1] = s->w[2] = 0;
+    s->clamped = 0;
+    f->t_now = s->t_us;
+    f->i++;
+    return HAL_OK;
+}
+
+static int f_cam_begin(void *c, int64_t up_to, hal_cam_frame_t *fr)
+{
+    fake_t *f = c;
+    int64_t t = f->next_frame * 100000 / 3;
+    if (!f->camera || t > up_to || t >= f->cam_until_us) return HAL_NONE;
+    fr->t_us = t;
+    fr->width = 64;
+    fr->height = 48;
+    f->rows_left = 48;
+    f->next_frame++;
+    return HAL_OK;
+}
+
+static int f_cam_row(void *c, const uint8_t **row)
+{
+    fake_t *f = c;
+    int x;
+    for (x = 0; x < 64; x++) f->row[x] = f->blank ? 100 : (uint8_t)((x / 8) % 2 ? 200 : 50);
+    f->rows_left--;
+    *row = f->row;
+    return HAL_OK;
+}
+
+static int f_send(void *c, const can_frame_t *fr, int64_t t)
+{
+    fake_t *f = c;
+    f->calls++;
+    if (f->bus_off_from && f->calls >= f->bus_off_from) return HAL_CAN_BUS_OFF;
+    if (f->fail_every && f->calls % f->fail_every == 0) return HAL_CAN_FULL;
+    if (f->nsent < MAXF) {
+        f->sent[f->nsent] = *fr;
+        f->sent_t[f->nsent] = t;
+        f->nsent++;
+    }
+    return HAL_OK;
+}
+
+static const char *f_err(void *c) { (void)c; return "fake"; }
+
+static void bind(fake_t *f, hal_t *h)
+{
+    h->ctx = f;
+    h->imu_read = f_imu;
+    h->cam_begin = f_cam_begin;
+    h->cam_row = f_cam_row;
+    h->can_send = f_send;
+    h->last_error = f_err;
+}
+
+static app_t app;
+
+static void run(fake_t *f, int camera)
+{
+    app_config_t c;
+    hal_t h;
+    int rc;
+    app_config_default(&c);
+    c.camera = (uint8_t)camera;
+    c.vvp_k = 1;
+    CHECK(app_init(&app, &c) == 0, "init");
+    bind(f, &h);
+    while ((rc = app_poll(&app, &h)) == APP_STEPPED) {
+    }
+    CHECK(rc == APP_END, "loop ended with %d", rc);
+}
+
+static void test_encoder(void)
+{
+    const uint8_t chk[] = "123456789";
+    msi_can_tx_t tx;
+    msi_can_signals_t s;
+    msi_can_decoded_t d;
+    can_frame_t f;
+    int i;
+    unsigned crc = msi_can_crc8_update(0xFF, chk, 9) ^ 0xFFu;
+    CHECK(crc == 0x4Bu, "CRC-8/SAE-J1850 check value: %02X", crc);
+    CHECK(msi_can_init(&tx, 0x7FD) == -1 && msi_can_init(&tx, 0x7FC) == 0 &&
+          msi_can_init(&tx, MSI_CAN_BASE_DEFAULT) == 0, "base range");
+    memset(&s, 0, sizeof s);
+    s.msi[0] = 85 << FX_PCT_FRAC;
+    s.msi[1] = 120 << FX_PCT_FRAC; /* clamped to 100 % */
+    s.status = MSI_ST_INIT | MSI_ST_CAM_NONE;
+    msi_can_encode(&tx, MSI_CAN_MSI, &s, 0, &f);
+    CHECK(f.id == 0x4D0 && f.dlc == 8 && f.data[0] == (42500 & 0xFF) && f.data[1] == (42500 >> 8) &&
+          f.data[2] == (50000 & 0xFF) && f.data[3] == (50000 >> 8) && f.data[4] == 0x05 &&
+          f.data[6] == 0, "MSI frame bytes");
+    CHECK(msi_can_decode(&f, 0x4D0, &d) == MSI_CAN_MSI && d.crc_ok && d.range_ok &&
+          d.msi_raw[0] == 42500 && d.msi_raw[1] == 50000, "decode MSI");
+    s.theta_vv = (int32_t)(-(1234LL << FX_DEG_FRAC) / 10); /* -123.4 deg */
+    s.theta_g = 200 << FX_DEG_FRAC;                    /* clamped to 180 */
+    msi_can_encode(&tx, MSI_CAN_ANGLES, &s, 0, &f);
+    msi_can_decode(&f, 0x4D0, &d);
+    CHECK(d.theta_raw[0] == -12340 && d.theta_raw[1] == 18000 && d.crc_ok, "angles %d %d",
+          d.theta_raw[0], d.theta_raw[1]);
+    f.data[1] ^= 0x10;
+    msi_can_decode(&f, 0x4D0, &d);
+    CHECK(!d.crc_ok, "corruption detected by the CRC");
+    for (i = 0; i < 17; i++) msi_can_encode(&tx, MSI_CAN_CONFLICT, &s, 0, &f);
+    CHECK(f.data[6] == 0, "counter wraps 15 -> 0 (got %d)", f.data[6]);
+    f.id = 0x80000000u | 0x4D0u; /* flagged extended id: not ours */
+    CHECK(msi_can_decode(&f, 0x4D0, &d) == -1, "extended id rejected");
+}
+
+static void test_schedule(void)
+{
+    static fake_t f;
+    int i, bad = 0, msi = 0, hb = 0;
+    memset(&f, 0, sizeof f);
+    f.n_imu = 1500; /* 15 s */
+    f.gap_at = 1000000;
+    run(&f, 0);
+    for (i = 0; i < f.nsent; i++) {
+        int kind = (int)f.sent[i].id - 0x4D0;
+        if (kind == MSI_CAN_HEARTBEAT) {
+            if (f.sent_t[i] != (int64_t)hb * 1000000) bad++;
+            hb++;
+            continue;
+        }
+        /* cycle: ANGLES, CONFLICT, MSI at t = 100 ms * k */
+        if (kind == MSI_CAN_MSI) {
+            if (f.sent_t[i] != (int64_t)msi * 100000 || i < 2 ||
+                (int)f.sent[i - 1].id - 0x4D0 != MSI_CAN_CONFLICT)
+                bad++;
+            if ((f.sent[i].data[4] & MSI_ST_INIT) != (f.sent_t[i] < 10000000 ? MSI_ST_INIT : 0)) bad++;
+            if (!(f.sent[i].data[4] & MSI_ST_CAM_NONE)) bad++;
+            if (f.sent[i].data[6] != (msi & 15)) bad++;
+            msi++;
+        }
+    }
+    CHECK(msi == 150 && hb == 15 && bad == 0, "schedule: %d MSI, %d heartbeats, %d wrong", msi, hb, bad);
+    CHECK(app.tx_sent == 465 && app.tx_dropped == 0, "sent %u dropped %u", app.tx_sent, app.tx_dropped);
+}
+
+static void test_drops_and_stale(void)
+{
+    static fake_t f;
+    int i, gaps = 0, stale = 0, last = -1, hb_dropped = -1;
+    memset(&f, 0, sizeof f);
+    f.n_imu = 600;
+    f.gap_at = 300;     /* 250 ms without samples after sample 300 */
+    f.gap_us = 250000;
+    f.fail_every = 7;   /* queue full now and then */
+    run(&f, 0);
+    CHECK(app.steps == 600, "every sample processed despite drops (%u)", app.steps);
+    CHECK(app.tx_dropped > 0 && app.tx_dropped == (uint32_t)(f.calls / 7), "dropped %u of %d",
+          app.tx_dropped, f.calls);
+    CHECK(app.imu_errors == 1, "IMU gap counted once (%u)", app.imu_errors);
+    for (i = 0; i < f.nsent; i++) {
+        if ((int)f.sent[i].id - 0x4D0 == MSI_CAN_MSI) {
+            int c = f.sent[i].data[6];
+            if (last >= 0 && c != ((last + 1) & 15)) gaps++;
+            last = c;
+            if (f.sent[i].data[4] & MSI_ST_IMU_STALE) stale++;
+        }
+        if ((int)f.sent[i].id - 0x4D0 == MSI_CAN_HEARTBEAT) hb_dropped = f.sent[i].data[3];
+    }
+    CHECK(gaps > 0, "dropped frames show as counter gaps");
+    CHECK(stale == 1, "IMU_STALE on the one cycle after the gap (%d)", stale);
+    CHECK(hb_dropped > 0, "heartbeat reports drops (%d)", hb_dropped);
+    /* bus-off: everything after is dropped, the loop still runs */
+    memset(&f, 0, sizeof f);
+    f.n_imu = 300;
+    f.gap_at = 1000000;
+    f.bus_off_from = 10;
+    run(&f, 0);
+    CHECK(app.steps == 300 && f.nsent == 9 && app.tx_dropped == (uint32_t)(f.calls - 9),
+          "bus-off: %u steps, %d sent, %u dropped", app.steps, f.nsent, app.tx_dropped);
+}
+
+static void test_camera(void)
+{
+    static fake_t f;
+    int i, stale_seen = 0, noedge_seen = 0;
+    memset(&f, 0, sizeof f);
+    f.n_imu = 400;
+    f.gap_at = 1000000;
+    f.camera = 1;
+    f.cam_until_us = 2000000; /* frames stop at 2 s */
+    run(&f, 1);
+    CHECK(app.frames == 60, "frames up to 2 s: %u", app.frames);
+    CHECK(app.theta_vv == 90 << FX_DEG_FRAC, "vertical stripes: theta_vv %d", app.theta_vv);
+    for (i = 0; i < f.nsent; i++) {
+        if ((int)f.sent[i].id - 0x4D0 == MSI_CAN_MSI) {
+            int64_t t = f.sent_t[i];
+            uint8_t st = f.sent[i].data[4];
+            if (st & MSI_ST_CAM_NONE) CHECK(0, "CAM_NONE with a camera");
+            if (t < 1900000 && (st & MSI_ST_CAM_STALE)) CHECK(0, "stale at %lld", (long long)t);
+            if (t > 2300000 && (st & MSI_ST_CAM_STALE)) stale_seen++;
+        }
+    }
+    CHECK(stale_seen > 0, "CAM_STALE after the camera stops");
+    memset(&f, 0, sizeof f);
+    f.n_imu = 100;
+    f.gap_at = 1000000;
+    f.camera = 1;
+    f.cam_until_us = 10000000;
+    f.blank = 1;
+    run(&f, 1);
+    for (i = 0; i < f.nsent; i++)
+        if ((int)f.sent[i].id - 0x4D0 == MSI_CAN_MSI && (f.sent[i].data[4] & MSI_ST_CAM_NO_EDGES))
+            noedge_seen++;
+    CHECK(noedge_seen > 0 && app.theta_vv == 90 << FX_DEG_FRAC && app.frames_no_edges == app.frames,
+          "blank frames: flagged %d, theta held", noedge_seen);
+}
+
+int main(void)
+{
+    test_encoder();
+    test_schedule();
+    test_drops_and_stale();
+    test_camera();
+    return th_done("test_app");
+}
