@@ -288,6 +288,7 @@ typedef struct {
     vvp_ref_t ref;
     uint8_t *frame; /* one luma frame */
     double t0, next_t;
+    double last_t;  /* time of the newest frame used, s */
     double theta;   /* held visual vertical, deg */
     unsigned flags; /* bit 0: the held frame had no usable edges */
     long used, no_edges;
@@ -337,6 +338,7 @@ static int video_frame(video_t *w, char *err, size_t n)
         }
     }
     vvp_ref_frame(&w->ref, w->frame, w->y.width, w->y.height, (size_t)w->y.width, &o);
+    w->last_t = w->next_t;
     w->theta = o.theta;
     w->flags = o.no_edges ? 1u : 0u;
     w->used++;
@@ -377,6 +379,7 @@ static void video_close(video_t *w)
 typedef struct {
     double t, theta_vv, theta_g, msi[2], dv[2], g[3];
     unsigned flags;
+    unsigned status; /* MSI_ST_* as sent on CAN (docs/can.md) */
 } row_t;
 
 /* The simulation: the firmware loop on the Linux HAL (fixed engine), or the
@@ -390,6 +393,7 @@ typedef struct {
     engine_t e;
     video_t vid;
     long n;
+    double t_prev;
     const char *imu_name;
 } sim_t;
 
@@ -493,6 +497,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
             y->g[i] = fxc_to(a->out.g[i], FX_ACC_FRAC);
         }
         y->flags = a->out.flags | ((unsigned)a->vvp_no_edges << 1);
+        y->status = a->status;
     } else {
         imu_csv_row_t s;
         engine_out_t o;
@@ -520,6 +525,19 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
             y->g[i] = o.g[i];
         }
         y->flags = o.flags | (m->vid.flags << 1);
+        /* the firmware loop's status rules (firmware/app.c), for the
+         * double engine */
+        y->status = 0;
+        if (m->n < 1000) y->status |= MSI_ST_INIT;
+        if (m->n > 0 && s.t - m->t_prev > 0.050) y->status |= MSI_ST_IMU_STALE;
+        if (!m->vid.on) {
+            y->status |= MSI_ST_CAM_NONE;
+        } else if (m->vid.used == 0 || s.t - m->vid.last_t > 0.200) {
+            y->status |= MSI_ST_CAM_STALE;
+        }
+        if (m->vid.flags) y->status |= MSI_ST_CAM_NO_EDGES;
+        if (o.flags & SVC_FLAG_NO_TILT) y->status |= MSI_ST_NO_TILT;
+        m->t_prev = s.t;
     }
     m->n++;
     return 1;
@@ -562,7 +580,7 @@ int main(int argc, char **argv)
         hal_linux_set_candump(&sim.hal, dump.fp, a.can ? a.can : a.can_name);
     }
     if (out.fp) {
-        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags\n",
+        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status\n",
               out.fp);
     }
     while ((rc = sim_next(&sim, &y, err, sizeof err)) == 1) {
@@ -580,9 +598,9 @@ int main(int argc, char **argv)
         }
         if (y.flags & SVC_FLAG_NO_TILT) no_tilt++;
         if (out.fp) {
-            fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u\n",
+            fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u\n",
                     y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
-                    y.g[0], y.g[1], y.g[2], y.flags);
+                    y.g[0], y.g[1], y.g[2], y.flags, y.status);
         }
         n++;
     }

@@ -8,7 +8,9 @@ compared with the msisim CSV row at the same time stamp, within one
 quantisation step (the DBC factor) per signal. Also checked independently
 of the C code: the CRC-8/SAE-J1850 of every frame, the 4-bit counters (no
 gap, per identifier), the schedule (MSI/ANGLES/CONFLICT every 100 ms,
-HEARTBEAT every 1000 ms) and the status bits that the CSV also carries.
+HEARTBEAT every 1000 ms), every status bit against the CSV's status column,
+and the heartbeat (uptime from the recording's time; no errors in a clean
+run).
 Prints "can_dbc_check: N passed, N failed".
 """
 import csv
@@ -48,6 +50,7 @@ def main():
                 fails.append(what)
 
     last_counter, last_time, counts = {}, {}, {}
+    t_first = min(rows) if rows else 0
     step = {"MSI_SVC": 0.002, "MSI_SVCVV": 0.002, "THETA_VV": 0.01, "THETA_G": 0.01,
             "DV_SVC": 0.001, "DV_SVCVV": 0.001}
     col = {"MSI_SVC": "msi_svc", "MSI_SVCVV": "msi_svcvv", "THETA_VV": "theta_vv",
@@ -84,10 +87,18 @@ def main():
                     check(abs(got - want) <= step[name] * (1 + 1e-9),
                           f"line {n}: {name} {got} vs CSV {want}")
             if fr.name == "MSI":
-                flags = int(row["flags"])
-                check(int(sig["ST_NO_TILT"].raw_value) == (flags & 1), f"line {n}: ST_NO_TILT")
-                check(int(sig["ST_CAM_NO_EDGES"].raw_value) == ((flags >> 1) & 1), f"line {n}: ST_CAM_NO_EDGES")
+                flags, status = int(row["flags"]), int(row["status"])
+                for bit, name in enumerate(("ST_INIT", "ST_IMU_STALE", "ST_CAM_NONE", "ST_CAM_STALE",
+                                            "ST_CAM_NO_EDGES", "ST_SATURATED", "ST_NO_TILT")):
+                    check(int(sig[name].raw_value) == (status >> bit) & 1, f"line {n}: {name}")
+                check(int(sig["ST_NO_TILT"].raw_value) == (flags & 1), f"line {n}: ST_NO_TILT vs flags")
+                check(int(sig["ST_CAM_NO_EDGES"].raw_value) == ((flags >> 1) & 1), f"line {n}: ST_CAM_NO_EDGES vs flags")
                 check(int(sig["ST_CAM_NONE"].raw_value) == (0 if video else 1), f"line {n}: ST_CAM_NONE")
+                check(int(sig["ST_INIT"].raw_value) == (1 if t_us - t_first < 10000000 else 0), f"line {n}: ST_INIT timing")
+            if fr.name == "HEARTBEAT":   # a clean run: no errors, uptime from the recording
+                check(int(sig["UPTIME"].raw_value) == (t_us - t_first) // 1000000, f"line {n}: UPTIME")
+                for name in ("TX_DROPPED", "IMU_ERRORS", "CAM_ERRORS"):
+                    check(int(sig[name].raw_value) == 0, f"line {n}: {name} {sig[name].raw_value}")
     duration = (max(rows) - min(rows)) / 1e6 if rows else 0
     for name, per in (("MSI", 0.1), ("ANGLES", 0.1), ("CONFLICT", 0.1), ("HEARTBEAT", 1.0)):
         want = int(duration / per + 1e-9) + 1

@@ -37,7 +37,7 @@ cmp -s "$tmp/stdout.csv" "$tmp/msi.csv" && grep -q 'SVC-VV' "$tmp/err" && ok || 
 
 # double engine agrees with fixed point within 0.05 percentage points
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_d.csv" --engine double >/dev/null 2>&1
-paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, 'NR>1 {d=$4-$15; if(d<0)d=-d; if(d>m)m=d; d=$5-$16; if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
+paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, 'NR>1 {d=$4-$16; if(d<0)d=-d; if(d>m)m=d; d=$5-$17; if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
 # gyro-only gravity runs and differs from cf on a rotating ride
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_g.csv" --gravity gyro-only >/dev/null 2>&1 && ! cmp -s "$tmp/msi_g.csv" "$tmp/msi.csv" && ok || bad "--gravity gyro-only"
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_n1.csv" --hill-n 1 >/dev/null 2>&1 && ! cmp -s "$tmp/msi_n1.csv" "$tmp/msi.csv" && ok || bad "--hill-n 1"
@@ -67,9 +67,20 @@ if $M --imu $F --out "$tmp/fusion.csv" --imu-col 't=Time (s)' \
       --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)' --imu-col 'az=Accelerometer Z (g)' \
       --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)' \
       --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y >"$tmp/sum" 2>"$tmp/err"; then ok; else bad "fusion replay: $(cat "$tmp/err")"; fi
-[ "$(wc -l <"$tmp/fusion.csv")" = 1501 ] && ok || bad "fusion: $(wc -l <"$tmp/fusion.csv") lines, want 1501"
+[ "$(wc -l <"$tmp/fusion.csv")" = 6001 ] && ok || bad "fusion: $(wc -l <"$tmp/fusion.csv") lines, want 6001"
 # the board starts nearly level: theta_g within 5 deg of upright on the first row
 awk -F, 'NR==2 {d=$3-90; if(d<0)d=-d; exit !(d<5)}' "$tmp/fusion.csv" && ok || bad "fusion first theta_g: $(sed -n 2p "$tmp/fusion.csv")"
+# a plausible theta_g trace: whenever the board has been still for 3 s
+# (|w| < 3 deg/s for 300 samples), theta_g agrees with the accelerometer's
+# own tilt atan2(f_y, f_x) (head f_x = raw X, f_y = raw Z) within 1.5 deg;
+# and the hand turns move it by tens of degrees
+paste -d, $F "$tmp/fusion.csv" | awk -F, 'NR>1 {
+    w = sqrt($2*$2 + $3*$3 + $4*$4); quiet = (w < 3) ? quiet + 1 : 0
+    acc = atan2($7, $5) * 180 / 3.14159265358979; th = $13
+    if (min == "" || th < min) min = th; if (th > max) max = th
+    if (quiet >= 300 && ($5*$5 + $7*$7) > 0.25) { n++; d = th - acc; if (d < 0) d = -d; if (d > e) e = d }
+} END { printf "  fusion replay: theta_g %.1f .. %.1f deg; at rest (%d samples) within %.2f deg of the accelerometer tilt\n", min, max, n, e
+        exit !(n > 1000 && e < 1.5 && max - min > 30) }' && ok || bad "fusion theta_g trace implausible"
 # without the options the same file is rejected with a clear message
 expect 3 'missing column "t"' -- $M --imu $F
 

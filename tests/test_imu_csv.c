@@ -575,12 +575,14 @@ static void test_fusion(const char *datadir)
                 sum[i] += row.f[i];
             }
         }
-        last = row;
+        if (n == 1499) {
+            last = row; /* row 1500, checked below */
+        }
         n++;
     }
     imu_csv_close(&r);
     CHECK(rc == 0, "%s", err);
-    CHECK(n == 1500, "rows %d", n);
+    CHECK(n == 6000, "rows %d", n);
 
     /* At rest, head y up: f close to (0, +9.81, 0). */
     CHECK(fabs(sum[1] / 100 - 9.81) < 0.3, "mean fy %g", sum[1] / 100);
