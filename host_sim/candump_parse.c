@@ -2,27 +2,11 @@
  * candump -L line parser and writer; format in candump_parse.h.
  */
 #include "candump_parse.h"
+#include "errmsg.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-
-static void seterr(char *err, size_t errlen, const char *fmt, ...)
-#ifdef __GNUC__
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-static void seterr(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* Value of hex digit c (either case), or -1. */
 static int hexval(char c)
@@ -94,16 +78,16 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
     memset(r, 0, sizeof *r);
     p = skip_spaces(p);
     if (is_end(*p)) {
-        seterr(err, errlen, "empty line");
+        errmsg_set(err, errlen, "empty line");
         return -1;
     }
     p = parse_time(p, &r->t_us);
     if (p == NULL) {
-        seterr(err, errlen, "bad timestamp: expected (SECONDS.MICROSECONDS)");
+        errmsg_set(err, errlen, "bad timestamp: expected (SECONDS.MICROSECONDS)");
         return -1;
     }
     if (*p != ' ') {
-        seterr(err, errlen, is_end(*p) ? "missing interface name"
+        errmsg_set(err, errlen, is_end(*p) ? "missing interface name"
                                        : "bad timestamp: expected (SECONDS.MICROSECONDS)");
         return -1;
     }
@@ -112,18 +96,18 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
     }
     len = (size_t)(q - p);
     if (len == 0) {
-        seterr(err, errlen, "missing interface name");
+        errmsg_set(err, errlen, "missing interface name");
         return -1;
     }
     if (len >= CANDUMP_IFNAME_MAX) {
-        seterr(err, errlen, "interface name longer than %d characters", CANDUMP_IFNAME_MAX - 1);
+        errmsg_set(err, errlen, "interface name longer than %d characters", CANDUMP_IFNAME_MAX - 1);
         return -1;
     }
     memcpy(r->ifname, p, len);
     r->ifname[len] = '\0';
     p = skip_spaces(q);
     if (is_end(*p)) {
-        seterr(err, errlen, "missing frame after the interface name");
+        errmsg_set(err, errlen, "missing frame after the interface name");
         return -1;
     }
 
@@ -134,23 +118,23 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
         }
     }
     if ((ndig != 3 && ndig != 8) || p[ndig] != '#') {
-        seterr(err, errlen, "bad identifier: expected 3 or 8 hex digits and '#'");
+        errmsg_set(err, errlen, "bad identifier: expected 3 or 8 hex digits and '#'");
         return -1;
     }
     if (ndig == 3) {
         if (id > CANDUMP_SFF_MASK) {
-            seterr(err, errlen, "standard identifier 0x%03X above 0x7FF", (unsigned)id);
+            errmsg_set(err, errlen, "standard identifier 0x%03X above 0x7FF", (unsigned)id);
             return -1;
         }
     } else if (id & CANDUMP_ERR_FLAG) {
         if (id & ~(CANDUMP_ERR_FLAG | CANDUMP_EFF_MASK)) {
-            seterr(err, errlen, "extended identifier 0x%08X above 0x1FFFFFFF", (unsigned)id);
+            errmsg_set(err, errlen, "extended identifier 0x%08X above 0x1FFFFFFF", (unsigned)id);
             return -1;
         }
         r->error = 1; /* as can-utils: an error frame is not flagged EFF */
     } else {
         if (id > CANDUMP_EFF_MASK) {
-            seterr(err, errlen, "extended identifier 0x%08X above 0x1FFFFFFF", (unsigned)id);
+            errmsg_set(err, errlen, "extended identifier 0x%08X above 0x1FFFFFFF", (unsigned)id);
             return -1;
         }
         id |= CANDUMP_EFF_FLAG;
@@ -158,7 +142,7 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
     }
     p += ndig + 1;
     if (*p == '#') {
-        seterr(err, errlen, "CAN FD frames are not supported");
+        errmsg_set(err, errlen, "CAN FD frames are not supported");
         return -1;
     }
 
@@ -169,7 +153,7 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
         p++;
         if (!is_end(*p) && *p != ' ') {
             if (*p < '0' || *p > '8') {
-                seterr(err, errlen, "bad remote frame length '%c' (expected 0..8)", *p);
+                errmsg_set(err, errlen, "bad remote frame length '%c' (expected 0..8)", *p);
                 return -1;
             }
             r->f.dlc = (uint8_t)(*p - '0');
@@ -179,20 +163,20 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
         for (i = 0; !is_end(*p) && *p != ' '; i++) {
             hi = hexval(p[0]);
             if (hi < 0) {
-                seterr(err, errlen, "bad data digit '%c'", p[0]);
+                errmsg_set(err, errlen, "bad data digit '%c'", p[0]);
                 return -1;
             }
             if (is_end(p[1]) || p[1] == ' ') {
-                seterr(err, errlen, "odd number of data digits");
+                errmsg_set(err, errlen, "odd number of data digits");
                 return -1;
             }
             lo = hexval(p[1]);
             if (lo < 0) {
-                seterr(err, errlen, "bad data digit '%c'", p[1]);
+                errmsg_set(err, errlen, "bad data digit '%c'", p[1]);
                 return -1;
             }
             if (i >= 8) {
-                seterr(err, errlen, "more than 8 data bytes");
+                errmsg_set(err, errlen, "more than 8 data bytes");
                 return -1;
             }
             r->f.data[i] = (uint8_t)(hi << 4 | lo);
@@ -214,7 +198,7 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
         q++;
     }
     if (*q != '\0') {
-        seterr(err, errlen, "unexpected text after the frame: \"%.20s\"", p);
+        errmsg_set(err, errlen, "unexpected text after the frame: \"%.20s\"", p);
         return -1;
     }
     return 0;

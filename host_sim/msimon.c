@@ -28,6 +28,7 @@
 #include <sys/socket.h>
 
 #include "../firmware/can_msi.h"
+#include "../hal/linux/can_socket.h"
 #include "candump_parse.h"
 
 #define EXIT_PROBLEM 1
@@ -614,39 +615,13 @@ static int next_line(input_t *in, char *out, char *err, size_t errlen)
 
 static int open_iface(input_t *in, const char *ifname)
 {
-    struct sockaddr_can addr;
-    unsigned idx;
-    int fd;
-
-    if (strlen(ifname) >= IFNAMSIZ) {
-        fprintf(stderr, "msimon: %s: interface name longer than %d characters\n", ifname,
-                IFNAMSIZ - 1);
+    can_socket_t sock;
+    char err[256];
+    if (can_socket_open_rx(&sock, ifname, err, sizeof err) != 0) {
+        fprintf(stderr, "msimon: %s\n", err);
         return -1;
     }
-    fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-    if (fd < 0) {
-        if (errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT) {
-            fprintf(stderr, "msimon: %s: PF_CAN not supported by this kernel\n", ifname);
-        } else {
-            fprintf(stderr, "msimon: %s: cannot open a CAN socket: %s\n", ifname, strerror(errno));
-        }
-        return -1;
-    }
-    idx = if_nametoindex(ifname);
-    if (idx == 0) {
-        fprintf(stderr, "msimon: %s: no such interface\n", ifname);
-        close(fd);
-        return -1;
-    }
-    memset(&addr, 0, sizeof addr);
-    addr.can_family = AF_CAN;
-    addr.can_ifindex = (int)idx;
-    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
-        fprintf(stderr, "msimon: %s: cannot bind: %s\n", ifname, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    in->fd = fd;
+    in->fd = sock.fd;
     in->live = 1;
     in->is_can = 1;
     return 0;

@@ -18,7 +18,7 @@ O=$tmp/uml
 
 # the sender
 if gcc -std=c99 -D_GNU_SOURCE -Wall -Wextra -Wpedantic -Werror -o "$S" \
-       tests/can_socket_send.c hal/linux/can_socket.c 2>"$tmp/cc.err"; then ok
+       tests/can_socket_send.c hal/linux/can_socket.c host_sim/errmsg.c 2>"$tmp/cc.err"; then ok
 else bad "building tests/can_socket_send.c: $(head -c 600 "$tmp/cc.err")"; finish test_can_socket; exit; fi
 
 # inside the guest: results go to files in $UML_OUTDIR, checked below
@@ -109,7 +109,7 @@ else bad "frames differ from what was sent (expected vs got): $(diff "$tmp/expec
 
 # on this host (no CAN in the kernel here): open fails with a documented message, or works
 "$S" --open vcan0 >/dev/null 2>"$tmp/host.err"; hrc=$?
-if [ "$hrc" = 0 ] || { [ "$(wc -l <"$tmp/host.err")" = 1 ] && grep -qE '^can_socket_send: (PF_CAN not supported by this kernel \(no CAN support\)|vcan0: no such CAN interface)$' "$tmp/host.err"; }; then ok
+if [ "$hrc" = 0 ] || { [ "$(wc -l <"$tmp/host.err")" = 1 ] && grep -qE '^can_socket_send: vcan0: (PF_CAN not supported by this kernel \(no CAN support\)|no such CAN interface)$' "$tmp/host.err"; }; then ok
 else bad "host open vcan0: rc $hrc: $(cat "$tmp/host.err")"; fi
 
 finish test_can_socket

@@ -92,7 +92,7 @@ int main(int argc, char **argv)
 }
 GEN
 if gcc -std=c99 -D_GNU_SOURCE -Wall -Wextra -Werror -O2 -Ifirmware -Ihost_sim -o "$tmp/gen" "$tmp/gen.c" \
-       firmware/can_msi.c host_sim/candump_parse.c -lm 2>"$tmp/gcc"; then ok; else bad "generator: $(cat "$tmp/gcc")"; fi
+       firmware/can_msi.c host_sim/candump_parse.c host_sim/errmsg.c -lm 2>"$tmp/gcc"; then ok; else bad "generator: $(cat "$tmp/gcc")"; fi
 G=$tmp/gen
 N=50
 $G clean 0x4D0 $N "$tmp/exp.csv" >"$tmp/clean.log" || bad "generator failed"
@@ -209,6 +209,6 @@ expect 2 'not both' -- $M --iface vcan0 a.log
 expect 3 'cannot open' -- $M "$tmp/nonexistent.log"
 expect 3 'read error' -- $M "$tmp"
 # SocketCAN: this host kernel has no PF_CAN; under UML the interface is missing
-expect 3 'nosuch0: (PF_CAN not supported by this kernel|no such interface)' -- $M --iface nosuch0
+expect 3 'nosuch0: (PF_CAN not supported by this kernel|no such CAN interface)' -- $M --iface nosuch0
 
 finish test_msimon

@@ -1,6 +1,8 @@
 /* SocketCAN sender for the Linux port: see can_socket.h. */
 #include "can_socket.h"
 
+#include "../../host_sim/errmsg.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
@@ -13,17 +15,10 @@
 #include <net/if.h>
 #include <sys/socket.h>
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
+#define set_err errmsg_set
 
-int can_socket_open(can_socket_t *s, const char *ifname, char *err, size_t errlen)
+/* rx = 0: send-only (empty receive filter); rx = 1: receive every frame. */
+static int open_socket(can_socket_t *s, const char *ifname, int rx, char *err, size_t errlen)
 {
     struct sockaddr_can addr;
     unsigned int idx;
@@ -44,7 +39,7 @@ int can_socket_open(can_socket_t *s, const char *ifname, char *err, size_t errle
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         if (errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT || errno == ESOCKTNOSUPPORT)
-            set_err(err, errlen, "PF_CAN not supported by this kernel (no CAN support)");
+            set_err(err, errlen, "%s: PF_CAN not supported by this kernel (no CAN support)", ifname);
         else
             set_err(err, errlen, "%s: socket(PF_CAN): %s", ifname, strerror(errno));
         return -1;
@@ -56,7 +51,7 @@ int can_socket_open(can_socket_t *s, const char *ifname, char *err, size_t errle
         return -1;
     }
     /* send-only: no receive filters, so nothing accumulates on the socket */
-    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, NULL, 0) < 0) {
+    if (!rx && setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, NULL, 0) < 0) {
         set_err(err, errlen, "%s: setsockopt(CAN_RAW_FILTER): %s", ifname, strerror(errno));
         close(fd);
         return -1;
@@ -83,6 +78,16 @@ int can_socket_open(can_socket_t *s, const char *ifname, char *err, size_t errle
     }
     s->fd = fd;
     return 0;
+}
+
+int can_socket_open(can_socket_t *s, const char *ifname, char *err, size_t errlen)
+{
+    return open_socket(s, ifname, 0, err, errlen);
+}
+
+int can_socket_open_rx(can_socket_t *s, const char *ifname, char *err, size_t errlen)
+{
+    return open_socket(s, ifname, 1, err, errlen);
 }
 
 int can_socket_send(can_socket_t *s, uint32_t id, uint8_t dlc, const uint8_t *data,

@@ -31,13 +31,17 @@ typedef struct {
  * ifname: 1..15 characters, e.g. "vcan0".
  * Returns 0 on success (s->fd >= 0), or -1 with s->fd = -1 and a message in
  * err, for example:
- *   "PF_CAN not supported by this kernel (no CAN support)"
+ *   "IFACE: PF_CAN not supported by this kernel (no CAN support)"
  *   "vcan9: no such CAN interface"
  *   "eth0: not a CAN interface"
  *   "vcan0: bind: <strerror>"
  * On failure nothing needs to be closed (can_socket_close is still safe).
  */
 int can_socket_open(can_socket_t *s, const char *ifname, char *err, size_t errlen);
+
+/* The same, for receiving (msimon): every frame on the interface, no
+ * filter; non-blocking (poll the fd, then read one struct can_frame). */
+int can_socket_open_rx(can_socket_t *s, const char *ifname, char *err, size_t errlen);
 
 /*
  * Sends one classic data frame: id is the 11-bit identifier (0..0x7FF),
