@@ -8,9 +8,17 @@ uint32_t fx_isqrt64(uint64_t x)
     /* Bit-by-bit floor square root (32 iterations), then round to nearest:
      * sqrt(x) >= r + 1/2  <=>  x >= r^2 + r + 1/4  <=>  x - r^2 > r. */
     uint64_t rem = x, root = 0, bit = (uint64_t)1 << 62;
+    if (x == 0) {
+        return 0;
+    }
+#if defined(__GNUC__)
+    /* highest power of 4 <= x, from the leading-zero count (CLZ) */
+    bit = (uint64_t)1 << ((unsigned)(63 - __builtin_clzll(x)) & ~1u);
+#else
     while (bit > rem) {
         bit >>= 2;
     }
+#endif
     while (bit != 0) {
         if (rem >= root + bit) {
             rem -= root + bit;

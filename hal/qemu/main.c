@@ -1,0 +1,100 @@
+/*
+ * Emulated target (qemu -M netduinoplus2): the firmware loop of
+ * firmware/app.c on the flash replay port, configured like
+ * `msisim --engine fixed --video V --decimate 1` (app_config_default with
+ * the camera on and vvp_k 1). CAN frames go to semihosting stdout as
+ * candump -L lines on qemu's standard output (sh_write_stdout); the
+ * instruction figures and errors go out as "qemu: ..." lines on the
+ * semihosting console (qemu's stderr), so stdout is exactly the log.
+ */
+#include <stdint.h>
+
+#include "../../firmware/app.h"
+#include "replay_flash.h"
+#include "semihost.h"
+#include "systick.h"
+
+static app_t app;
+static hal_qemu_t port;
+
+static void put_line_u64(const char *a, uint64_t v, const char *b)
+{
+    sh_write0(a);
+    sh_put_u64(v);
+    sh_write0(b);
+}
+
+/* Calibration: 100000 x (subs; bne) = 200000 instructions (+ a few). */
+static uint64_t calib_instr(void)
+{
+    uint64_t a = systick_ticks(), b;
+    register uint32_t n __asm__("r0") = 100000u;
+    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+    b = systick_ticks();
+    return systick_to_instr(b - a);
+}
+
+int main(void)
+{
+    app_config_t c;
+    hal_t h;
+    uint64_t t0, t1, steps_ticks_noframe = 0, total;
+    uint32_t steps_noframe = 0;
+    int rc;
+
+    app_config_default(&c);
+    c.camera = 1;
+    c.vvp_k = 1;
+    if (app_init(&app, &c) != 0) {
+        sh_write0("qemu: app_init: ");
+        sh_write0(app.err ? app.err : "?");
+        sh_write0("\n");
+        sh_exit_failure();
+    }
+    hal_qemu_init(&port);
+    hal_qemu_bind(&port, &h);
+
+    t0 = systick_ticks();
+    for (;;) {
+        uint32_t frames = app.frames;
+        uint64_t a = systick_ticks(), b;
+        rc = app_poll(&app, &h);
+        b = systick_ticks();
+        if (rc == APP_END) {
+            break;
+        }
+        if (rc == APP_ERR) {
+            sh_write0("qemu: APP_ERR: ");
+            sh_write0(app.err ? app.err : h.last_error(h.ctx));
+            sh_write0("\n");
+            sh_exit_failure();
+        }
+        if (rc == APP_STEPPED && app.frames == frames) {
+            steps_ticks_noframe += b - a;
+            steps_noframe++;
+        }
+    }
+    t1 = systick_ticks();
+    total = systick_to_instr(t1 - t0);
+
+    put_line_u64("qemu: steps ", app.steps, "");
+    put_line_u64(" frames ", app.frames, "");
+    put_line_u64(" can_frames ", port.can_frames, "");
+    put_line_u64(" tx_dropped ", app.tx_dropped, "\n");
+    put_line_u64("qemu: ", total, " instructions in the loop (all app_poll calls)\n");
+    if (app.steps > 0) {
+        put_line_u64("qemu: ", total / app.steps,
+                     " instructions per 100 Hz step (incl. VVP frames)\n");
+    }
+    if (steps_noframe > 0) {
+        put_line_u64("qemu: ", systick_to_instr(steps_ticks_noframe) / steps_noframe,
+                     " instructions per 100 Hz step without a frame (models + CAN)\n");
+    }
+    if (app.frames > 0) {
+        put_line_u64("qemu: ", systick_to_instr(port.vvp_ticks) / app.frames,
+                     " instructions per VVP frame (vvp_init/begin/rows/end)\n");
+    }
+    put_line_u64("qemu: calibration: 200000-instruction loop read as ", calib_instr(),
+                 " instructions\n");
+    sh_exit_success();
+}

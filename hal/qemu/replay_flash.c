@@ -1,0 +1,182 @@
+/* Flash replay port; see replay_flash.h. */
+#include "replay_flash.h"
+
+#include "semihost.h"
+#include "systick.h"
+
+#define EFF_FLAG 0x80000000u
+#define RTR_FLAG 0x40000000u
+#define ERR_FLAG 0x20000000u
+
+static const char hexd[] = "0123456789ABCDEF";
+
+void hal_qemu_init(hal_qemu_t *p)
+{
+    const char *n = "can0";
+    int i;
+    p->imu_next = p->cam_next = p->cam_row = 0;
+    p->frame = 0;
+    p->can_frames = 0;
+    p->err = "";
+    p->vvp_ticks = p->vvp_t0 = 0;
+    p->vvp_open = 0;
+    for (i = 0; n[i]; i++) {
+        p->ifname[i] = n[i];
+    }
+    p->ifname[i] = '\0';
+}
+
+/* Zero-padded decimal of v into exactly `digits` characters (v must fit,
+ * as %010llu does for seconds below 10^10; more digits are kept). */
+static char *put_dec(char *o, uint64_t v, int digits)
+{
+    char b[24];
+    int n = 0;
+    do {
+        b[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0);
+    while (n < digits) {
+        b[n++] = '0';
+    }
+    while (n > 0) {
+        *o++ = b[--n];
+    }
+    return o;
+}
+
+static char *put_hex(char *o, uint32_t v, int digits)
+{
+    int i;
+    for (i = digits - 1; i >= 0; i--) {
+        *o++ = hexd[(v >> (4 * i)) & 0xFu];
+    }
+    return o;
+}
+
+int hal_qemu_format(char *buf, uint64_t t_us, const char *ifname, const can_frame_t *f)
+{
+    char *o = buf;
+    uint32_t id = f->id;
+    int i;
+    *o++ = '(';
+    o = put_dec(o, t_us / 1000000u, 10);
+    *o++ = '.';
+    o = put_dec(o, t_us % 1000000u, 6);
+    *o++ = ')';
+    *o++ = ' ';
+    while (*ifname) {
+        *o++ = *ifname++;
+    }
+    *o++ = ' ';
+    if (id & ERR_FLAG) {
+        o = put_hex(o, id & (ERR_FLAG | 0x1FFFFFFFu), 8);
+    } else if (id & EFF_FLAG) {
+        o = put_hex(o, id & 0x1FFFFFFFu, 8);
+    } else {
+        o = put_hex(o, id & 0x7FFu, 3);
+    }
+    *o++ = '#';
+    if (id & RTR_FLAG) {
+        *o++ = 'R';
+        if (f->dlc > 0) {
+            *o++ = hexd[f->dlc & 0xFu];
+        }
+    } else {
+        for (i = 0; i < f->dlc && i < 8; i++) {
+            *o++ = hexd[f->data[i] >> 4];
+            *o++ = hexd[f->data[i] & 0x0Fu];
+        }
+    }
+    *o = '\0';
+    return (int)(o - buf);
+}
+
+static void vvp_close(hal_qemu_t *p)
+{
+    if (p->vvp_open) {
+        p->vvp_ticks += systick_ticks() - p->vvp_t0;
+        p->vvp_open = 0;
+    }
+}
+
+static int imu_read(void *ctx, hal_imu_sample_t *s)
+{
+    hal_qemu_t *p = ctx;
+    const replay_imu_t *r;
+    int i;
+    vvp_close(p);
+    if (p->imu_next >= replay_imu_n) {
+        return HAL_END;
+    }
+    r = &replay_imu[p->imu_next++];
+    s->t_us = r->t_us;
+    for (i = 0; i < 3; i++) {
+        s->f[i] = r->f[i];
+        s->w[i] = r->w[i];
+    }
+    s->clamped = r->clamped;
+    return HAL_OK;
+}
+
+static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
+{
+    hal_qemu_t *p = ctx;
+    vvp_close(p);
+    if (p->cam_next >= replay_cam_n) {
+        return HAL_NONE;
+    }
+    if (replay_cam_t_us[p->cam_next] > up_to_us) {
+        return HAL_NONE;
+    }
+    p->frame = replay_cam_luma + (uint32_t)p->cam_next * replay_cam_w * replay_cam_h;
+    p->cam_row = 0;
+    fr->t_us = replay_cam_t_us[p->cam_next];
+    fr->width = replay_cam_w;
+    fr->height = replay_cam_h;
+    p->cam_next++;
+    p->vvp_open = 1;
+    p->vvp_t0 = systick_ticks();
+    return HAL_OK;
+}
+
+static int cam_row(void *ctx, const uint8_t **row)
+{
+    hal_qemu_t *p = ctx;
+    if (!p->frame || p->cam_row >= replay_cam_h) {
+        p->err = "camera: no row left in the frame";
+        return HAL_ERR;
+    }
+    *row = p->frame + p->cam_row * replay_cam_w;
+    p->cam_row++;
+    return HAL_OK;
+}
+
+static int can_send(void *ctx, const can_frame_t *f, int64_t t_us)
+{
+    hal_qemu_t *p = ctx;
+    char line[96];
+    int n;
+    if (f->dlc > 8) {
+        p->err = "can: dlc > 8";
+        return HAL_ERR;
+    }
+    n = hal_qemu_format(line, (uint64_t)(t_us < 0 ? 0 : t_us), p->ifname, f);
+    line[n] = '\n';
+    line[n + 1] = '\0';
+    sh_write_stdout(line, (unsigned)n + 1u);
+    p->can_frames++;
+    return HAL_OK;
+}
+
+static const char *last_error(void *ctx) { return ((hal_qemu_t *)ctx)->err; }
+
+void hal_qemu_bind(hal_qemu_t *p, hal_t *h)
+{
+    h->ctx = p;
+    h->imu_read = imu_read;
+    h->cam_begin = cam_begin;
+    h->cam_row = cam_row;
+    h->can_send = can_send;
+    h->last_error = last_error;
+}
