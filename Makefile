@@ -4,6 +4,9 @@
 #   make demo     replay the built-in synthetic ride through msisim
 #   make test     install missing Debian packages (as root), build, run all tests
 #   make bench    print ns per 100 Hz model step and per VVP frame (fixed, double)
+#   make firmware BOARD=stm32f407-helmet|qemu-netduinoplus2   board images
+#   make budget   flash/RAM/stack/instruction budgets of the images
+#   make flash    write the helmet image with openocd (or st-flash)
 #
 # Everything builds from source with the Debian toolchain; nothing is
 # downloaded except Debian packages through apt-get (tests/deps.sh).
@@ -20,7 +23,7 @@ HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
 # Debian packages the tests need (installed by tests/deps.sh when missing).
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
-             util-linux
+             util-linux qemu-system-arm
 DEMO_DEPS := gcc make libc6-dev
 
 MODEL_SRC := $(wildcard model/*.c)
@@ -35,10 +38,11 @@ LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 
 TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon
-UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c))
+UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
+              $(B)/tests/board/test_drivers
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
-                tests/test_can_uml.sh
+                tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh
 
 .PHONY: all demo test bench deps clean
 
@@ -59,6 +63,63 @@ $(B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_
 $(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ $< $(LIB_SRC) -lm
+
+# board drivers against fake register files (host)
+$(B)/tests/board/test_drivers: tests/board/test_drivers.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
+	@mkdir -p $(@D)
+	$(HOSTCC) -o $@ $< $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,$(wildcard hal/stm32f4/*.c)) -lm
+
+# ---- board images -------------------------------------------------------
+BOARDS := stm32f407-helmet qemu-netduinoplus2
+BOARD ?= stm32f407-helmet
+ARM_OBJCOPY ?= arm-none-eabi-objcopy
+ARM_SIZE ?= arm-none-eabi-size
+ARMFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft \
+            -O2 -g -ffunction-sections -fdata-sections -DVVP_MAX_W=160 -DVVP_MAX_H=120
+FW_DIR = build/$(BOARD)
+
+.PHONY: firmware budget flash check-board
+check-board:
+	@case " $(BOARDS) " in *" $(BOARD) "*) ;; *) \
+	    echo "unknown BOARD '$(BOARD)'; boards: $(BOARDS)" >&2; exit 2;; esac
+
+firmware: check-board
+	@$(MAKE) --no-print-directory firmware-$(BOARD)
+
+firmware-stm32f407-helmet:
+	@mkdir -p build/stm32f407-helmet
+	$(ARM_CC) $(ARMFLAGS) -nostartfiles --specs=nano.specs -T hal/stm32f4/stm32f407.ld \
+	    -Wl,--gc-sections -Wl,-Map=build/stm32f407-helmet/firmware.map \
+	    -o build/stm32f407-helmet/firmware.elf hal/stm32f4/*.c firmware/app.c firmware/can_msi.c model/*.c
+	$(ARM_OBJCOPY) -O binary build/stm32f407-helmet/firmware.elf build/stm32f407-helmet/firmware.bin
+	$(ARM_OBJCOPY) -O ihex build/stm32f407-helmet/firmware.elf build/stm32f407-helmet/firmware.hex
+	@$(ARM_SIZE) build/stm32f407-helmet/firmware.elf
+
+# the emulated target replays a built-in 3 s ride (synthetic IMU, 10 fps
+# video of the CC0 photograph in tests/data)
+firmware-qemu-netduinoplus2: all
+	@mkdir -p build/qemu-netduinoplus2
+	@$(B)/synthride --minutes 0.05 --seed 9 -o build/qemu-netduinoplus2/ride.csv
+	@ffmpeg -loglevel error -y -loop 1 -i tests/data/camera_320x240.png -t 3 -r 10 \
+	    -vf "scale=160:120,rotate='0.2*sin(2*PI*t)':fillcolor=gray" \
+	    -f yuv4mpegpipe -pix_fmt gray build/qemu-netduinoplus2/ride.y4m
+	hal/qemu/build.sh build/qemu-netduinoplus2/ride.csv build/qemu-netduinoplus2/ride.y4m 2 \
+	    build/qemu-netduinoplus2/firmware.elf
+	$(ARM_OBJCOPY) -O binary build/qemu-netduinoplus2/firmware.elf build/qemu-netduinoplus2/firmware.bin
+	$(ARM_OBJCOPY) -O ihex build/qemu-netduinoplus2/firmware.elf build/qemu-netduinoplus2/firmware.hex
+	@$(ARM_SIZE) build/qemu-netduinoplus2/firmware.elf
+
+budget: deps all
+	@tests/check_budget.sh --figures
+
+# not run by the tests (no board here): docs/board.md
+flash: firmware-stm32f407-helmet
+	@if command -v openocd >/dev/null; then \
+	    openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
+	        -c "program build/stm32f407-helmet/firmware.elf verify reset exit"; \
+	elif command -v st-flash >/dev/null; then \
+	    st-flash --reset write build/stm32f407-helmet/firmware.bin 0x08000000; \
+	else echo "flash: install openocd or stlink-tools (apt-get install -y openocd)" >&2; exit 2; fi
 
 $(B)/bench_model: tests/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)

@@ -34,6 +34,34 @@ static uint64_t calib_instr(void)
     return systick_to_instr(b - a);
 }
 
+#ifndef QEMU_VVP_K
+#define QEMU_VVP_K 1 /* decimation; the test builds 1 and 2 */
+#endif
+
+/* Stack painting: everything between the end of .bss and a little below
+ * the current stack pointer is filled with a pattern at the start of main;
+ * the lowest overwritten word at the end gives the stack high-water mark. */
+#define PAINT 0xA5A5A5A5u
+extern uint32_t _ebss, _estack;
+
+static void stack_paint(void)
+{
+    uint32_t *p = &_ebss, sp;
+    __asm volatile("mov %0, sp" : "=r"(sp));
+    while ((uintptr_t)p < (uintptr_t)sp - 64u) {
+        *p++ = PAINT;
+    }
+}
+
+static uint32_t stack_used(void)
+{
+    const uint32_t *p = &_ebss;
+    while (*p == PAINT) {
+        p++;
+    }
+    return (uint32_t)((uintptr_t)&_estack - (uintptr_t)p);
+}
+
 int main(void)
 {
     app_config_t c;
@@ -42,9 +70,10 @@ int main(void)
     uint32_t steps_noframe = 0;
     int rc;
 
+    stack_paint();
     app_config_default(&c);
     c.camera = 1;
-    c.vvp_k = 1;
+    c.vvp_k = QEMU_VVP_K;
     if (app_init(&app, &c) != 0) {
         sh_write0("qemu: app_init: ");
         sh_write0(app.err ? app.err : "?");
@@ -96,5 +125,6 @@ int main(void)
     }
     put_line_u64("qemu: calibration: 200000-instruction loop read as ", calib_instr(),
                  " instructions\n");
+    put_line_u64("qemu: stack high-water ", stack_used(), " bytes (painted)\n");
     sh_exit_success();
 }

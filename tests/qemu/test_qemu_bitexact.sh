@@ -24,56 +24,42 @@ ffmpeg -loglevel error -loop 1 -i tests/data/camera_320x240.png -t 3 -r 10 \
     -vf "scale=160:120,rotate='0.2*sin(2*PI*t)':fillcolor=gray" \
     -f yuv4mpegpipe -pix_fmt gray "$tmp/RIDE.y4m" && ok || bad ffmpeg
 
-# generator (host) and the replay data
-HOSTCC="gcc -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -Werror -O2"
-$HOSTCC -o "$tmp/gen_replay" tests/qemu/gen_replay.c host_sim/engine.c host_sim/ref/svc_ref.c \
-    host_sim/imu_csv.c host_sim/y4m.c host_sim/errmsg.c model/*.c -lm && ok || bad "build gen_replay"
-"$tmp/gen_replay" "$tmp/RIDE.csv" "$tmp/RIDE.y4m" "$tmp/replay_data.c" 2>"$tmp/gen.err" && ok \
-    || bad "gen_replay: $(cat "$tmp/gen.err")"
-
-# target image
-ARMCC="arm-none-eabi-gcc -std=c99 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m4 -mthumb \
- -mfloat-abi=soft -O2 -g -ffunction-sections -fdata-sections -DVVP_MAX_W=160 -DVVP_MAX_H=120"
-$ARMCC -Ihal/qemu -nostartfiles --specs=nano.specs -T hal/qemu/netduinoplus2.ld -Wl,--gc-sections \
-    -Wl,-Map="$tmp/image.map" -o "$tmp/image.elf" \
-    hal/qemu/startup.c hal/qemu/semihost.c hal/qemu/systick.c hal/qemu/replay_flash.c hal/qemu/main.c \
-    firmware/app.c firmware/can_msi.c model/*.c "$tmp/replay_data.c" >"$tmp/armcc.log" 2>&1 && ok \
-    || bad "arm build: $(head -n 20 "$tmp/armcc.log")"
-arm-none-eabi-size "$tmp/image.elf"
-# no floating point may reach the image (the loop is integer only)
-if arm-none-eabi-nm "$tmp/image.elf" | grep -qE '__aeabi_[dfi]2|__aeabi_[df](add|sub|mul|div|cmp)'; then
-    bad "floating-point helpers linked: $(arm-none-eabi-nm "$tmp/image.elf" | grep -E '__aeabi_[df]' | head -5)"
-else
-    ok
-fi
-
-# the host tool on the same files
-build/host/msisim --imu "$tmp/RIDE.csv" --video "$tmp/RIDE.y4m" --decimate 1 \
-    --candump "$tmp/host.log" --out "$tmp/host.csv" >"$tmp/msisim.err" 2>&1 && ok \
-    || bad "msisim: $(cat "$tmp/msisim.err")"
-
 QEMU="qemu-system-arm -M netduinoplus2 -nographic -semihosting-config enable=on,target=native"
-check_run() { # NAME EXTRA_QEMU_ARGS...
-    local name=$1; shift
-    timeout 120 $QEMU "$@" -kernel "$tmp/image.elf" >"$tmp/$name.log" 2>"$tmp/$name.err"
+check_run() { # NAME IMAGE HOSTLOG EXTRA_QEMU_ARGS...
+    local name=$1 img=$2 hostlog=$3; shift 3
+    timeout 120 $QEMU "$@" -kernel "$img" >"$tmp/$name.log" 2>"$tmp/$name.err"
     local rc=$?
     [ "$rc" = 0 ] && ok || bad "$name: qemu exit $rc: $(head -c 400 "$tmp/$name.err")"
     grep -q 'fault\|APP_ERR' "$tmp/$name.err" && bad "$name: $(cat "$tmp/$name.err")" || ok
-    cmp "$tmp/host.log" "$tmp/$name.log" && ok || {
+    cmp "$hostlog" "$tmp/$name.log" && ok || {
         bad "$name: candump log differs from msisim's"
-        diff "$tmp/host.log" "$tmp/$name.log" | head -n 10 >&2
+        diff "$hostlog" "$tmp/$name.log" | head -n 10 >&2
     }
 }
-check_run plain
-check_run icount -icount shift=0
-
-n=$(wc -l <"$tmp/host.log")
-[ "$n" -ge 50 ] && ok || bad "only $n candump lines"
-for id in 4D0 4D1 4D2 4D3; do
-    grep -q " can0 $id#" "$tmp/host.log" && ok || bad "no frame with id $id"
+# the loop at decimation 1 (as the host's full-resolution run) and 2 (the
+# board's configuration for QQVGA), each against msisim with the same --decimate
+for K in 1 2; do
+    hal/qemu/build.sh "$tmp/RIDE.csv" "$tmp/RIDE.y4m" $K "$tmp/image$K.elf" >"$tmp/armcc.log" 2>&1 \
+        && ok || bad "image build k=$K: $(head -n 20 "$tmp/armcc.log")"
+    if arm-none-eabi-nm "$tmp/image$K.elf" | grep -qE '__aeabi_[dfi]2|__aeabi_[df](add|sub|mul|div|cmp)|\b(malloc|free|_sbrk)\b'; then
+        bad "floating-point helpers or allocation linked: $(arm-none-eabi-nm "$tmp/image$K.elf" | grep -E '__aeabi_[df]|malloc|free|_sbrk' | head -5)"
+    else
+        ok
+    fi
+    build/host/msisim --imu "$tmp/RIDE.csv" --video "$tmp/RIDE.y4m" --decimate $K \
+        --candump "$tmp/host$K.log" --out "$tmp/host$K.csv" >"$tmp/msisim.err" 2>&1 && ok \
+        || bad "msisim: $(cat "$tmp/msisim.err")"
+    check_run plain$K "$tmp/image$K.elf" "$tmp/host$K.log"
+    check_run icount$K "$tmp/image$K.elf" "$tmp/host$K.log" -icount shift=0
+    n=$(wc -l <"$tmp/host$K.log")
+    [ "$n" -ge 50 ] && ok || bad "only $n candump lines"
+    for id in 4D0 4D1 4D2 4D3; do
+        grep -q " can0 $id#" "$tmp/host$K.log" && ok || bad "no frame with id $id"
+    done
+    echo "test_qemu_bitexact: k=$K: $n candump lines identical (qemu vs msisim)"
+    sed "s/^qemu:/qemu k=$K:/" "$tmp/icount$K.err"
+    grep -q 'instructions per 100 Hz step (incl. VVP frames)' "$tmp/icount$K.err" && ok \
+        || bad "no instruction figure"
+    [ -n "${QEMU_FIGURES_DIR:-}" ] && cp "$tmp/icount$K.err" "$QEMU_FIGURES_DIR/qemu_k$K.txt"
 done
-echo "test_qemu_bitexact: $n candump lines identical (qemu vs msisim)"
-cat "$tmp/icount.err"
-grep -q 'instructions per 100 Hz step (incl. VVP frames)' "$tmp/icount.err" && ok \
-    || bad "no instruction figure"
 finish test_qemu_bitexact

@@ -1,0 +1,104 @@
+/*
+ * stm32f407-helmet firmware: clocks (168 MHz), pins, SysTick, drivers, then
+ * the firmware loop of firmware/app.c on the board port (port.h), camera on,
+ * vvp_k = 2 (QQVGA 160x120 -> 80x60). No allocation, no I/O but the HAL.
+ *
+ * Failures never stop the loop (only the watchdog resets the part):
+ *   clock_init failed  - runs on HSI 16 MHz, CAN left off (its bit timing
+ *                        needs APB1 = 42 MHz), everything else as usual;
+ *   IMU init failed    - retried every second, each failure counted in
+ *                        app.imu_errors (no sample, so no step and no CAN);
+ *   CAN init failed    - every frame dropped (HAL_CAN_BUS_OFF, tx_dropped);
+ *   camera init failed - no frames: MSI_ST_CAM_STALE;
+ *   APP_ERR            - counted (app_errors) and polled again: the only
+ *                        cases are a first sample with |f| < 1 m/s^2 (the
+ *                        next sample retries the start) and a frame size
+ *                        outside the VVP limits (not with QQVGA).
+ * Lost camera frames (port cam_lost) are reported as app.cam_errors in the
+ * HEARTBEAT frame.
+ */
+#include <stdint.h>
+
+#include "../../firmware/app.h"
+#include "board.h"
+#include "bxcan.h"
+#include "clock.h"
+#include "iwdg.h"
+#include "port.h"
+
+#define IMU_RETRY_US 1000000
+#define HSI_HZ 16000000u
+
+static app_t app;
+static hal_stm32f4_t port;
+
+/* Health of the start-up, for a debugger. */
+volatile int boot_clock_rc, boot_imu_rc, boot_cam_rc, boot_can_rc, boot_iwdg_rc;
+volatile uint32_t app_errors;
+
+static void inc(uint32_t *c)
+{
+    if (*c != UINT32_MAX) {
+        (*c)++;
+    }
+}
+
+int main(void)
+{
+    gpio_regs_t *const gpio[5] = {GPIOA, GPIOB, GPIOC, GPIOD, GPIOE};
+    app_config_t c;
+    hal_t h;
+    int64_t next_imu_try = 0;
+
+    boot_clock_rc = clock_init(RCC, FLASH_R);
+    (void)port_time_init(boot_clock_rc == CLOCK_OK ? CLOCK_HCLK_HZ : HSI_HZ);
+    board_pins_init(RCC, gpio);
+    boot_iwdg_rc = iwdg_start(IWDG, 100u);
+
+    port_init(&port);
+    boot_imu_rc = port_imu_start(&port);
+    iwdg_kick(IWDG);
+    boot_can_rc = boot_clock_rc == CLOCK_OK ? port_can_start(&port) : BXCAN_ERR_INIT;
+    iwdg_kick(IWDG);
+    boot_cam_rc = port_cam_start(&port);
+    port_bind(&port, &h);
+
+    app_config_default(&c);
+    c.camera = 1;
+    c.vvp_k = 2;
+    if (app_init(&app, &c) != 0) {
+        for (;;) { /* configuration refused: constant, cannot recover */
+        }
+    }
+    if (boot_imu_rc != 0) {
+        inc(&app.imu_errors);
+        next_imu_try = port_now_us() + IMU_RETRY_US;
+    }
+
+    for (;;) {
+        int rc = app_poll(&app, &h);
+        iwdg_kick(IWDG);
+        if (rc == APP_ERR) {
+            if (app_errors != UINT32_MAX) {
+                app_errors++;
+            }
+        }
+        app.cam_errors = port.cam_lost;
+        if (!port.imu_on && port_now_us() >= next_imu_try) {
+            if (port_imu_start(&port) != 0) {
+                inc(&app.imu_errors);
+            }
+            next_imu_try = port_now_us() + IMU_RETRY_US;
+            iwdg_kick(IWDG);
+        }
+        if (rc == APP_IDLE) {
+            /* Sleep unless a sample came in meanwhile (WFI wakes on a
+             * pending interrupt even with PRIMASK set). */
+            __asm__ volatile("cpsid i" ::: "memory");
+            if (!port_imu_pending(&port)) {
+                __asm__ volatile("wfi");
+            }
+            __asm__ volatile("cpsie i" ::: "memory");
+        }
+    }
+}
