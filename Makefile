@@ -39,7 +39,7 @@ DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 
 TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
-              $(B)/tests/board/test_drivers
+              $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
                 tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh
@@ -65,7 +65,7 @@ $(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	$(HOSTCC) -o $@ $< $(LIB_SRC) -lm
 
 # board drivers against fake register files (host)
-$(B)/tests/board/test_drivers: tests/board/test_drivers.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
+$(B)/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ $< $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,$(wildcard hal/stm32f4/*.c)) -lm
 
