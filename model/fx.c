@@ -35,6 +35,35 @@ uint32_t fx_isqrt64(uint64_t x)
     return (uint32_t)root;
 }
 
+uint16_t fx_isqrt32(uint32_t x)
+{
+    uint32_t rem = x, root = 0, bit;
+    if (x == 0) {
+        return 0;
+    }
+#if defined(__GNUC__)
+    bit = (uint32_t)1 << ((unsigned)(31 - __builtin_clz(x)) & ~1u);
+#else
+    bit = (uint32_t)1 << 30;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+#endif
+    while (bit != 0) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    if (rem > root && root < 65535u) { /* round to nearest, as fx_isqrt64 */
+        root++;
+    }
+    return (uint16_t)root;
+}
+
 #define CORDIC_N 30
 
 /* atan(2^-i) in Q3.29, i = 0..29. */

@@ -166,6 +166,7 @@ static inline int64_t fx_divr64(int64_t n, int64_t d)
 
 /* round(sqrt(x)), exact to the nearest integer. */
 uint32_t fx_isqrt64(uint64_t x);
+uint16_t fx_isqrt32(uint32_t x); /* round(sqrt(x)), 32-bit arithmetic only */
 
 /* CORDIC. Angles in Q3.29 radians, vectors in any consistent scale.
  * fx_atan2(y, x): angle of (x, y) in (-pi, pi]; 0 for (0, 0). Error below

@@ -90,7 +90,62 @@ static const int64_t vvp_bsin[VVP_NB + 1] = {
     8928709305883LL, 8662806881994LL,
 };
 
-#define M_FRAC_SHIFT 28 /* M = sqrt(m2 << 28): Q.14 */
+/* The same boundaries in Q.14, for a 32-bit first test (see ge()). */
+static const int16_t vvp_bcos14[VVP_NB + 1] = {
+    14260, 14117, 13970, 13818, 13662, 13502, 13338, 13170, 12998, 12822,
+    12642, 12458, 12271, 12080, 11885, 11686, 11484, 11278, 11069, 10856,
+    10641, 10422, 10199, 9974, 9746, 9514, 9280, 9043, 8803, 8561,
+    8316, 8068, 7818, 7565, 7311, 7053, 6794, 6533, 6270, 6005,
+    5738, 5469, 5199, 4927, 4653, 4378, 4102, 3825, 3546, 3266,
+    2986, 2704, 2422, 2139, 1855, 1570, 1285, 1000, 715, 429,
+    143, -143, -429, -715, -1000, -1285, -1570, -1855, -2139, -2422,
+    -2704, -2986, -3266, -3546, -3825, -4102, -4378, -4653, -4927, -5199,
+    -5469, -5738, -6005, -6270, -6533, -6794, -7053, -7311, -7565, -7818,
+    -8068, -8316, -8561, -8803, -9043, -9280, -9514, -9746, -9974, -10199,
+    -10422, -10641, -10856, -11069, -11278, -11484, -11686, -11885, -12080, -12271,
+    -12458, -12642, -12822, -12998, -13170, -13338, -13502, -13662, -13818, -13970,
+    -14117, -14260,
+};
+static const int16_t vvp_bsin14[VVP_NB + 1] = {
+    8068, 8316, 8561, 8803, 9043, 9280, 9514, 9746, 9974, 10199,
+    10422, 10641, 10856, 11069, 11278, 11484, 11686, 11885, 12080, 12271,
+    12458, 12642, 12822, 12998, 13170, 13338, 13502, 13662, 13818, 13970,
+    14117, 14260, 14399, 14533, 14663, 14788, 14909, 15025, 15137, 15244,
+    15346, 15444, 15537, 15626, 15709, 15788, 15862, 15931, 15996, 16055,
+    16110, 16159, 16204, 16244, 16279, 16309, 16333, 16353, 16368, 16378,
+    16383, 16383, 16378, 16368, 16353, 16333, 16309, 16279, 16244, 16204,
+    16159, 16110, 16055, 15996, 15931, 15862, 15788, 15709, 15626, 15537,
+    15444, 15346, 15244, 15137, 15025, 14909, 14788, 14663, 14533, 14399,
+    14260, 14117, 13970, 13818, 13662, 13502, 13338, 13170, 12998, 12822,
+    12642, 12458, 12271, 12080, 11885, 11686, 11484, 11278, 11069, 10856,
+    10641, 10422, 10199, 9974, 9746, 9514, 9280, 9043, 8803, 8561,
+    8316, 8068,
+};
+
+/* Even shift s of m2 = gx^2 + gr^2 before the square root, the largest that
+ * keeps m2 2^s below 2^32 for the k in use (m2 <= 2 (1020 k^2)^2), so the
+ * magnitude M = round(sqrt(m2 2^s)) (Q(s/2)) is a 32-bit square root.
+ * s = 10, 6, 4, 2 for k = 1..4; k >= 5 shifts right (s < 0), dropping the
+ * lowest bits of m2 (a relative change below 1e-9 of M). */
+static int m_shift(int k)
+{
+    uint64_t m2max = (uint64_t)1020 * (uint64_t)(k * k);
+    int s = 0;
+    m2max = 2 * m2max * m2max;
+    while ((m2max << (s + 2)) < ((uint64_t)1 << 32) && s < 28) {
+        s += 2;
+    }
+    while (s <= 0 && (s == 0 ? m2max : (m2max >> -s)) >= ((uint64_t)1 << 32)) {
+        s -= 2;
+    }
+    return s;
+}
+
+static uint32_t mag(const vvp_t *v, uint64_t m2)
+{
+    uint64_t x = v->m_shift >= 0 ? m2 << v->m_shift : m2 >> -v->m_shift;
+    return fx_isqrt32((uint32_t)x);
+}
 
 void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
 {
@@ -111,6 +166,7 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
     v->c.height = c->height;
     v->c.k = c->k;
     v->c.border = c->border;
+    v->m_shift = (int8_t)m_shift(c->k);
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
     v->in_frame = 0;
@@ -134,9 +190,20 @@ int vvp_frame_begin(vvp_t *v)
     return VVP_OK;
 }
 
-/* theta(gx, gr) >= boundary j */
+/* theta(gx, gr) >= boundary j, exactly. First in 32 bits with the Q.14
+ * table: its rounding moves the test by at most (|gx| + |gr|) / 2 (|gx|,
+ * |gr| < 2^16, so nothing overflows); only inside that margin does the
+ * exact Q.44 test decide. */
 static int ge(int32_t gx, int32_t gr, int j)
 {
+    int32_t d = gx * (int32_t)vvp_bcos14[j] - gr * (int32_t)vvp_bsin14[j];
+    int32_t tol = ((gx < 0 ? -gx : gx) + (gr < 0 ? -gr : gr)) / 2 + 1;
+    if (d > tol) {
+        return 1;
+    }
+    if (d < -tol) {
+        return 0;
+    }
     return (int64_t)gx * vvp_bcos[j] - (int64_t)gr * vvp_bsin[j] >= 0;
 }
 
@@ -168,7 +235,7 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
             hi = mid;
         }
     }
-    v->sum[lo] += fx_isqrt64(m2 << M_FRAC_SHIFT);
+    v->sum[lo] += mag(v, m2);
     v->cnt[lo]++;
 }
 
@@ -257,7 +324,7 @@ int vvp_frame_end(vvp_t *v, vvp_result_t *out)
      * sum(M) - n min M, exactly. */
     den = 0;
     if (v->m2max > v->m2min) {
-        mmin = fx_isqrt64(v->m2min << M_FRAC_SHIFT);
+        mmin = mag(v, v->m2min);
         for (j = 0; j < VVP_NB; j++) {
             w = v->sum[j] - (uint64_t)v->cnt[j] * mmin;
             /* three heaviest; equal weights: the smaller angle first

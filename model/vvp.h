@@ -71,6 +71,7 @@ typedef struct {
 typedef struct {
     vvp_config_t c;
     uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
+    int8_t m_shift;              /* m2 shift before the square root (vvp.c) */
     uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
     uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
     uint16_t in_rows;            /* input rows received in this frame */
