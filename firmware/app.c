@@ -129,7 +129,7 @@ static void can_schedule(app_t *a, const hal_t *h)
         s.msi[0] = a->out.msi[0];
         s.msi[1] = a->out.msi[1];
         s.theta_vv = a->theta_vv;
-        s.theta_g = a->out.theta_g;
+        s.theta_g = svc_theta_g(&a->out);
         s.dv[0] = a->out.dv_norm[0];
         s.dv[1] = a->out.dv_norm[1];
         s.status = a->status;

@@ -91,7 +91,7 @@ void engine_step(engine_t *e, const double f[3], const double w[3],
             out->msi[j] = fxc_to(o.msi[j], FX_PCT_FRAC);
             out->dv_norm[j] = fxc_to(o.dv_norm[j], FX_ACC_FRAC);
         }
-        out->theta_g = fxc_to(o.theta_g, FX_DEG_FRAC);
+        out->theta_g = fxc_to(svc_theta_g(&o), FX_DEG_FRAC);
         for (i = 0; i < 3; i++) {
             out->g[i] = fxc_to(o.g[i], FX_ACC_FRAC);
         }

@@ -488,7 +488,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         }
         y->t = m->hal.last_t;
         y->theta_vv = fxc_to(a->theta_vv, FX_DEG_FRAC);
-        y->theta_g = fxc_to(a->out.theta_g, FX_DEG_FRAC);
+        y->theta_g = fxc_to(svc_theta_g(&a->out), FX_DEG_FRAC);
         for (i = 0; i < 2; i++) {
             y->msi[i] = fxc_to(a->out.msi[i], FX_PCT_FRAC);
             y->dv[i] = fxc_to(a->out.dv_norm[i], FX_ACC_FRAC);

@@ -136,11 +136,31 @@ int32_t fx_atan2(int32_t y, int32_t x)
     return z;
 }
 
+/* |ang| < 0.1 rad: Taylor series to b^6, error below 3e-11 plus a few
+ * LSB of rounding; much cheaper than 30 CORDIC steps (the complementary
+ * filter's per-step correction angle is always this small). */
+#define SMALL_ANG ((int32_t)53687091) /* 0.1 rad in Q3.29 */
+
+static void sincos_small(int32_t ang, int32_t *c, int32_t *s)
+{
+    int64_t b = (int64_t)ang * 2; /* Q2.30 */
+    int64_t b2 = fx_rshr64(b * b, 30), b3 = fx_rshr64(b2 * b, 30);
+    int64_t b4 = fx_rshr64(b2 * b2, 30), b5 = fx_rshr64(b4 * b, 30);
+    int64_t b6 = fx_rshr64(b4 * b2, 30);
+    *s = (int32_t)(b - fx_divr64(b3, 6) + fx_divr64(b5, 120));
+    *c = (int32_t)(FX_ONE_UNIT - fx_rshr64(b2, 1) + fx_divr64(b4, 24) - fx_divr64(b6, 720));
+}
+
 void fx_sincos(int32_t ang, int32_t *c, int32_t *s)
 {
     int64_t a = ang;
     int32_t xi = CORDIC_GAIN_INV, yi = 0, z;
     int neg = 0, i;
+
+    if (ang > -SMALL_ANG && ang < SMALL_ANG) {
+        sincos_small(ang, c, s);
+        return;
+    }
 
     /* Reduce to [-pi, pi], then to [-pi/2, pi/2] by a half turn. */
     while (a > FX_PI_ANG) {

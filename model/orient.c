@@ -44,6 +44,25 @@ void orient_qnormalize(int32_t q[4], uint32_t *sat)
             m = a;
         }
     }
+    /* Fast path, the normal case (|q|^2 = 1 + e with |e| < 2^-12 after a
+     * gyro step below 3.5 rad/s or a tilt correction): one Newton step
+     * q * (3 - |q|^2)/2 leaves |q|^2 - 1 below 0.75 e^2 < 5e-8, with no
+     * square root and no division. Larger |e| (fast rotations, start-up)
+     * takes the exact path below. */
+    if (m <= ((uint32_t)1 << 30) + ((uint32_t)1 << 26)) {
+        int64_t x = 0, e;
+        for (i = 0; i < 4; i++) {
+            x += (int64_t)q[i] * q[i]; /* Q.60, < 4.6 * 2^60 */
+        }
+        e = fx_rshr64(x, 30) - ONE; /* Q2.30 */
+        if (e > -((int64_t)1 << 18) && e < ((int64_t)1 << 18)) {
+            int32_t f = (int32_t)(ONE - fx_rshr64(e, 1)); /* (3 - |q|^2)/2 */
+            for (i = 0; i < 4; i++) {
+                q[i] = (int32_t)fx_rshr64((int64_t)q[i] * f, 30);
+            }
+            return;
+        }
+    }
     if (m == 0) {
         q[0] = ONE;
         q[1] = q[2] = q[3] = 0;

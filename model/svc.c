@@ -196,6 +196,11 @@ static int64_t clamp_unit(int64_t x)
     return x < 0 ? 0 : (x > one ? one : x);
 }
 
+int32_t svc_theta_g(const svc_output_t *out)
+{
+    return fx_ang_to_deg(fx_atan2(out->g[1], out->g[0]));
+}
+
 int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out)
 {
     const svc_coef_t *c = &m->c;
@@ -226,7 +231,6 @@ int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out)
         a[i] = fx_sub(in->f[i], g[i], sat);                   /* a = f - g */
         out->g[i] = g[i];
     }
-    out->theta_g = fx_ang_to_deg(fx_atan2(g[1], g[0]));
     out->flags = 0;
     orient_step_angle(ws, c->k_dt, wsdt, sat);
 

@@ -78,7 +78,6 @@ typedef struct {
 typedef struct {
     int32_t msi[SVC_NMODELS];     /* Q8.23 %, in [0, P] */
     int32_t dv_norm[SVC_NMODELS]; /* Q10.21 m/s^2, |v_s - v_hat_s| */
-    int32_t theta_g;              /* Q9.22 deg, atan2(g_y, g_x) in (-180, 180] */
     int32_t g[3];                 /* Q10.21 m/s^2, head-frame gravity (up) */
     uint32_t flags;               /* SVC_FLAG_* */
 } svc_output_t;
@@ -139,6 +138,11 @@ int svc_start(svc_t *m, const int32_t f0[3], int32_t theta_vv);
 /* One 10 ms step; see the header comment for timing. Returns SVC_OK, or
  * SVC_EPARAM if the model was not started. */
 int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out);
+
+/* theta_g = atan2(g_y, g_x) of an output's gravity, Q9.22 deg in
+ * (-180, 180]. Not part of svc_step(): callers compute it when they need it
+ * (the firmware only every CAN cycle; it costs a CORDIC). */
+int32_t svc_theta_g(const svc_output_t *out);
 
 /* Saturation events counted since svc_init (0 in normal operation). */
 static inline uint32_t svc_saturations(const svc_t *m) { return m->sat; }

@@ -389,7 +389,10 @@ static void test_saturation_counted(void)
         for (j = 0; j < 2; j++) {
             if (o.msi[j] < 0 || o.msi[j] > p.P) bad++;
         }
-        if (o.theta_g <= -(180 << FX_DEG_FRAC) || o.theta_g > (180 << FX_DEG_FRAC)) bad++;
+        {
+            int32_t th = svc_theta_g(&o);
+            if (th <= -(180 << FX_DEG_FRAC) || th > (180 << FX_DEG_FRAC)) bad++;
+        }
     }
     printf("  inputs at the Q-format limits for 2000 s: %u saturation events counted\n",
            svc_saturations(&m));

@@ -17,7 +17,7 @@
  * (cam->error set).
  *
  * Pixel format: bpp = 1 for a sensor that outputs Y8; bpp = 2 for YUV422
- * with Y first (YUYV, the OV7670 default order): the STM32F407 DCMI cannot
+ * with Y first (YUYV order, as ov7670.c sets TSLB and COM13): the STM32F407 DCMI cannot
  * drop bytes, so dcmi_row copies the even bytes into a luma row.
  *
  * The ring must be word-aligned and in SRAM1/SRAM2 (DMA2 cannot reach the

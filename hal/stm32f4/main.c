@@ -24,6 +24,7 @@
 #include "bxcan.h"
 #include "clock.h"
 #include "iwdg.h"
+#include "ov7670.h" /* camera sensor bring-up (ov7670.c, sccb.c) */
 #include "port.h"
 
 #define IMU_RETRY_US 1000000
@@ -35,6 +36,8 @@ static hal_stm32f4_t port;
 /* Health of the start-up, for a debugger. */
 volatile int boot_clock_rc, boot_imu_rc, boot_cam_rc, boot_can_rc, boot_iwdg_rc;
 volatile uint32_t app_errors;
+volatile int boot_sensor_rc;      /* camera sensor: OV7670_OK or error */
+uint16_t boot_sensor_id;          /* PID << 8 | VER as read (0x7673) */
 
 static void inc(uint32_t *c)
 {
@@ -60,6 +63,13 @@ int main(void)
     iwdg_kick(IWDG);
     boot_can_rc = boot_clock_rc == CLOCK_OK ? port_can_start(&port) : BXCAN_ERR_INIT;
     iwdg_kick(IWDG);
+    /* ---- camera sensor (ov7670.c): XCLK on PA8, SCCB on I2C1 PB8/PB9, reset,
+     * PID/VER check, QQVGA YUYV table; before the DCMI starts. A failure
+     * (OV7670_ERR_ID / SCCB_ERR_*, in boot_sensor_rc) leaves the DCMI
+     * running without frames: MSI_ST_CAM_STALE. ---- */
+    boot_sensor_rc = ov7670_board_init(RCC, GPIOA, GPIOB, I2C1, port_delay_us, &boot_sensor_id);
+    iwdg_kick(IWDG);
+    /* ---- end camera sensor ---- */
     boot_cam_rc = port_cam_start(&port);
     port_bind(&port, &h);
 
