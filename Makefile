@@ -30,7 +30,7 @@ MODEL_SRC := $(wildcard model/*.c)
 MODEL_HDR := $(wildcard model/*.h)
 HOST_SRC  := host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
              host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c \
-             host_sim/errmsg.c
+             host_sim/errmsg.c host_sim/stats.c
 HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h firmware/*.h hal/*.h hal/linux/*.h)
 FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_socket.c \
              host_sim/candump_parse.c
@@ -149,9 +149,10 @@ $(B)/bench_vvp: tests/bench/bench_vvp.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) $(WARN) -O2 -o $@ $< $(LIB_SRC) -lm
 
-bench: $(B)/bench_model $(B)/bench_vvp
+bench: deps all $(B)/bench_model $(B)/bench_vvp
 	@$(B)/bench_model
 	@$(B)/bench_vvp
+	@tests/bench/bench_msisim.sh
 
 clean:
 	rm -rf build
