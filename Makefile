@@ -37,12 +37,13 @@ FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_
 LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 
-TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon
+TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
               $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
-                tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh
+                tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh \
+                tests/test_msistudy.sh
 
 .PHONY: all demo test bench deps clean
 
@@ -55,6 +56,10 @@ $(B)/msisim: host_sim/msisim.c $(LIB_SRC) $(DEPS_H)
 $(B)/msimon: host_sim/msimon.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ host_sim/msimon.c $(LIB_SRC) -lm
+
+$(B)/msistudy: host_sim/msistudy.c host_sim/stats.c host_sim/stats.h
+	@mkdir -p $(@D)
+	$(HOSTCC) -o $@ host_sim/msistudy.c host_sim/stats.c -lm
 
 $(B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
 	@mkdir -p $(@D)
