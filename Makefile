@@ -37,13 +37,13 @@ FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_
 LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 
-TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy
+TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy $(B)/ridegen
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
               $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
                 tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh \
-                tests/test_msistudy.sh
+                tests/test_msistudy.sh tests/test_ridegen.sh
 
 .PHONY: all demo test bench deps clean
 
@@ -56,6 +56,10 @@ $(B)/msisim: host_sim/msisim.c $(LIB_SRC) $(DEPS_H)
 $(B)/msimon: host_sim/msimon.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ host_sim/msimon.c $(LIB_SRC) -lm
+
+$(B)/ridegen: host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
+	@mkdir -p $(@D)
+	$(HOSTCC) -o $@ host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c -lm
 
 $(B)/msistudy: host_sim/msistudy.c host_sim/stats.c host_sim/stats.h
 	@mkdir -p $(@D)
@@ -138,21 +142,11 @@ test: deps
 	@tests/run.sh $(UNIT_TESTS) $(SCRIPT_TESTS)
 
 DEMO_DIR := build/demo
+DEMO_DEPS += gnuplot-nox
 demo:
 	@tests/deps.sh $(DEMO_DEPS)
 	@$(MAKE) --no-print-directory all
-	@mkdir -p $(DEMO_DIR)
-	@echo "demo: generating a 25 min synthetic wheelchair slalom ride (20 min driving, 5 min stopped)"
-	@$(B)/synthride --minutes 25 --drive-minutes 20 --seed 1 -o $(DEMO_DIR)/ride_imu.csv
-	@echo "demo: running both models (fixed point) -> $(DEMO_DIR)/ride_msi.csv"
-	@$(B)/msisim --imu $(DEMO_DIR)/ride_imu.csv --out $(DEMO_DIR)/ride_msi.csv
-	@echo "demo: same ride on the double-precision reference -> $(DEMO_DIR)/ride_msi_double.csv"
-	@$(B)/msisim --imu $(DEMO_DIR)/ride_imu.csv --out $(DEMO_DIR)/ride_msi_double.csv --engine double
-	@awk -F, 'NR>1 && ($$1*100)%30000==0 {printf "  t=%6.0f s  MSI SVC %7.3f %%  SVC-VV %7.3f %%  theta_g %7.2f deg\n",$$1,$$4,$$5,$$3}' $(DEMO_DIR)/ride_msi.csv
-
-$(B)/bench_vvp: tests/bench/bench_vvp.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) -O2 -o $@ $< $(LIB_SRC) -lm
+	@tests/demo/demo.sh $(DEMO_DIR)
 
 bench: deps all $(B)/bench_model $(B)/bench_vvp
 	@$(B)/bench_model

@@ -7,7 +7,7 @@ if (!exists("dir")) dir = "build/demo"
 set datafile separator ","
 set key top left box opaque
 set grid
-set terminal svg size 900,420 dynamic font "sans,12" background rgb "white"
+set terminal svg size 900,420 dynamic font "sans,12" background rgb "white" noenhanced
 
 set output dir."/msi.svg"
 set title "Predicted motion sickness incidence"

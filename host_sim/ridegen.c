@@ -1,0 +1,554 @@
+/*
+ * ridegen: synthetic ride of the paper's study (host only). Writes a head
+ * IMU recording (CSV, INTERFACES.md section 2) and optionally a head-camera
+ * video (Y4M Cmono, section 3) for the LAD or WAD riding condition.
+ *
+ * Path. Four rotation centres C0..C3 on a line, 2.5 m apart (X = 0, 2.5,
+ * 5, 7.5 m; the loop spans 10 m x 2.5 m inside the 12.5 m x 6 m room), turn
+ * radius R = 1.25 m, so neighbouring circles touch. One loop is eight half
+ * circles: out over C0 (right), C1 (left), C2 (right), C3 (left), around C3
+ * (left) and back over C2 (right), C1 (left), C0 (right): every circle is
+ * driven once in full, two clockwise and two counter-clockwise, so left and
+ * right turns are equal (half-turn counts never differ by more than one).
+ * Loop length 8 pi R = 31.4 m. The curvature changes sign at the touching
+ * points through a 0.4 m raised-cosine transition (finite jerk); heading is
+ * its exact integral.
+ *
+ * Speed. Raised-cosine ramp from 0 to V in 6 s, cruise, ramp down to 0 in
+ * the last 6 s of driving (--drive-minutes), then stopped. V is the largest
+ * speed with V <= 1.67 m/s (6 km/h) and V^2 / R <= 0.95 * 1.7 m/s^2
+ * (1.43 m/s); the horizontal speed and |a| = |(dv/dt, v^2 kappa)| are
+ * checked at every IMU sample, and generation fails if a limit is broken.
+ *
+ * Head (relative to the chair): roll away from the turn (passive response,
+ * -3 deg per m/s^2 of lateral acceleration, 0.2 s lag), pitch with the
+ * longitudinal acceleration (2 deg per m/s^2, 0.2 s lag), seeded smooth
+ * random roll/pitch/yaw (sum of sinusoids) and occasional glances (yaw);
+ * WAD adds a constant pitch down of 35 deg (looking at the tablet), smaller
+ * glances. IMU at 100 Hz: w = body rate of the head attitude, f = R^T (a +
+ * g_up), white noise (0.03 m/s^2, 0.004 rad/s) and a seeded constant bias.
+ *
+ * Video (frame i at t = i / fps). LAD: SCENE_ROOM at the true theta_g =
+ * atan2(g_y, g_x) of the head attitude, shift = -3 m x (chair heading + head
+ * yaw) so the room pans as the chair turns (a wall about 3 m away). WAD: the
+ * tablet is fixed to the head, so SCENE_TABLET at a constant theta_g of 90
+ * fills the lower 80 % of the frame; the top 20 % rows show the room at the
+ * true theta_g (the part of the room visible above the tablet).
+ *
+ * Deterministic: the same options give byte-identical files.
+ * Summary on stderr: max speed, max |a|, completed left / right half turns.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ref/svc_ref.h"
+#include "scene.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+#define TURN_R 1.25          /* m */
+#define TRANS_L 0.4          /* m, curvature transition length */
+#define V_MAX 1.67           /* m/s */
+#define A_MAX 1.7            /* m/s^2 */
+#define RAMP_S 6.0           /* s */
+#define IMU_DT 0.01          /* s */
+#define WALL_D 3.0           /* m, pan distance */
+#define WAD_PITCH (-35.0 * DEG)
+#define WAD_ROOM_FRAC 0.2
+
+enum { LAD = 0, WAD = 1 };
+
+/* Half-circle turn directions of one loop: +1 left (CCW from above), -1 right. */
+static const int loop_sign[8] = {-1, +1, -1, +1, +1, -1, +1, -1};
+
+typedef struct {
+    int cond;
+    double total_s, drive_s, V;
+    double ph[12], amp[12];
+    double bias_f[3], bias_w[3];
+    uint64_t rng;
+} ride_t;
+
+static uint64_t next_u64(uint64_t *x) /* xorshift64* */
+{
+    *x ^= *x >> 12;
+    *x ^= *x << 25;
+    *x ^= *x >> 27;
+    return *x * 0x2545F4914F6CDD1DULL;
+}
+
+static double uniform(uint64_t *x)
+{
+    return ((double)(next_u64(x) >> 11) + 0.5) / 9007199254740992.0;
+}
+
+static double gauss(uint64_t *x)
+{
+    double u = uniform(x), v = uniform(x);
+    return sqrt(-2.0 * log(u)) * cos(2.0 * PI * v);
+}
+
+/* ---- speed and arc length (analytic) ---- */
+
+static double speed(const ride_t *r, double t)
+{
+    double T = r->drive_s, v = r->V;
+    if (t <= 0 || t >= T) {
+        return 0;
+    }
+    if (t < RAMP_S) {
+        v *= 0.5 - 0.5 * cos(PI * t / RAMP_S);
+    }
+    if (t > T - RAMP_S) {
+        v *= 0.5 - 0.5 * cos(PI * (T - t) / RAMP_S);
+    }
+    return v;
+}
+
+static double accel_long(const ride_t *r, double t)
+{
+    double T = r->drive_s, a = 0;
+    if (t <= 0 || t >= T) {
+        return 0;
+    }
+    if (t < RAMP_S) {
+        a = r->V * 0.5 * PI / RAMP_S * sin(PI * t / RAMP_S);
+        if (t > T - RAMP_S) { /* overlapping ramps (very short drive) */
+            a = a * (0.5 - 0.5 * cos(PI * (T - t) / RAMP_S)) -
+                r->V * (0.5 - 0.5 * cos(PI * t / RAMP_S)) * 0.5 * PI / RAMP_S *
+                    sin(PI * (T - t) / RAMP_S);
+        }
+    } else if (t > T - RAMP_S) {
+        a = -r->V * 0.5 * PI / RAMP_S * sin(PI * (T - t) / RAMP_S);
+    }
+    return a;
+}
+
+/* integral of v over [0, t] for the ramp-up / cruise / ramp-down shape */
+static double ramp_int(double V, double t) /* integral of V(0.5-0.5cos(pi x/T)) */
+{
+    return V * (0.5 * t - 0.5 * RAMP_S / PI * sin(PI * t / RAMP_S));
+}
+
+static double arclen(const ride_t *r, double t)
+{
+    double T = r->drive_s, V = r->V, s;
+    if (t <= 0 || T <= 0) {
+        return 0;
+    }
+    if (T < 2 * RAMP_S) { /* degenerate: numeric (Simpson, fine grid) */
+        int n = 2000, i;
+        double h, sum = 0, te = t < T ? t : T;
+        h = te / n;
+        for (i = 0; i <= n; i++) {
+            double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+            sum += w * speed(r, i * h);
+        }
+        return sum * h / 3;
+    }
+    if (t > T) {
+        t = T;
+    }
+    if (t <= RAMP_S) {
+        return ramp_int(V, t);
+    }
+    s = ramp_int(V, RAMP_S);
+    if (t <= T - RAMP_S) {
+        return s + V * (t - RAMP_S);
+    }
+    s += V * (T - 2 * RAMP_S);
+    /* ramp down: v = V(0.5 - 0.5 cos(pi (T - x)/RAMP_S)), x in [T-RAMP_S, t] */
+    return s + ramp_int(V, RAMP_S) - ramp_int(V, T - t);
+}
+
+/* ---- path geometry: curvature and heading as functions of arc length ---- */
+
+static int seg_sign(long i)
+{
+    long k = i % 8;
+    if (k < 0) {
+        k += 8;
+    }
+    return loop_sign[k];
+}
+
+/* curvature (1/m, + = left) and heading (rad, integral of curvature) at s */
+static void path_at(double s, double *kappa, double *psi)
+{
+    const double L = PI * TURN_R, h = TRANS_L / 2;
+    long i = (long)floor(s / L), ib;
+    double u = s - (double)i * L, x, a, b, k, p;
+    long loops = i / 8; /* each loop nets zero heading */
+    long j;
+    /* step-curvature heading: sum of complete segments of this loop */
+    p = 0;
+    for (j = loops * 8; j < i; j++) {
+        p += seg_sign(j) * PI;
+    }
+    p += seg_sign(i) * u / TURN_R;
+    k = seg_sign(i) / TURN_R;
+    /* nearest boundary */
+    ib = (u < L / 2) ? i : i + 1;
+    x = s - (double)ib * L;
+    a = seg_sign(ib - 1) / TURN_R;
+    b = seg_sign(ib) / TURN_R;
+    if (ib > 0 && fabs(x) < h && a != b) {
+        double z = PI * (x + h) / (2 * h);
+        k = a + (b - a) * 0.5 * (1 - cos(z));
+        p += (b - a) * ((x + h) / 2 - h / PI * sin(z) - (x > 0 ? x : 0));
+    }
+    *kappa = k;
+    *psi = p;
+}
+
+/* Chair heading (rad), yaw rate (rad/s), lateral acceleration (m/s^2, + left) */
+static void chair(const ride_t *r, double t, double *psi, double *yr,
+                  double *alat)
+{
+    double k, v = speed(r, t);
+    path_at(arclen(r, t), &k, psi);
+    *yr = v * k;
+    *alat = v * v * k;
+}
+
+static void qaxis(double ang, int axis, double q[4])
+{
+    q[0] = cos(ang / 2);
+    q[1] = q[2] = q[3] = 0;
+    q[1 + axis] = sin(ang / 2);
+}
+
+/* head angles relative to the chair (rad): roll about z, pitch about x, yaw about y */
+static void head_angles(const ride_t *r, double t, double *roll, double *pitch,
+                        double *yaw)
+{
+    const double *a = r->amp, *p = r->ph, lag = 0.2;
+    double psi, yr, alat, along, glance, gscale = r->cond == WAD ? 0.3 : 1.0;
+    chair(r, t - lag, &psi, &yr, &alat);
+    along = accel_long(r, t - lag);
+    glance = sin(2 * PI * t / 37.0 + p[9]);
+    glance = glance * glance * glance * glance * glance; /* rare, large */
+    *roll = -3.0 * DEG * alat + 2.5 * DEG * a[0] * sin(2 * PI * 0.31 * t + p[0]) +
+            1.2 * DEG * a[1] * sin(2 * PI * 0.83 * t + p[1]) +
+            0.4 * DEG * a[2] * sin(2 * PI * 1.7 * t + p[2]) +
+            6 * DEG * gscale * sin(2 * PI * t / 53.0 + p[10]) * glance;
+    *pitch = 2.0 * DEG * along + 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
+             1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
+             0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]) +
+             (r->cond == WAD ? WAD_PITCH : 0.0);
+    *yaw = 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
+           2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
+           30 * DEG * gscale * glance;
+}
+
+/* head attitude (head -> world, world y up); *pan = chair heading + head yaw */
+static void attitude(const ride_t *r, double t, double q[4], double *pan)
+{
+    double ro, pi, ya, psi, yr, alat, qv[4], qy[4], qp[4], qr[4];
+    head_angles(r, t, &ro, &pi, &ya);
+    chair(r, t, &psi, &yr, &alat);
+    qaxis(psi, 1, qv);
+    qaxis(ya, 1, qy);
+    qaxis(pi, 0, qp);
+    qaxis(ro, 2, qr);
+    svc_ref_qmul(qv, qy, q);
+    svc_ref_qmul(q, qp, q);
+    svc_ref_qmul(q, qr, q);
+    if (pan) {
+        *pan = psi + ya;
+    }
+}
+
+static void imu_sample(ride_t *r, double t, double f[3], double w[3])
+{
+    const double h = 1e-4;
+    double q[4], q0[4], q1[4], dq[4], qc[4], acc[3], p4[4], r4[4];
+    double psi, yr, alat, along, k;
+    int i;
+    attitude(r, t, q, NULL);
+    attitude(r, t - h / 2, q0, NULL);
+    attitude(r, t + h / 2, q1, NULL);
+    for (i = 0; i < 4; i++) {
+        dq[i] = (q1[i] - q0[i]) / h;
+    }
+    qc[0] = q[0];
+    qc[1] = -q[1];
+    qc[2] = -q[2];
+    qc[3] = -q[3];
+    svc_ref_qmul(qc, dq, r4); /* w_body = 2 vec(q* dq/dt) */
+    for (i = 0; i < 3; i++) {
+        w[i] = 2 * r4[i + 1];
+    }
+    /* chair acceleration in the world: forward (-sin psi, 0, -cos psi),
+     * left (-cos psi, 0, sin psi) */
+    path_at(arclen(r, t), &k, &psi);
+    (void)yr;
+    along = accel_long(r, t);
+    alat = speed(r, t) * speed(r, t) * k;
+    acc[0] = -along * sin(psi) - alat * cos(psi);
+    acc[1] = 0;
+    acc[2] = -along * cos(psi) + alat * sin(psi);
+    p4[0] = 0;
+    p4[1] = acc[0];
+    p4[2] = acc[1] + 9.81;
+    p4[3] = acc[2];
+    svc_ref_qmul(qc, p4, r4);
+    svc_ref_qmul(r4, q, r4);
+    for (i = 0; i < 3; i++) {
+        f[i] = r4[i + 1] + r->bias_f[i] + 0.03 * gauss(&r->rng);
+        w[i] += r->bias_w[i] + 0.004 * gauss(&r->rng);
+    }
+}
+
+static double true_theta_g(const ride_t *r, double t, double *pan)
+{
+    double q[4], g[3];
+    attitude(r, t, q, pan);
+    svc_ref_gravity(q, g);
+    return atan2(g[1], g[0]) / DEG;
+}
+
+static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
+                      uint64_t seed)
+{
+    int i;
+    memset(r, 0, sizeof *r);
+    r->cond = cond;
+    r->total_s = total_s;
+    r->drive_s = drive_s;
+    r->V = sqrt(0.95 * A_MAX * TURN_R);
+    if (r->V > V_MAX) {
+        r->V = V_MAX;
+    }
+    r->rng = seed * 0x9E3779B97F4A7C15ULL + 0x7654321ULL + (uint64_t)cond;
+    if (r->rng == 0) {
+        r->rng = 1;
+    }
+    for (i = 0; i < 12; i++) {
+        r->ph[i] = 2.0 * PI * uniform(&r->rng);
+        r->amp[i] = 0.5 + uniform(&r->rng);
+    }
+    for (i = 0; i < 3; i++) {
+        r->bias_f[i] = 0.05 * (2.0 * uniform(&r->rng) - 1.0);
+        r->bias_w[i] = 0.003 * (2.0 * uniform(&r->rng) - 1.0);
+    }
+}
+
+static int usage(const char *msg)
+{
+    if (msg) {
+        fprintf(stderr, "ridegen: %s\n", msg);
+    }
+    fprintf(stderr,
+            "usage: ridegen --condition LAD|WAD [--minutes M] [--drive-minutes D]\n"
+            "               [--seed N] [--width W --height H] [--fps F] [--no-video]\n"
+            "               --imu OUT.csv [--video OUT.y4m]\n");
+    return 2;
+}
+
+static int parse_num(const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v) || v < lo || v > hi) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    int cond = -1, width = 320, height = 128, fps = 30, no_video = 0, i;
+    double minutes = 25, drive_min = 20, v;
+    uint64_t seed = 1;
+    const char *imu_path = NULL, *video_path = NULL;
+    ride_t r;
+    FILE *fi, *fv = NULL;
+    long n, k, nframes;
+    double max_v = 0, max_a = 0;
+    long left = 0, right = 0;
+    uint8_t *img = NULL, *room = NULL;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--no-video")) {
+            no_video = 1;
+            continue;
+        }
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(NULL);
+            return 0;
+        }
+        if (!val) {
+            return usage("missing value or unknown option");
+        }
+        i++;
+        if (!strcmp(a, "--condition")) {
+            if (!strcmp(val, "LAD")) {
+                cond = LAD;
+            } else if (!strcmp(val, "WAD")) {
+                cond = WAD;
+            } else {
+                return usage("--condition must be LAD or WAD");
+            }
+        } else if (!strcmp(a, "--minutes")) {
+            if (parse_num(val, 1.0 / 6000, 1e4, &minutes)) {
+                return usage("bad --minutes");
+            }
+        } else if (!strcmp(a, "--drive-minutes")) {
+            if (parse_num(val, 0, 1e4, &drive_min)) {
+                return usage("bad --drive-minutes");
+            }
+        } else if (!strcmp(a, "--seed")) {
+            char *end;
+            errno = 0;
+            seed = strtoull(val, &end, 10);
+            if (errno || end == val || *end || val[0] == '-') {
+                return usage("bad --seed");
+            }
+        } else if (!strcmp(a, "--width") || !strcmp(a, "--height") ||
+                   !strcmp(a, "--fps")) {
+            if (parse_num(val, 1, !strcmp(a, "--fps") ? 1000 : SCENE_MAX_DIM, &v) ||
+                v != floor(v)) {
+                return usage("bad --width, --height or --fps");
+            }
+            if (a[2] == 'w') {
+                width = (int)v;
+            } else if (a[2] == 'h') {
+                height = (int)v;
+            } else {
+                fps = (int)v;
+            }
+        } else if (!strcmp(a, "--imu")) {
+            imu_path = val;
+        } else if (!strcmp(a, "--video")) {
+            video_path = val;
+        } else {
+            return usage("unknown option");
+        }
+    }
+    if (cond < 0) {
+        return usage("--condition is required");
+    }
+    if (!imu_path) {
+        return usage("--imu is required");
+    }
+    if (no_video) {
+        video_path = NULL;
+    }
+    ride_init(&r, cond, minutes * 60.0, drive_min * 60.0, seed);
+
+    fi = fopen(imu_path, "w");
+    if (!fi) {
+        fprintf(stderr, "ridegen: %s: %s\n", imu_path, strerror(errno));
+        return 3;
+    }
+    n = (long)floor(r.total_s / IMU_DT + 0.5);
+    fprintf(fi, "t,ax,ay,az,wx,wy,wz\n");
+    for (k = 0; k < n; k++) {
+        double t = k * IMU_DT, f[3], w[3], sp, al, kap, psi, a;
+        imu_sample(&r, t, f, w);
+        sp = speed(&r, t);
+        path_at(arclen(&r, t), &kap, &psi);
+        al = accel_long(&r, t);
+        a = sqrt(al * al + sp * sp * kap * sp * sp * kap);
+        if (sp > max_v) {
+            max_v = sp;
+        }
+        if (a > max_a) {
+            max_a = a;
+        }
+        fprintf(fi, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, f[0], f[1],
+                f[2], w[0], w[1], w[2]);
+    }
+    if (fclose(fi)) {
+        fprintf(stderr, "ridegen: %s: write error\n", imu_path);
+        return 3;
+    }
+    {
+        double tend = n > 0 ? (n - 1) * IMU_DT : 0;
+        long segs = (long)floor(arclen(&r, tend) / (PI * TURN_R)), j;
+        for (j = 0; j < segs; j++) {
+            if (seg_sign(j) > 0) {
+                left++;
+            } else {
+                right++;
+            }
+        }
+    }
+    if (max_v > V_MAX + 1e-9 || max_a > A_MAX + 1e-9) {
+        fprintf(stderr, "ridegen: limit violated: speed %.3f m/s, |a| %.3f m/s^2\n",
+                max_v, max_a);
+        return 1;
+    }
+
+    if (video_path) {
+        scene_opts_t so;
+        size_t npix = (size_t)width * (size_t)height;
+        int room_rows = (int)floor(WAD_ROOM_FRAC * height + 0.5);
+        fv = strcmp(video_path, "-") ? fopen(video_path, "wb") : stdout;
+        if (!fv) {
+            fprintf(stderr, "ridegen: %s: %s\n", video_path, strerror(errno));
+            return 3;
+        }
+        img = malloc(npix);
+        room = malloc(npix);
+        if (!img || !room) {
+            fprintf(stderr, "ridegen: out of memory\n");
+            return 3;
+        }
+        fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", width, height,
+                fps);
+        nframes = (long)ceil(r.total_s * fps - 1e-9);
+        scene_opts_default(&so);
+        so.width = width;
+        so.height = height;
+        so.seed = seed;
+        for (k = 0; k < nframes; k++) {
+            double t = (double)k / fps, pan, tg = true_theta_g(&r, t, &pan);
+            so.kind = SCENE_ROOM;
+            so.theta_g = tg;
+            so.shift = -WALL_D * pan;
+            if (scene_render(&so, cond == WAD ? room : img, (size_t)width)) {
+                fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
+                return 3;
+            }
+            if (cond == WAD) {
+                so.kind = SCENE_TABLET;
+                so.theta_g = 90.0;
+                so.shift = 0;
+                if (scene_render(&so, img, (size_t)width)) {
+                    fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
+                    return 3;
+                }
+                memcpy(img, room, (size_t)room_rows * (size_t)width);
+            }
+            if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
+                fprintf(stderr, "ridegen: %s: write error at frame %ld\n",
+                        video_path, k);
+                return 3;
+            }
+        }
+        if (fv != stdout ? fclose(fv) : fflush(fv)) {
+            fprintf(stderr, "ridegen: %s: write error\n", video_path);
+            return 3;
+        }
+        free(img);
+        free(room);
+    }
+    fprintf(stderr,
+            "ridegen: %s %.2f min (drive %.2f min), max speed %.3f m/s, "
+            "max |a| %.3f m/s^2, half turns left %ld right %ld\n",
+            cond == WAD ? "WAD" : "LAD", minutes, drive_min, max_v, max_a,
+            left, right);
+    return 0;
+}

@@ -1,0 +1,67 @@
+#!/bin/bash
+# ridegen: synthetic LAD / WAD rides (IMU CSV + Y4M video), 1 minute each.
+cd "$(dirname "$0")/.." || exit 1
+. tests/lib.sh
+RG=build/host/ridegen
+MSISIM=build/host/msisim
+[ -x "$MSISIM" ] || make -C . all >/dev/null 2>&1 || bad "make all failed"
+
+expect 2 "condition" -- "$RG" --imu "$tmp/x.csv"
+expect 2 "LAD or WAD" -- "$RG" --condition XYZ --imu "$tmp/x.csv"
+expect 2 "imu" -- "$RG" --condition LAD
+
+# frames: count the FRAME markers (each followed by W*H bytes)
+frames() { LC_ALL=C grep -a -o 'FRAME' "$1" | wc -l; }
+
+# pearson r of columns theta_vv and theta_g (found by name)
+pearson() {
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "theta_vv") a = i; if ($i == "theta_g") b = i }; next }
+    { x = $a; y = $b; n++; sx += x; sy += y; sxx += x * x; syy += y * y; sxy += x * y }
+    END { vx = sxx - sx * sx / n; vy = syy - sy * sy / n
+          printf "%.4f\n", (vx > 0 && vy > 0) ? (sxy - sx * sy / n) / sqrt(vx * vy) : 0 }' "$1"
+}
+
+for c in LAD WAD; do
+    o="$tmp/$c"
+    args=(--condition "$c" --minutes 1 --width 160 --height 64 --seed 7)
+    if "$RG" "${args[@]}" --imu "$o.csv" --video "$o.y4m" 2>"$o.err"; then ok; else bad "$c: ridegen failed: $(cat "$o.err")"; continue; fi
+    [ -s "$o.csv" ] && [ -s "$o.y4m" ] && ok || bad "$c: output missing"
+    [ "$(head -1 "$o.csv")" = "t,ax,ay,az,wx,wy,wz" ] && ok || bad "$c: CSV header"
+    rows=$(($(wc -l <"$o.csv") - 1))
+    [ "$rows" = 6000 ] && ok || bad "$c: $rows CSV rows, want 6000"
+    hdr=$(head -1 "$o.y4m")
+    [ "$hdr" = "YUV4MPEG2 W160 H64 F30:1 Ip A1:1 Cmono" ] && ok || bad "$c: Y4M header '$hdr'"
+    nf=$(frames "$o.y4m")
+    [ "$nf" = 1800 ] && ok || bad "$c: $nf frames, want 1800"
+    size=$(stat -c %s "$o.y4m")
+    [ "$size" = $((${#hdr} + 1 + 1800 * (6 + 160 * 64))) ] && ok || bad "$c: Y4M size $size"
+
+    # determinism and seed dependence
+    "$RG" "${args[@]}" --imu "$o.2.csv" --video "$o.2.y4m" 2>/dev/null
+    cmp -s "$o.csv" "$o.2.csv" && cmp -s "$o.y4m" "$o.2.y4m" && ok || bad "$c: not deterministic"
+    "$RG" --condition "$c" --minutes 1 --seed 8 --no-video --imu "$o.3.csv" 2>/dev/null
+    cmp -s "$o.csv" "$o.3.csv" && bad "$c: seed has no effect" || ok
+
+    # physics limits from the stderr summary
+    sum=$(grep 'max speed' "$o.err")
+    echo "$sum"
+    echo "$sum" | awk '{
+        for (i = 1; i <= NF; i++) {
+            if ($i == "speed") v = $(i + 1)
+            if ($i == "|a|") a = $(i + 1)
+            if ($i == "left") l = $(i + 1)
+            if ($i == "right") r = $(i + 1)
+        }
+        d = l - r; if (d < 0) d = -d
+        bad = (v == "" || a == "" || l == "" || r == "" || v > 1.67 || v < 1.0 || a > 1.7 || d > 1 || l + r < 4)
+        exit bad }' && ok || bad "$c: limits/turns violated: $sum"
+
+    # visual vertical vs gravity through msisim
+    if "$MSISIM" --imu "$o.csv" --video "$o.y4m" --out "$o.msi.csv" >/dev/null 2>"$o.msierr"; then ok; else bad "$c: msisim failed: $(head -c 300 "$o.msierr")"; fi
+done
+
+rl=$(pearson "$tmp/LAD.msi.csv"); rw=$(pearson "$tmp/WAD.msi.csv")
+echo "r(theta_vv, theta_g): LAD $rl, WAD $rw"
+awk -v l="$rl" -v w="$rw" 'BEGIN { exit !(l > 0.8 && l > w + 0.3) }' && ok || bad "LAD r $rl not clearly above WAD r $rw"
+
+finish test_ridegen
