@@ -40,6 +40,8 @@ DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
 TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy $(B)/ridegen
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
               $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
+# the same unit tests built with AddressSanitizer + UndefinedBehaviorSanitizer
+ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/test_*.c))
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
                 tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh \
@@ -130,6 +132,11 @@ flash: firmware-stm32f407-helmet
 	    st-flash --reset write build/stm32f407-helmet/firmware.bin 0x08000000; \
 	else echo "flash: install openocd or stlink-tools (apt-get install -y openocd)" >&2; exit 2; fi
 
+build/asan/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(WARN) -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all \
+	    -fno-omit-frame-pointer -Ihost_sim -Itests -o $@ $< $(LIB_SRC) -lm
+
 $(B)/bench_model: tests/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) $(WARN) -O2 -o $@ $< $(LIB_SRC) -lm
@@ -138,8 +145,8 @@ deps:
 	@tests/deps.sh $(TEST_DEPS)
 
 test: deps
-	@$(MAKE) --no-print-directory all $(UNIT_TESTS)
-	@tests/run.sh $(UNIT_TESTS) $(SCRIPT_TESTS)
+	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS)
+	@tests/run.sh $(UNIT_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
 
 DEMO_DIR := build/demo
 DEMO_DEPS += gnuplot-nox

@@ -190,7 +190,7 @@ int orient_cf_step(int32_t q[4], const int32_t w[3], const int32_t f[3],
 {
     int32_t h[3], p[4], r[3][3], u[3], qc[4];
     int32_t phi, beta, cb, sb;
-    int64_t s2, c2;
+    uint64_t s2, c2; /* up to 2^62 each: unsigned, so the sum cannot overflow */
     uint32_t s;
     int i;
 
@@ -217,15 +217,15 @@ int orient_cf_step(int32_t q[4], const int32_t w[3], const int32_t f[3],
                       (int64_t)r[i][2] * f[2];
         u[i] = fx_sat32(fx_rshr64(acc, 30), sat);
     }
-    s2 = (int64_t)u[0] * u[0] + (int64_t)u[2] * u[2];
-    c2 = (int64_t)u[1] * u[1];
-    if ((uint64_t)s2 + (uint64_t)c2 < (uint64_t)TILT_MIN_F2) {
+    s2 = (uint64_t)((int64_t)u[0] * u[0]) + (uint64_t)((int64_t)u[2] * u[2]);
+    c2 = (uint64_t)((int64_t)u[1] * u[1]);
+    if (s2 + c2 < (uint64_t)TILT_MIN_F2) {
         for (i = 0; i < 4; i++) {
             q[i] = p[i];
         }
         return 1;
     }
-    s = fx_isqrt64((uint64_t)s2); /* |u_xz|, Q10.21 (fits: |u| < 2^31) */
+    s = fx_isqrt64(s2); /* |u_xz|, Q10.21, < 2^31.5 */
     if (s == 0 && u[1] > 0) {     /* already straight up */
         for (i = 0; i < 4; i++) {
             q[i] = p[i];

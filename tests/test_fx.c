@@ -92,7 +92,7 @@ static void test_cordic(void)
         if (fabs(ldexp(s, -30) - sin(ad)) > max_sc) max_sc = fabs(ldexp(s, -30) - sin(ad));
     }
     for (i = -180 * 64; i <= 180 * 64; i++) {
-        int32_t d = (int32_t)i << 16; /* 1/64 deg steps in Q9.22 */
+        int32_t d = (int32_t)i * 65536; /* 1/64 deg steps in Q9.22 */
         double e = fabs(ldexp(fx_deg_to_ang(d), -29) - ldexp(d, -22) * PI / 180);
         double e2 = fabs(ldexp(fx_ang_to_deg(fx_deg_to_ang(d)), -22) - ldexp(d, -22));
         if (e > max_deg) max_deg = e;

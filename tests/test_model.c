@@ -384,7 +384,7 @@ static void test_saturation_counted(void)
             in.f[j] = (k / 50) % 2 ? INT32_MAX : INT32_MIN; /* +-1024 m/s^2 */
             in.w[j] = (k / 70) % 2 ? INT32_MIN : INT32_MAX; /* +-256 rad/s */
         }
-        in.theta_vv = (int32_t)((k % 360) - 180) << FX_DEG_FRAC;
+        in.theta_vv = (int32_t)(((k % 360) - 180) * (1 << FX_DEG_FRAC));
         svc_step(&m, &in, &o);
         for (j = 0; j < 2; j++) {
             if (o.msi[j] < 0 || o.msi[j] > p.P) bad++;
