@@ -45,6 +45,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rng.h"
 #include "ref/svc_ref.h"
 #include "scene.h"
 
@@ -74,24 +75,6 @@ typedef struct {
     uint64_t rng;
 } ride_t;
 
-static uint64_t next_u64(uint64_t *x) /* xorshift64* */
-{
-    *x ^= *x >> 12;
-    *x ^= *x << 25;
-    *x ^= *x >> 27;
-    return *x * 0x2545F4914F6CDD1DULL;
-}
-
-static double uniform(uint64_t *x)
-{
-    return ((double)(next_u64(x) >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double gauss(uint64_t *x)
-{
-    double u = uniform(x), v = uniform(x);
-    return sqrt(-2.0 * log(u)) * cos(2.0 * PI * v);
-}
 
 /* ---- speed and arc length (analytic) ---- */
 
@@ -300,8 +283,8 @@ static void imu_sample(ride_t *r, double t, double f[3], double w[3])
     svc_ref_qmul(qc, p4, r4);
     svc_ref_qmul(r4, q, r4);
     for (i = 0; i < 3; i++) {
-        f[i] = r4[i + 1] + r->bias_f[i] + 0.03 * gauss(&r->rng);
-        w[i] += r->bias_w[i] + 0.004 * gauss(&r->rng);
+        f[i] = r4[i + 1] + r->bias_f[i] + 0.03 * rng_gauss(&r->rng);
+        w[i] += r->bias_w[i] + 0.004 * rng_gauss(&r->rng);
     }
 }
 
@@ -330,12 +313,12 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
         r->rng = 1;
     }
     for (i = 0; i < 12; i++) {
-        r->ph[i] = 2.0 * PI * uniform(&r->rng);
-        r->amp[i] = 0.5 + uniform(&r->rng);
+        r->ph[i] = 2.0 * PI * rng_uniform(&r->rng);
+        r->amp[i] = 0.5 + rng_uniform(&r->rng);
     }
     for (i = 0; i < 3; i++) {
-        r->bias_f[i] = 0.05 * (2.0 * uniform(&r->rng) - 1.0);
-        r->bias_w[i] = 0.003 * (2.0 * uniform(&r->rng) - 1.0);
+        r->bias_f[i] = 0.05 * (2.0 * rng_uniform(&r->rng) - 1.0);
+        r->bias_w[i] = 0.003 * (2.0 * rng_uniform(&r->rng) - 1.0);
     }
 }
 

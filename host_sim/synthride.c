@@ -1,3 +1,4 @@
+#include "rng.h"
 #include "synthride.h"
 
 #include <math.h>
@@ -15,24 +16,6 @@ void synthride_opts_default(synthride_opts_t *o)
     o->noise = 1.0;
 }
 
-static uint64_t next_u64(uint64_t *x) /* xorshift64* */
-{
-    *x ^= *x >> 12;
-    *x ^= *x << 25;
-    *x ^= *x >> 27;
-    return *x * 0x2545F4914F6CDD1DULL;
-}
-
-static double uniform(uint64_t *x)
-{
-    return ((double)(next_u64(x) >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double gauss(uint64_t *x)
-{
-    double u = uniform(x), v = uniform(x);
-    return sqrt(-2.0 * log(u)) * cos(2.0 * PI * v);
-}
 
 void synthride_init(synthride_t *s, const synthride_opts_t *o)
 {
@@ -44,12 +27,12 @@ void synthride_init(synthride_t *s, const synthride_opts_t *o)
         s->rng = 1;
     }
     for (i = 0; i < 12; i++) {
-        s->ph[i] = 2.0 * PI * uniform(&s->rng);
-        s->amp[i] = 0.5 + uniform(&s->rng);
+        s->ph[i] = 2.0 * PI * rng_uniform(&s->rng);
+        s->amp[i] = 0.5 + rng_uniform(&s->rng);
     }
     for (i = 0; i < 3; i++) {
-        s->bias_f[i] = o->noise * 0.05 * (2.0 * uniform(&s->rng) - 1.0);
-        s->bias_w[i] = o->noise * 0.003 * (2.0 * uniform(&s->rng) - 1.0);
+        s->bias_f[i] = o->noise * 0.05 * (2.0 * rng_uniform(&s->rng) - 1.0);
+        s->bias_w[i] = o->noise * 0.003 * (2.0 * rng_uniform(&s->rng) - 1.0);
     }
 }
 
@@ -188,7 +171,7 @@ void synthride_sample(synthride_t *s, double t, double f[3], double w[3])
     svc_ref_qmul(qc, p4, r4);
     svc_ref_qmul(r4, q, r4);
     for (i = 0; i < 3; i++) {
-        f[i] = r4[i + 1] + s->bias_f[i] + s->o.noise * 0.03 * gauss(&s->rng);
-        w[i] += s->bias_w[i] + s->o.noise * 0.004 * gauss(&s->rng);
+        f[i] = r4[i + 1] + s->bias_f[i] + s->o.noise * 0.03 * rng_gauss(&s->rng);
+        w[i] += s->bias_w[i] + s->o.noise * 0.004 * rng_gauss(&s->rng);
     }
 }
