@@ -45,6 +45,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "kinematics.h"
 #include "rng.h"
 #include "ref/svc_ref.h"
 #include "scene.h"
@@ -250,40 +251,24 @@ static void attitude(const ride_t *r, double t, double q[4], double *pan)
 static void imu_sample(ride_t *r, double t, double f[3], double w[3])
 {
     const double h = 1e-4;
-    double q[4], q0[4], q1[4], dq[4], qc[4], acc[3], p4[4], r4[4];
-    double psi, yr, alat, along, k;
+    double q[4], q0[4], q1[4], acc[3];
+    double psi, alat, along, k;
     int i;
     attitude(r, t, q, NULL);
     attitude(r, t - h / 2, q0, NULL);
     attitude(r, t + h / 2, q1, NULL);
-    for (i = 0; i < 4; i++) {
-        dq[i] = (q1[i] - q0[i]) / h;
-    }
-    qc[0] = q[0];
-    qc[1] = -q[1];
-    qc[2] = -q[2];
-    qc[3] = -q[3];
-    svc_ref_qmul(qc, dq, r4); /* w_body = 2 vec(q* dq/dt) */
-    for (i = 0; i < 3; i++) {
-        w[i] = 2 * r4[i + 1];
-    }
+    kin_body_rate(q, q0, q1, h, w);
     /* chair acceleration in the world: forward (-sin psi, 0, -cos psi),
      * left (-cos psi, 0, sin psi) */
     path_at(arclen(r, t), &k, &psi);
-    (void)yr;
     along = accel_long(r, t);
     alat = speed(r, t) * speed(r, t) * k;
     acc[0] = -along * sin(psi) - alat * cos(psi);
     acc[1] = 0;
     acc[2] = -along * cos(psi) + alat * sin(psi);
-    p4[0] = 0;
-    p4[1] = acc[0];
-    p4[2] = acc[1] + 9.81;
-    p4[3] = acc[2];
-    svc_ref_qmul(qc, p4, r4);
-    svc_ref_qmul(r4, q, r4);
+    kin_specific_force(q, acc, f);
     for (i = 0; i < 3; i++) {
-        f[i] = r4[i + 1] + r->bias_f[i] + 0.03 * rng_gauss(&r->rng);
+        f[i] += r->bias_f[i] + 0.03 * rng_gauss(&r->rng);
         w[i] += r->bias_w[i] + 0.004 * rng_gauss(&r->rng);
     }
 }

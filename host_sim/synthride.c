@@ -1,3 +1,4 @@
+#include "kinematics.h"
 #include "rng.h"
 #include "synthride.h"
 
@@ -137,22 +138,12 @@ void synthride_attitude(synthride_t *s, double t, double q[4])
 void synthride_sample(synthride_t *s, double t, double f[3], double w[3])
 {
     const double h = 1e-4;
-    double q[4], q0[4], q1[4], dq[4], qc[4], acc[3], p4[4], r4[4], psi, v;
+    double q[4], q0[4], q1[4], acc[3], psi, v;
     int i;
     synthride_attitude(s, t, q);
     synthride_attitude(s, t - h / 2, q0);
     synthride_attitude(s, t + h / 2, q1);
-    for (i = 0; i < 4; i++) {
-        dq[i] = (q1[i] - q0[i]) / h;
-    }
-    qc[0] = q[0];
-    qc[1] = -q[1];
-    qc[2] = -q[2];
-    qc[3] = -q[3];
-    svc_ref_qmul(qc, dq, r4); /* w_body = 2 vec(q* dq/dt) */
-    for (i = 0; i < 3; i++) {
-        w[i] = 2 * r4[i + 1];
-    }
+    kin_body_rate(q, q0, q1, h, w);
     /* world acceleration of the vehicle: forward (-sin psi, 0, -cos psi) */
     psi = heading(s, t);
     v = speed(s, t);
@@ -163,15 +154,9 @@ void synthride_sample(synthride_t *s, double t, double f[3], double w[3])
         acc[1] = 0;
         acc[2] = -vdot * cos(psi) + v * r * sin(psi);
     }
-    /* f = R^T (a + g_up) = q* (a + g) q */
-    p4[0] = 0;
-    p4[1] = acc[0];
-    p4[2] = acc[1] + 9.81;
-    p4[3] = acc[2];
-    svc_ref_qmul(qc, p4, r4);
-    svc_ref_qmul(r4, q, r4);
+    kin_specific_force(q, acc, f);
     for (i = 0; i < 3; i++) {
-        f[i] = r4[i + 1] + s->bias_f[i] + s->o.noise * 0.03 * rng_gauss(&s->rng);
+        f[i] += s->bias_f[i] + s->o.noise * 0.03 * rng_gauss(&s->rng);
         w[i] += s->bias_w[i] + s->o.noise * 0.004 * rng_gauss(&s->rng);
     }
 }
