@@ -22,7 +22,7 @@ if [ -z "$forbidden" ]; then ok; else bad "forbidden symbols referenced by model
 xundef=$(nm -u "$tmp"/x86_*.o | awk 'NF==2 {print $2}' | sort -u)
 if ! printf '%s\n' $xundef | grep -qE '^(malloc|calloc|realloc|free|sqrt|atan2?|sin|cos|pow|printf|fopen)$'; then ok; else bad "x86 model objects reference libc/libm: $(echo $xundef)"; fi
 # includes: only stdint.h and model headers; no float/double in the code
-incs=$(grep -hE '^\s*#\s*include' model/*.c model/*.h | grep -vE '#\s*include\s*(<stdint\.h>|"(fx|svc|orient|vvp)\.h")' || true)
+incs=$(grep -hE '^\s*#\s*include' model/*.c model/*.h | grep -vE '#\s*include\s*(<stdint\.h>|"(fx|svc|orient|vvp|msdv)\.h")' || true)
 if [ -z "$incs" ]; then ok; else bad "model/ includes something else: $incs"; fi
 fp=""
 for f in model/*.c model/*.h; do   # comments stripped by the preprocessor

@@ -10,7 +10,7 @@ ride=$1 video=$2 k=$3 out=$4
 dir=$(dirname "$out"); mkdir -p "$dir"
 cd "$(dirname "$0")/../.."
 gcc -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -Werror -O2 -o "$dir/gen_replay" \
-    tests/qemu/gen_replay.c host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
+    tests/qemu/gen_replay.c host_sim/engine.c host_sim/ref/svc_ref.c host_sim/ref/msdv_ref.c host_sim/imu_csv.c \
     host_sim/y4m.c host_sim/errmsg.c model/*.c -lm
 "$dir/gen_replay" "$ride" "$video" "$dir/replay_data.c"
 arm-none-eabi-gcc -std=c99 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m4 -mthumb \
