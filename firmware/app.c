@@ -1,20 +1,31 @@
 /*
  * The application loop; see app.h. Status rules (docs/can.md):
  *   INIT         fewer than 1000 steps (10 s) since the first sample
- *   IMU_STALE    the sample came more than 50 ms after the previous one
+ *   IMU_STALE    the sample came more than 50 ms after the previous one,
+ *                or starts a new time base after the clock went back
  *                (also counted in imu_errors)
+ *   IMU_STUCK    f and w bit-identical for APP_IMU_STUCK_N samples in a row
+ *                (counted once per run in imu_errors)
  *   CAM_NONE     no camera configured
  *   CAM_STALE    camera configured and no frame for more than 200 ms
  *   CAM_NO_EDGES the newest frame had no usable edges (theta_vv held)
  *   SATURATED    the model counted a saturation, or an IMU value was
  *                clamped to its Q format, since start
  *   NO_TILT      |f| < 1 m/s^2 at this step
+ * Faults (docs/hal.md, "Faults"): a sample stamped at or before the previous
+ * one is discarded (APP_DISCARDED, imu_errors), up to APP_IMU_RESYNC_N in a
+ * row; the next is a new time base. A gap > APP_IMU_GAP_US counts one
+ * imu_error; any gap only pauses the model (no catch-up, no restart). A
+ * camera frame of a size the VVP cannot take, or aborted mid-frame
+ * (HAL_FRAME_ABORT), is discarded and counted in cam_errors, theta_vv held;
+ * a size change counts one cam_error and re-sizes the VVP.
  */
 #include "app.h"
 
 #define INIT_STEPS 1000u
-#define IMU_STALE_US 50000
-#define CAM_STALE_US 200000
+#define IMU_STALE_US APP_IMU_STALE_US
+#define CAM_STALE_US APP_CAM_STALE_US
+#define IMU_PERIOD_US (1000000 / SVC_RATE_HZ)
 
 static void inc(uint32_t *c)
 {
@@ -52,13 +63,36 @@ int app_init(app_t *a, const app_config_t *c)
     }
     a->theta_vv = (int32_t)90 << FX_DEG_FRAC;
     a->status = 0;
+    a->st_latched = 0;
     a->vvp_no_edges = 0;
     a->started = 0;
     a->cam_ready = 0;
     a->clamped_seen = 0;
     a->steps = a->frames = a->frames_no_edges = 0;
     a->imu_errors = a->cam_errors = a->tx_dropped = a->tx_sent = 0;
+    a->imu_discarded = a->imu_resyncs = a->imu_gaps = a->imu_stuck_runs = 0;
+    a->frames_aborted = a->frames_bad_size = a->cam_resizes = 0;
+    a->imu_rejects = a->imu_stuck = 0;
+    a->imu_same = 0;
+    a->wdg_reset = 0;
     a->t_cam_us = 0;
+    msdv_init(&a->msdv);
+    return 0;
+}
+
+/* Read and drop the rows of a frame the VVP cannot take: 0, or -1 on HAL_ERR. */
+static int camera_skip(const hal_t *h, uint32_t rows)
+{
+    const uint8_t *row;
+    for (; rows > 0; rows--) {
+        int rc = h->cam_row(h->ctx, &row);
+        if (rc == HAL_FRAME_ABORT) {
+            return 0;
+        }
+        if (rc != HAL_OK) {
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -70,6 +104,7 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
     while ((rc = h->cam_begin(h->ctx, t, &fr)) == HAL_OK) {
         vvp_result_t r;
         uint32_t i;
+        int rr = HAL_OK;
         if (!a->cam_ready || fr.width != a->vvp.c.width || fr.height != a->vvp.c.height) {
             vvp_config_t vc;
             int32_t keep = a->cam_ready ? a->vvp.theta : a->theta_vv;
@@ -77,9 +112,18 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
             vc.k = a->cfg.vvp_k;
             vc.border = a->cfg.vvp_border;
             if (vvp_init(&a->vvp, &vc) != VVP_OK) {
-                a->err = "camera frame size outside the visual-vertical limits "
-                         "(VVP_MAX_W x VVP_MAX_H, at least 3 x 3 after decimation)";
-                return -1;
+                /* too big or too small for the VVP: dropped, counted, the
+                 * previous size (if any) stays configured, theta_vv held */
+                inc(&a->frames_bad_size);
+                inc(&a->cam_errors);
+                if (camera_skip(h, fr.height) != 0) {
+                    return -1;
+                }
+                continue;
+            }
+            if (a->cam_ready) { /* size changed mid-stream */
+                inc(&a->cam_resizes);
+                inc(&a->cam_errors);
             }
             a->vvp.theta = keep;
             a->cam_ready = 1;
@@ -87,10 +131,19 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
         vvp_frame_begin(&a->vvp);
         for (i = 0; i < fr.height; i++) {
             const uint8_t *row;
-            if (h->cam_row(h->ctx, &row) != HAL_OK) {
-                return -1;
+            rr = h->cam_row(h->ctx, &row);
+            if (rr != HAL_OK) {
+                break;
             }
             vvp_row(&a->vvp, row);
+        }
+        if (rr == HAL_FRAME_ABORT) { /* live camera lost the frame: drop it */
+            inc(&a->frames_aborted);
+            inc(&a->cam_errors);
+            continue;
+        }
+        if (rr != HAL_OK) {
+            return -1;
         }
         if (vvp_frame_end(&a->vvp, &r) != VVP_OK) {
             a->err = "camera frame incomplete";
@@ -121,6 +174,41 @@ static void send(app_t *a, const hal_t *h, int kind, const msi_can_signals_t *s,
     }
 }
 
+/* Time arithmetic on the ports' stamps saturates: a garbage stamp (a
+ * corrupted register, a port bug) may sit anywhere in int64, and a signed
+ * overflow would be undefined behaviour. Within the +-2^62 us (146,000
+ * years) of any real clock these are the plain + and -. */
+static int64_t add_sat64(int64_t a, int64_t b)
+{
+    if (b > 0 && a > INT64_MAX - b) {
+        return INT64_MAX;
+    }
+    if (b < 0 && a < INT64_MIN - b) {
+        return INT64_MIN;
+    }
+    return a + b;
+}
+
+static int64_t sub_sat64(int64_t a, int64_t b)
+{
+    if (b < 0 && a > INT64_MAX + b) {
+        return INT64_MAX;
+    }
+    if (b > 0 && a < INT64_MIN + b) {
+        return INT64_MIN;
+    }
+    return a - b;
+}
+
+/* The first point of the grid next + n * period after t (next <= t): O(1),
+ * so a time stamp jumping ahead by hours costs one division. */
+static int64_t next_due(int64_t next, int64_t t, uint16_t period_ms)
+{
+    int64_t p = (int64_t)period_ms * 1000;
+    int64_t n = sub_sat64(t, next) / p + 1; /* >= 1 */
+    return n > INT64_MAX / p ? INT64_MAX : add_sat64(next, n * p);
+}
+
 static void can_schedule(app_t *a, const hal_t *h)
 {
     msi_can_signals_t s;
@@ -132,23 +220,58 @@ static void can_schedule(app_t *a, const hal_t *h)
         s.theta_g = svc_theta_g(&a->out);
         s.dv[0] = a->out.dv_norm[0];
         s.dv[1] = a->out.dv_norm[1];
-        s.status = a->status;
+        s.msdv = msdv_value(&a->msdv);
+        s.status = (uint8_t)(a->status | a->st_latched);
         /* MSI last: a receiver acting on it has this cycle's other two */
         send(a, h, MSI_CAN_ANGLES, &s, 0);
         send(a, h, MSI_CAN_CONFLICT, &s, 0);
         send(a, h, MSI_CAN_MSI, &s, 0);
-        while (a->next_can_us <= a->t_us) { /* catch up after a gap */
-            a->next_can_us += (int64_t)a->cfg.can_period_ms * 1000;
-        }
+        a->st_latched = 0; /* reported (or counted as dropped) */
+        a->next_can_us = next_due(a->next_can_us, a->t_us, a->cfg.can_period_ms);
     }
     if (a->t_us >= a->next_hb_us) {
-        hl.uptime_s = (uint32_t)((a->t_us - a->t_start_us) / 1000000);
+        /* whole seconds since start, clamped (not wrapped) to 32 bits after
+         * 136 years; the CAN encoder clamps it again to u24 (194 days) */
+        int64_t up = sub_sat64(a->t_us, a->t_start_us) / 1000000;
+        hl.uptime_s = up < 0 ? 0u : (up > (int64_t)UINT32_MAX ? UINT32_MAX : (uint32_t)up);
         hl.tx_dropped = a->tx_dropped;
         hl.imu_errors = a->imu_errors;
         hl.cam_errors = a->cam_errors;
+        hl.wdg_reset = a->wdg_reset;
         send(a, h, MSI_CAN_HEARTBEAT, 0, &hl);
-        while (a->next_hb_us <= a->t_us) {
-            a->next_hb_us += (int64_t)a->cfg.hb_period_ms * 1000;
+        a->next_hb_us = next_due(a->next_hb_us, a->t_us, a->cfg.hb_period_ms);
+    }
+}
+
+/* Move the loop's time base by d (after the sample clock went back). */
+static void time_shift(app_t *a, int64_t d)
+{
+    a->t_us = add_sat64(a->t_us, d);
+    a->t_start_us = add_sat64(a->t_start_us, d);
+    a->t_cam_us = add_sat64(a->t_cam_us, d);
+    a->next_can_us = add_sat64(a->next_can_us, d);
+    a->next_hb_us = add_sat64(a->next_hb_us, d);
+}
+
+/* Stuck IMU: f and w bit-identical to the previous sample APP_IMU_STUCK_N
+ * times in a row (a frozen sensor or bus); one imu_error per run. */
+static void stuck_check(app_t *a, const hal_imu_sample_t *s)
+{
+    int same = a->steps > 0, i;
+    for (i = 0; i < 3; i++) {
+        same = same && s->f[i] == a->imu_last[i] && s->w[i] == a->imu_last[3 + i];
+        a->imu_last[i] = s->f[i];
+        a->imu_last[3 + i] = s->w[i];
+    }
+    if (!same) {
+        a->imu_same = 0;
+        a->imu_stuck = 0;
+    } else if (a->imu_same < UINT16_MAX) {
+        a->imu_same++;
+        if (a->imu_same + 1u >= APP_IMU_STUCK_N && !a->imu_stuck) {
+            a->imu_stuck = 1;
+            inc(&a->imu_stuck_runs);
+            inc(&a->imu_errors);
         }
     }
 }
@@ -166,6 +289,19 @@ int app_poll(app_t *a, const hal_t *h)
     if (rc != HAL_OK) {
         return APP_ERR;
     }
+    if (a->started && s.t_us <= a->t_us) { /* duplicate or out of order */
+        if (a->imu_rejects < APP_IMU_RESYNC_N) {
+            a->imu_rejects++;
+            inc(&a->imu_discarded);
+            inc(&a->imu_errors);
+            return APP_DISCARDED;
+        }
+        /* still going back: the clock jumped. New time base, as if this
+         * sample came one period after each rejected one (a gap, so
+         * IMU_STALE below and CAN frames due at once). */
+        time_shift(a, sub_sat64(s.t_us, add_sat64(a->t_us, (int64_t)(a->imu_rejects + 1) * IMU_PERIOD_US)));
+        inc(&a->imu_resyncs);
+    }
     if (a->cfg.camera && camera_until(a, h, s.t_us) != 0) {
         return APP_ERR;
     }
@@ -178,11 +314,17 @@ int app_poll(app_t *a, const hal_t *h)
         a->t_start_us = s.t_us;
         a->next_can_us = s.t_us;
         a->next_hb_us = s.t_us;
-    } else if (s.t_us - a->t_us > IMU_STALE_US) {
+    } else if (sub_sat64(s.t_us, a->t_us) > IMU_STALE_US) {
         st |= MSI_ST_IMU_STALE;
         inc(&a->imu_errors);
+        inc(&a->imu_gaps);
+    } else if (sub_sat64(s.t_us, a->t_us) > APP_IMU_GAP_US) { /* a sample or a few missing */
+        inc(&a->imu_errors);
+        inc(&a->imu_gaps);
     }
+    a->imu_rejects = 0;
     a->t_us = s.t_us;
+    stuck_check(a, &s);
     if (s.clamped) {
         inc(&a->imu_errors);
         a->clamped_seen = 1;
@@ -193,25 +335,30 @@ int app_poll(app_t *a, const hal_t *h)
     }
     in.theta_vv = a->theta_vv;
     svc_step(&a->m, &in, &a->out);
+    msdv_step(&a->msdv, in.f, a->out.g); /* vertical: f along the model's g */
     inc(&a->steps);
     if (a->steps <= INIT_STEPS) {
         st |= MSI_ST_INIT;
     }
     if (!a->cfg.camera) {
         st |= MSI_ST_CAM_NONE;
-    } else if (a->frames == 0 || s.t_us - a->t_cam_us > CAM_STALE_US) {
+    } else if (a->frames == 0 || sub_sat64(s.t_us, a->t_cam_us) > CAM_STALE_US) {
         st |= MSI_ST_CAM_STALE;
     }
     if (a->vvp_no_edges) {
         st |= MSI_ST_CAM_NO_EDGES;
     }
-    if (svc_saturations(&a->m) != 0 || a->clamped_seen) {
+    if (svc_saturations(&a->m) != 0 || msdv_saturations(&a->msdv) != 0 || a->clamped_seen) {
         st |= MSI_ST_SATURATED;
     }
     if (a->out.flags & SVC_FLAG_NO_TILT) {
         st |= MSI_ST_NO_TILT;
     }
+    if (a->imu_stuck) {
+        st |= MSI_ST_IMU_STUCK;
+    }
     a->status = st;
+    a->st_latched |= (uint8_t)(st & (MSI_ST_IMU_STALE | MSI_ST_NO_TILT));
     can_schedule(a, h);
     return APP_STEPPED;
 }

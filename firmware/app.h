@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 #include "../hal/hal.h"
+#include "../model/msdv.h"
 #include "../model/svc.h"
 #include "../model/vvp.h"
 #include "can_msi.h"
@@ -36,29 +37,52 @@ enum {
     APP_STEPPED = 0, /* one sample consumed, outputs in app_t.out */
     APP_IDLE = 1,    /* nothing to do (live ports) */
     APP_END = 2,     /* replay finished */
+    APP_DISCARDED = 3, /* one sample consumed and rejected (duplicate or
+                        * earlier time stamp): no step, no CAN; counted */
     APP_ERR = -1     /* HAL error (hal->last_error) or model start refused */
 };
 
 typedef struct {
     app_config_t cfg;
     svc_t m;
+    msdv_t msdv;            /* ISO 2631-1 MSDV_z, one step per model step */
     vvp_t vvp;
     msi_can_tx_t tx;
     /* outputs of the last step */
     svc_output_t out;
     int32_t theta_vv;       /* Q9.22 deg, held camera value (90 without) */
     uint8_t status;         /* MSI_ST_* of the last step */
+    uint8_t st_latched;     /* IMU_STALE / NO_TILT seen at any step since the
+                             * last MSI frame: sent in the next one, so a
+                             * one-step event is never lost between frames */
     uint8_t vvp_no_edges;   /* last frame had no usable edges */
     /* timing */
     int64_t t_us, t_start_us, t_cam_us; /* last sample, first, last frame */
     int64_t next_can_us, next_hb_us;
     uint8_t started, cam_ready;
     uint8_t clamped_seen;   /* an IMU value was clamped since start */
+    /* IMU fault detection (docs/hal.md, "Faults") */
+    uint8_t imu_rejects;    /* consecutive samples discarded (time not increasing) */
+    uint8_t imu_stuck;      /* the stuck run reached APP_IMU_STUCK_N */
+    uint16_t imu_same;      /* samples bit-identical to the previous one, in a row */
+    int32_t imu_last[6];    /* f, w of the previous accepted sample */
+    uint8_t wdg_reset;      /* set by a board main after a watchdog reset
+                             * (HEARTBEAT WDG_RESET); 0 on the host */
     /* counters (saturating) */
     uint32_t steps, frames, frames_no_edges;
     uint32_t imu_errors, cam_errors, tx_dropped, tx_sent;
+    uint32_t imu_discarded, imu_resyncs, imu_gaps, imu_stuck_runs; /* in imu_errors */
+    uint32_t frames_aborted, frames_bad_size, cam_resizes;         /* in cam_errors */
     const char *err; /* the loop's own reason for APP_ERR (NULL: see HAL) */
 } app_t;
+
+/* Fault thresholds (docs/hal.md, "Faults"). */
+#define APP_IMU_GAP_US 15000     /* > 1.5 periods: a sample is missing (counted) */
+#define APP_IMU_STALE_US 50000   /* > 50 ms: also MSI_ST_IMU_STALE */
+#define APP_IMU_RESYNC_N 10      /* after 10 rejected samples in a row, the
+                                  * 11th is taken as a new time base */
+#define APP_IMU_STUCK_N 20       /* bit-identical f and w for 20 samples (200 ms) */
+#define APP_CAM_STALE_US 200000  /* no frame for > 200 ms: MSI_ST_CAM_STALE */
 
 /* Defaults: paper parameters, no camera, k = 2, interior, base 0x4D0,
  * 100 ms / 1000 ms. */

@@ -4,6 +4,7 @@
 #include "can_msi.h"
 
 #include "../model/fx.h"
+#include "../model/msdv.h" /* MSDV_VALUE_FRAC */
 
 #define MSI_RAW_MAX 50000  /* 100 % at 0.002 % */
 #define THETA_RAW_MAX 18000 /* 180 deg at 0.01 deg */
@@ -75,7 +76,7 @@ void msi_can_encode(msi_can_tx_t *tx, int kind, const msi_can_signals_t *s,
     case MSI_CAN_MSI: /* Q8.23 % -> 0.002 %: x 500 / 2^23 */
         put16(&f->data[0], (uint32_t)scale(s->msi[0], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
         put16(&f->data[2], (uint32_t)scale(s->msi[1], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
-        f->data[4] = (uint8_t)(s->status & 0x7Fu);
+        f->data[4] = s->status;
         break;
     case MSI_CAN_ANGLES: /* Q9.22 deg -> 0.01 deg, two's complement */
         put16(&f->data[0], (uint32_t)(uint16_t)(int16_t)scale(s->theta_vv, 100, FX_DEG_FRAC,
@@ -86,6 +87,11 @@ void msi_can_encode(msi_can_tx_t *tx, int kind, const msi_can_signals_t *s,
     case MSI_CAN_CONFLICT: /* Q10.21 m/s^2 -> 0.001 m/s^2 */
         put16(&f->data[0], (uint32_t)scale(s->dv[0], 1000, FX_ACC_FRAC, 0, 65535));
         put16(&f->data[2], (uint32_t)scale(s->dv[1], 1000, FX_ACC_FRAC, 0, 65535));
+        /* MSDV_Z: Q20.12 m/s^1.5 -> 0.01 m/s^1.5, clamped at 655.35 */
+        {
+            uint64_t r = ((uint64_t)s->msdv * 100u + (1u << (MSDV_VALUE_FRAC - 1))) >> MSDV_VALUE_FRAC;
+            put16(&f->data[4], (uint32_t)(r > 65535u ? 65535u : r));
+        }
         break;
     default: /* MSI_CAN_HEARTBEAT */
         f->data[0] = (uint8_t)(h->uptime_s & 0xFFu);
@@ -100,6 +106,9 @@ void msi_can_encode(msi_can_tx_t *tx, int kind, const msi_can_signals_t *s,
         break;
     }
     f->data[6] = (uint8_t)(tx->counter[kind] & 0x0Fu);
+    if (kind == MSI_CAN_HEARTBEAT && h->wdg_reset) {
+        f->data[6] |= MSI_HB_WDG_RESET;
+    }
     tx->counter[kind] = (uint8_t)((tx->counter[kind] + 1u) & 0x0Fu);
     f->data[7] = msi_can_crc(f->id, f->data);
 }
@@ -116,14 +125,15 @@ int msi_can_decode(const can_frame_t *f, uint16_t base, msi_can_decoded_t *d)
     d->kind = kind;
     d->counter = (uint8_t)(p[6] & 0x0Fu);
     d->crc_ok = msi_can_crc(f->id, p) == p[7];
-    d->range_ok = (p[6] & 0xF0u) == 0;
+    d->range_ok = (p[6] & (kind == MSI_CAN_HEARTBEAT ? 0xE0u : 0xF0u)) == 0;
+    d->wdg_reset = 0;
     switch (kind) {
     case MSI_CAN_MSI:
         d->msi_raw[0] = (uint16_t)get16(&p[0]);
         d->msi_raw[1] = (uint16_t)get16(&p[2]);
         d->status = p[4];
         d->range_ok = d->range_ok && d->msi_raw[0] <= MSI_RAW_MAX &&
-                      d->msi_raw[1] <= MSI_RAW_MAX && (p[4] & 0x80u) == 0 && p[5] == 0;
+                      d->msi_raw[1] <= MSI_RAW_MAX && p[5] == 0;
         break;
     case MSI_CAN_ANGLES:
         d->theta_raw[0] = (int16_t)(uint16_t)get16(&p[0]);
@@ -135,13 +145,14 @@ int msi_can_decode(const can_frame_t *f, uint16_t base, msi_can_decoded_t *d)
     case MSI_CAN_CONFLICT:
         d->dv_raw[0] = (uint16_t)get16(&p[0]);
         d->dv_raw[1] = (uint16_t)get16(&p[2]);
-        d->range_ok = d->range_ok && p[4] == 0 && p[5] == 0;
+        d->msdv_raw = (uint16_t)get16(&p[4]); /* every u16 value is in range */
         break;
     default:
         d->uptime_s = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
         d->tx_dropped = p[3];
         d->imu_errors = p[4];
         d->cam_errors = p[5];
+        d->wdg_reset = (p[6] & MSI_HB_WDG_RESET) ? 1u : 0u;
         break;
     }
     return kind;

@@ -13,9 +13,11 @@
  *   base + 0  MSI        100 ms  MSI_SVC u16 0.002 %, MSI_SVCVV u16 0.002 %,
  *                                status flags (byte 4)
  *   base + 1  ANGLES     100 ms  THETA_VV s16 0.01 deg, THETA_G s16 0.01 deg
- *   base + 2  CONFLICT   100 ms  DV_SVC u16 0.001 m/s^2, DV_SVCVV u16 0.001 m/s^2
+ *   base + 2  CONFLICT   100 ms  DV_SVC u16 0.001 m/s^2, DV_SVCVV u16 0.001 m/s^2,
+ *                                MSDV_Z u16 0.01 m/s^1.5 (bytes 4-5, docs/msdv.md)
  *   base + 3  HEARTBEAT 1000 ms  UPTIME u24 s, TX_DROPPED u8, IMU_ERRORS u8,
- *                                CAM_ERRORS u8 (counters saturate at 255)
+ *                                CAM_ERRORS u8 (counters saturate at 255),
+ *                                WDG_RESET (byte 6 bit 4)
  *
  * Values outside a signal's range are clamped to the range before encoding.
  * No allocation, no I/O; the same code runs on the board and the host.
@@ -41,6 +43,11 @@ enum { MSI_CAN_MSI = 0, MSI_CAN_ANGLES = 1, MSI_CAN_CONFLICT = 2, MSI_CAN_HEARTB
 #define MSI_ST_CAM_NO_EDGES 0x10u /* last frame had no usable edges (held) */
 #define MSI_ST_SATURATED 0x20u  /* a fixed-point saturation since start */
 #define MSI_ST_NO_TILT 0x40u    /* |f| < 1 m/s^2 at the last step */
+#define MSI_ST_IMU_STUCK 0x80u  /* IMU values bit-identical for >= 20 samples */
+
+/* HEARTBEAT byte 6 bit 4 (above the counter): the board came up from a
+ * watchdog reset (RCC_CSR.IWDGRSTF at boot), for the whole run. */
+#define MSI_HB_WDG_RESET 0x10u
 
 /* Signals in the model's fixed-point formats. */
 typedef struct {
@@ -48,12 +55,14 @@ typedef struct {
     int32_t theta_vv; /* Q9.22 deg */
     int32_t theta_g;  /* Q9.22 deg */
     int32_t dv[2];    /* Q10.21 m/s^2 */
+    uint32_t msdv;    /* Q20.12 m/s^1.5: ISO 2631-1 MSDV_z (model/msdv.h) */
     uint8_t status;   /* MSI_ST_* */
 } msi_can_signals_t;
 
 typedef struct {
     uint32_t uptime_s;
     uint32_t tx_dropped, imu_errors, cam_errors;
+    uint8_t wdg_reset; /* 1: started after a watchdog reset (MSI_HB_WDG_RESET) */
 } msi_can_health_t;
 
 /* Encoder state: base identifier and one rolling counter per frame. */
@@ -84,9 +93,11 @@ typedef struct {
     uint16_t msi_raw[2];  /* 0.002 % */
     int16_t theta_raw[2]; /* 0.01 deg: theta_vv, theta_g */
     uint16_t dv_raw[2];   /* 0.001 m/s^2 */
+    uint16_t msdv_raw;    /* 0.01 m/s^1.5 (MSDV_Z, CONFLICT bytes 4-5) */
     uint8_t status;
     uint32_t uptime_s;
     uint8_t tx_dropped, imu_errors, cam_errors;
+    uint8_t wdg_reset;    /* HEARTBEAT byte 6 bit 4 */
 } msi_can_decoded_t;
 
 /* Decode f against base. Returns kind (>= 0) or -1 (not ours, or DLC != 8). */

@@ -18,6 +18,10 @@ enum {
     HAL_END = 2,       /* replay finished */
     HAL_CAN_FULL = 3,  /* transmit queue full: frame dropped */
     HAL_CAN_BUS_OFF = 4, /* controller bus-off: frame dropped */
+    HAL_FRAME_ABORT = 5, /* cam_row: this frame cannot be completed (live
+                          * camera: rows lost or sensor stopped); the loop
+                          * discards it, counts it and goes on. Not for bad
+                          * input files: those are HAL_ERR. */
     HAL_ERR = -1       /* bad input or device error: see last_error */
 };
 
@@ -52,7 +56,9 @@ typedef struct hal {
      * when the port has no camera. */
     int (*cam_begin)(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr);
     /* Next row of the frame started by cam_begin: HAL_OK with *row pointing
-     * at `width` luma bytes (valid until the next call), or HAL_ERR. */
+     * at `width` luma bytes (valid until the next call), HAL_FRAME_ABORT
+     * (frame lost mid-way: the loop reads no more of it; the next cam_begin
+     * starts a new frame) or HAL_ERR (stop). */
     int (*cam_row)(void *ctx, const uint8_t **row);
     /* Queue a frame for transmission; never blocks. HAL_OK, HAL_CAN_FULL,
      * HAL_CAN_BUS_OFF (dropped) or HAL_ERR. t_us: the loop's current time

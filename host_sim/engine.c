@@ -33,6 +33,8 @@ int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o)
 {
     memset(e, 0, sizeof *e);
     e->kind = kind;
+    msdv_init(&e->msdv);
+    msdv_ref_init(&e->msdv_ref);
     if (o->hill_n < 1 || o->hill_n > 4 || !(o->cf_alpha >= 0.0) ||
         o->cf_alpha > 1.0 ||
         (o->gravity != SVC_GRAVITY_CF && o->gravity != SVC_GRAVITY_GYRO_ONLY)) {
@@ -87,6 +89,8 @@ void engine_step(engine_t *e, const double f[3], const double w[3],
         svc_output_t o;
         to_fixed(e, f, w, theta_vv, &in);
         svc_step(&e->fx, &in, &o);
+        out->a_w = fxc_to(msdv_step(&e->msdv, in.f, o.g), FX_ACC_FRAC);
+        out->msdv = ldexp((double)msdv_value(&e->msdv), -MSDV_VALUE_FRAC);
         for (j = 0; j < SVC_NMODELS; j++) {
             out->msi[j] = fxc_to(o.msi[j], FX_PCT_FRAC);
             out->dv_norm[j] = fxc_to(o.dv_norm[j], FX_ACC_FRAC);
@@ -99,6 +103,8 @@ void engine_step(engine_t *e, const double f[3], const double w[3],
     } else {
         svc_ref_out_t o;
         svc_ref_step(&e->ref, f, w, theta_vv, &o);
+        out->a_w = msdv_ref_step(&e->msdv_ref, f, o.g);
+        out->msdv = msdv_ref_value(&e->msdv_ref);
         for (j = 0; j < SVC_NMODELS; j++) {
             out->msi[j] = o.msi[j];
             out->dv_norm[j] = o.dv_norm[j];
@@ -113,5 +119,5 @@ void engine_step(engine_t *e, const double f[3], const double w[3],
 
 uint32_t engine_saturations(const engine_t *e)
 {
-    return e->kind == ENGINE_FIXED ? e->fx.sat + e->conv_sat : 0;
+    return e->kind == ENGINE_FIXED ? e->fx.sat + e->msdv.sat + e->conv_sat : 0;
 }

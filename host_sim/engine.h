@@ -8,7 +8,9 @@
 
 #include <stdint.h>
 
+#include "../model/msdv.h"
 #include "../model/svc.h"
+#include "ref/msdv_ref.h"
 #include "ref/svc_ref.h"
 
 typedef enum { ENGINE_FIXED = 0, ENGINE_DOUBLE = 1 } engine_kind_t;
@@ -23,6 +25,8 @@ typedef struct {
     engine_kind_t kind;
     svc_t fx;
     svc_ref_t ref;
+    msdv_t msdv;           /* ISO 2631-1 MSDV_z beside the model (fixed) */
+    msdv_ref_t msdv_ref;   /* ... and its double reference */
     uint32_t conv_sat; /* inputs clamped when converted to fixed point */
 } engine_t;
 
@@ -32,6 +36,8 @@ typedef struct {
     double theta_g;              /* deg */
     double g[3];                 /* m/s^2 */
     unsigned flags;              /* SVC_FLAG_* */
+    double a_w;                  /* m/s^2, Wf-weighted vertical (docs/msdv.md) */
+    double msdv;                 /* m/s^1.5, MSDV_z since start */
 } engine_out_t;
 
 void engine_opts_default(engine_opts_t *o);
@@ -41,7 +47,8 @@ int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o);
 int engine_start(engine_t *e, const double f0[3], double theta_vv);
 void engine_step(engine_t *e, const double f[3], const double w[3],
                  double theta_vv, engine_out_t *out);
-/* Saturation events: the model's plus input conversions (fixed engine). */
+/* Saturation events: the model's and MSDV's plus input conversions (fixed
+ * engine). */
 uint32_t engine_saturations(const engine_t *e);
 
 /* SI <-> Q conversions, rounded to nearest, clamped (and counted in *sat). */

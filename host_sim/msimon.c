@@ -49,7 +49,7 @@
 static const char *const kind_name[MSI_CAN_NFRAMES] = {"MSI", "ANGLES", "CONFLICT",
                                                        "HEARTBEAT"};
 static const char *const flag_name[8] = {"INIT",         "IMU_STALE", "CAM_NONE", "CAM_STALE",
-                                         "CAM_NO_EDGES", "SATURATED", "NO_TILT",  "BIT7"};
+                                         "CAM_NO_EDGES", "SATURATED", "NO_TILT",  "IMU_STUCK"};
 
 static volatile sig_atomic_t stop_flag;
 
@@ -89,9 +89,10 @@ static void usage(FILE *o)
         "    t=1700000000.100000 msi_svc=12.346 msi_svcvv=10.000 theta_vv=90.00\n"
         "    theta_g=89.50 flags=INIT,CAM_NONE             (one line; flags '-': none)\n"
         "    flag names: INIT IMU_STALE CAM_NONE CAM_STALE CAM_NO_EDGES SATURATED\n"
-        "    NO_TILT (BIT7: reserved bit set)\n"
-        "  --csv: header t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status\n"
-        "    t in s, status the flag byte in decimal, empty field: not yet received\n"
+        "    NO_TILT IMU_STUCK\n"
+        "  --csv: header t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status,msdv_z\n"
+        "    t in s, status the flag byte in decimal, msdv_z (ISO 2631-1 MSDV_z,\n"
+        "    CONFLICT frame) in m/s^1.5 with 2 decimals, empty field: not yet received\n"
         "\n"
         "Problems go to stderr as 'msimon: T: MESSAGE', T the frame time in s:\n"
         "  counter gap on 0x4D1 ANGLES: 2 frames missing (counter 5 after 2)\n"
@@ -233,7 +234,7 @@ static void range_reason(const can_frame_t *f, const msi_can_decoded_t *d, char 
 {
     const uint8_t *p = f->data;
     int i;
-    if (p[6] & 0xF0u) {
+    if (p[6] & (d->kind == MSI_CAN_HEARTBEAT ? 0xE0u : 0xF0u)) { /* HB bit 4: WDG_RESET */
         snprintf(buf, n, "reserved bits of byte 6 set (0x%02X)", p[6]);
         return;
     }
@@ -245,10 +246,6 @@ static void range_reason(const can_frame_t *f, const msi_can_decoded_t *d, char 
                          (unsigned)d->msi_raw[i], MSI_RAW_MAX);
                 return;
             }
-        }
-        if (p[4] & 0x80u) {
-            snprintf(buf, n, "reserved status bit 7 set");
-            return;
         }
         break;
     case MSI_CAN_ANGLES:
@@ -263,7 +260,8 @@ static void range_reason(const can_frame_t *f, const msi_can_decoded_t *d, char 
     default:
         break;
     }
-    if (d->kind != MSI_CAN_HEARTBEAT && (p[4] != 0 || p[5] != 0)) {
+    /* CONFLICT bytes 4-5 carry MSDV_Z (any value is in range) */
+    if (d->kind != MSI_CAN_HEARTBEAT && d->kind != MSI_CAN_CONFLICT && (p[4] != 0 || p[5] != 0)) {
         snprintf(buf, n, "reserved bytes 4..5 not zero (%02X %02X)", p[4], p[5]);
         return;
     }
@@ -291,13 +289,15 @@ static void print_record(const mon_t *m, uint64_t t_us)
     if (hc) {
         fmt_dec(v[4], sizeof v[4], c->dv_raw[0], 3);
         fmt_dec(v[5], sizeof v[5], c->dv_raw[1], 3);
+        fmt_dec(v[6], sizeof v[6], c->msdv_raw, 2);
     } else {
         snprintf(v[4], sizeof v[4], "%s", none);
         snprintf(v[5], sizeof v[5], "%s", none);
+        snprintf(v[6], sizeof v[6], "%s", none);
     }
     if (m->csv) {
-        printf("%s,%s,%s,%s,%s,%s,%s,%u\n", ts, v[0], v[1], v[2], v[3], v[4], v[5],
-               (unsigned)s->status);
+        printf("%s,%s,%s,%s,%s,%s,%s,%u,%s\n", ts, v[0], v[1], v[2], v[3], v[4], v[5],
+               (unsigned)s->status, v[6]);
     } else {
         printf("t=%s msi_svc=%s msi_svcvv=%s theta_vv=%s theta_g=%s flags=%s\n", ts, v[0], v[1],
                v[2], v[3], fmt_flags(fl, sizeof fl, s->status, ","));
@@ -363,14 +363,17 @@ static void draw(mon_t *m, int silent_now)
         printf("|dv| SVC %8s m/s^2 SVC-VV  %8s m/s^2" EOL,
                fmt_dec(v[2], sizeof v[2], c->dv_raw[0], 3),
                fmt_dec(v[3], sizeof v[3], c->dv_raw[1], 3));
+        printf("MSDV_z   %8s m/s^1.5 (ISO 2631-1, vertical)" EOL,
+               fmt_dec(v[0], sizeof v[0], c->msdv_raw, 2));
     } else {
         printf("|dv| SVC        - m/s^2 SVC-VV         - m/s^2" EOL);
+        printf("MSDV_z          - m/s^1.5" EOL);
     }
     printf("status   %s" EOL, m->have[MSI_CAN_MSI] ? fmt_flags(fl, sizeof fl, s->status, " ") : "-");
     if (m->have[MSI_CAN_HEARTBEAT]) {
-        printf("heartbeat uptime %lu s  tx_dropped %u  imu_errors %u  cam_errors %u" EOL,
+        printf("heartbeat uptime %lu s  tx_dropped %u  imu_errors %u  cam_errors %u%s" EOL,
                (unsigned long)h->uptime_s, (unsigned)h->tx_dropped, (unsigned)h->imu_errors,
-               (unsigned)h->cam_errors);
+               (unsigned)h->cam_errors, h->wdg_reset ? "  WDG_RESET" : "");
     } else {
         printf("heartbeat -" EOL);
     }
@@ -783,7 +786,7 @@ int main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     if (m.csv) {
-        printf("t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status\n");
+        printf("t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status,msdv_z\n");
     }
     if (in.live && !m.tty) {
         setvbuf(stdout, NULL, _IOLBF, 0); /* a pipe of a live bus: line by line */

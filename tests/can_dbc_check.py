@@ -9,8 +9,8 @@ quantisation step (the DBC factor) per signal. Also checked independently
 of the C code: the CRC-8/SAE-J1850 of every frame, the 4-bit counters (no
 gap, per identifier), the schedule (MSI/ANGLES/CONFLICT every 100 ms,
 HEARTBEAT every 1000 ms), every status bit against the CSV's status column,
-and the heartbeat (uptime from the recording's time; no errors in a clean
-run).
+the heartbeat (uptime from the recording's time; no errors in a clean
+run), and MSDV_Z (never decreasing, above 0 at the end).
 Prints "can_dbc_check: N passed, N failed".
 """
 import csv
@@ -50,11 +50,12 @@ def main():
                 fails.append(what)
 
     last_counter, last_time, counts = {}, {}, {}
+    msdv_last = 0.0
     t_first = min(rows) if rows else 0
     step = {"MSI_SVC": 0.002, "MSI_SVCVV": 0.002, "THETA_VV": 0.01, "THETA_G": 0.01,
-            "DV_SVC": 0.001, "DV_SVCVV": 0.001}
+            "DV_SVC": 0.001, "DV_SVCVV": 0.001, "MSDV_Z": 0.01}
     col = {"MSI_SVC": "msi_svc", "MSI_SVCVV": "msi_svcvv", "THETA_VV": "theta_vv",
-           "THETA_G": "theta_g", "DV_SVC": "dv_svc", "DV_SVCVV": "dv_svcvv"}
+           "THETA_G": "theta_g", "DV_SVC": "dv_svc", "DV_SVCVV": "dv_svcvv", "MSDV_Z": "msdv_z"}
     with open(log) as f:
         for n, line in enumerate(f, 1):
             ts, iface, frame = line.split()
@@ -89,20 +90,27 @@ def main():
             if fr.name == "MSI":
                 flags, status = int(row["flags"]), int(row["status"])
                 for bit, name in enumerate(("ST_INIT", "ST_IMU_STALE", "ST_CAM_NONE", "ST_CAM_STALE",
-                                            "ST_CAM_NO_EDGES", "ST_SATURATED", "ST_NO_TILT")):
+                                            "ST_CAM_NO_EDGES", "ST_SATURATED", "ST_NO_TILT",
+                                            "ST_IMU_STUCK")):
                     check(int(sig[name].raw_value) == (status >> bit) & 1, f"line {n}: {name}")
                 check(int(sig["ST_NO_TILT"].raw_value) == (flags & 1), f"line {n}: ST_NO_TILT vs flags")
                 check(int(sig["ST_CAM_NO_EDGES"].raw_value) == ((flags >> 1) & 1), f"line {n}: ST_CAM_NO_EDGES vs flags")
                 check(int(sig["ST_CAM_NONE"].raw_value) == (0 if video else 1), f"line {n}: ST_CAM_NONE")
                 check(int(sig["ST_INIT"].raw_value) == (1 if t_us - t_first < 10000000 else 0), f"line {n}: ST_INIT timing")
+            if fr.name == "CONFLICT":    # MSDV_Z is a dose: it never decreases
+                m = float(sig["MSDV_Z"].phys_value)
+                check(m >= msdv_last, f"line {n}: MSDV_Z {m} after {msdv_last}")
+                msdv_last = m
             if fr.name == "HEARTBEAT":   # a clean run: no errors, uptime from the recording
                 check(int(sig["UPTIME"].raw_value) == (t_us - t_first) // 1000000, f"line {n}: UPTIME")
-                for name in ("TX_DROPPED", "IMU_ERRORS", "CAM_ERRORS"):
+                for name in ("TX_DROPPED", "IMU_ERRORS", "CAM_ERRORS", "WDG_RESET"):
                     check(int(sig[name].raw_value) == 0, f"line {n}: {name} {sig[name].raw_value}")
     duration = (max(rows) - min(rows)) / 1e6 if rows else 0
     for name, per in (("MSI", 0.1), ("ANGLES", 0.1), ("CONFLICT", 0.1), ("HEARTBEAT", 1.0)):
         want = int(duration / per + 1e-9) + 1
         check(counts.get(name, 0) == want, f"{name}: {counts.get(name, 0)} frames, expected {want}")
+    check(msdv_last > 0, f"MSDV_Z never above 0 (last {msdv_last})")
+    print(f"  MSDV_Z at the end: {msdv_last:.2f} m/s^1.5")
     for m in fails:
         print("FAIL:", m, file=sys.stderr)
     print(f"  decoded {sum(counts.values())} frames ({counts}) with canmatrix")

@@ -44,6 +44,8 @@ static int f_imu(void *c, hal_imu_sample_t *s)
     s->f[1] = FX_G0;
     s->f[2] = 0;
     s->w[0] = s->w[1] = s->w[2] = 0;
+    s->w[0] = (int32_t)(f->i & 1); /* 1 LSB of noise: a real sensor is never
+                                    * bit-identical for long (MSI_ST_IMU_STUCK) */
     s->clamped = 0;
     f->t_now = s->t_us;
     f->i++;

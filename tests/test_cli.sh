@@ -37,7 +37,13 @@ cmp -s "$tmp/stdout.csv" "$tmp/msi.csv" && grep -q 'SVC-VV' "$tmp/err" && ok || 
 
 # double engine agrees with fixed point within 0.05 percentage points
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_d.csv" --engine double >/dev/null 2>&1
-paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, 'NR>1 {d=$4-$16; if(d<0)d=-d; if(d>m)m=d; d=$5-$17; if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
+o=$(head -n 1 "$tmp/msi.csv" | awk -F, '{print NF}')   # columns of the first file
+paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, -v o="$o" 'NR>1 {d=$4-$(o+4); if(d<0)d=-d; if(d>m)m=d; d=$5-$(o+5); if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
+# MSDV_z (column found by name): fixed vs double within the Q20.12 output's
+# 0.9 LSB (2.2e-4) + 2e-5 relative (tests/test_msdv.c), and not 0
+paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, -v o="$o" 'NR==1 {for (i = 1; i <= o; i++) if ($i == "msdv_z") c = i; next}
+    {a = $c; b = $(o + c)} END {printf "test_cli: MSDV_z after the 2 min ride: fixed %s, double %s m/s^1.5\n", a, b
+    d = a - b; if (d < 0) d = -d; exit !(c > 0 && b > 0 && d <= 2.2e-4 + 2e-5 * b)}' && ok || bad "MSDV_z fixed vs double"
 # gyro-only gravity runs and differs from cf on a rotating ride
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_g.csv" --gravity gyro-only >/dev/null 2>&1 && ! cmp -s "$tmp/msi_g.csv" "$tmp/msi.csv" && ok || bad "--gravity gyro-only"
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_n1.csv" --hill-n 1 >/dev/null 2>&1 && ! cmp -s "$tmp/msi_n1.csv" "$tmp/msi.csv" && ok || bad "--hill-n 1"

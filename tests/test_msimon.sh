@@ -38,10 +38,10 @@ int main(int argc, char **argv)
     msi_can_signals_t s;
     msi_can_health_t h;
     can_frame_t f;
-    long msi[2], th[2] = {0, 0}, dv[2] = {0, 0};
+    long msi[2], th[2] = {0, 0}, dv[2] = {0, 0}, md = 0;
     int have = 0;
     if (argc != 5 || !e || msi_can_init(&tx, (uint16_t)base) != 0) return 9;
-    fprintf(e, "t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status\n");
+    fprintf(e, "t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status,msdv_z\n");
     memset(&s, 0, sizeof s);
     memset(&h, 0, sizeof h);
     for (k = 0; k < n; k++) {
@@ -58,8 +58,8 @@ int main(int argc, char **argv)
         }
         out(t, &f);
         fprintf(e, "%llu.%06llu,%.3f,%.3f,", t / 1000000u, t % 1000000u, msi[0] * 0.002, msi[1] * 0.002);
-        if (have) fprintf(e, "%.2f,%.2f,%.3f,%.3f,%d\n", th[0] * 0.01, th[1] * 0.01, dv[0] * 0.001, dv[1] * 0.001, k & 0x7F);
-        else fprintf(e, ",,,,%d\n", k & 0x7F);
+        if (have) fprintf(e, "%.2f,%.2f,%.3f,%.3f,%d,%.2f\n", th[0] * 0.01, th[1] * 0.01, dv[0] * 0.001, dv[1] * 0.001, k & 0x7F, md * 0.01);
+        else fprintf(e, ",,,,%d,\n", k & 0x7F);
         th[0] = (k * 3571L) % 36001 - 18000;
         th[1] = 9000 - k * 37L;
         s.theta_vv = (int32_t)llround(th[0] * 4194304.0 / 100.0);
@@ -70,6 +70,8 @@ int main(int argc, char **argv)
         dv[1] = 65535 - k;
         s.dv[0] = (int32_t)llround(dv[0] * 2097152.0 / 1000.0);
         s.dv[1] = (int32_t)llround(dv[1] * 2097152.0 / 1000.0);
+        md = k == 4 ? 65535 : (k * 4099L) % 65536; /* MSDV_Z raw, 0.01 m/s^1.5 */
+        s.msdv = (uint32_t)llround(md * 4096.0 / 100.0);
         msi_can_encode(&tx, MSI_CAN_CONFLICT, &s, &h, &f);
         out(t + 2000, &f);
         have = 1;

@@ -44,7 +44,7 @@ awk -F, 'NR>2 && $2!=p {printf "%.2f\n", $1} {p=$2}' "$tmp/alt0.csv" | head -n 2
 
 # the double engine uses the double VVP: same theta_vv within 0.05 deg
 $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --decimate 2 --engine double --out "$tmp/dbl.csv" >/dev/null 2>&1
-paste -d, "$tmp/file.csv" "$tmp/dbl.csv" | awk -F, 'NR>1 {d=$2-$14; if(d<0)d=-d; if(d>m)m=d} END {exit !(m<=0.05)}' && ok || bad "fixed vs double theta_vv"
+paste -d, "$tmp/file.csv" "$tmp/dbl.csv" | awk -F, -v o="$(head -n 1 "$tmp/file.csv" | awk -F, '{print NF}')" 'NR>1 {d=$2-$(o+2); if(d<0)d=-d; if(d>m)m=d} END {exit !(m<=0.05)}' && ok || bad "fixed vs double theta_vv"
 
 # bad videos: exit 3, frame named, no output left
 head -c $(( $(stat -c %s "$tmp/vgray.y4m") - 5000 )) "$tmp/vgray.y4m" >"$tmp/trunc.y4m"

@@ -130,7 +130,10 @@ static int can_send(void *ctx, const can_frame_t *f, int64_t t_us)
     int rc = HAL_OK;
     if (p->candump) {
         char line[128];
-        candump_format(line, sizeof line, (uint64_t)(t_us < 0 ? 0 : t_us), p->ifname, f);
+        if (candump_format(line, sizeof line, (uint64_t)(t_us < 0 ? 0 : t_us), p->ifname, f) < 0) {
+            snprintf(p->err, sizeof p->err, "candump log: interface name or frame not writable");
+            return HAL_ERR;
+        }
         if (fputs(line, p->candump) < 0 || fputc('\n', p->candump) < 0) {
             snprintf(p->err, sizeof p->err, "candump log: write error");
             rc = HAL_ERR;

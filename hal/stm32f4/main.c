@@ -11,11 +11,13 @@
  *   CAN init failed    - every frame dropped (HAL_CAN_BUS_OFF, tx_dropped);
  *   camera init failed - no frames: MSI_ST_CAM_STALE;
  *   APP_ERR            - counted (app_errors) and polled again: the only
- *                        cases are a first sample with |f| < 1 m/s^2 (the
- *                        next sample retries the start) and a frame size
- *                        outside the VVP limits (not with QQVGA).
- * Lost camera frames (port cam_lost) are reported as app.cam_errors in the
- * HEARTBEAT frame.
+ *                        case is a first sample with |f| < 1 m/s^2 (the
+ *                        next sample retries the start).
+ * Camera frames the port lost (cam_lost) are added to app.cam_errors, next to
+ * the frames the loop discarded itself, for the HEARTBEAT frame.
+ * Watchdog (loop.h): reset cause read and cleared at boot, IWDG 100 ms, kicked
+ * after every app_poll (board_loop_once); after a watchdog reset every
+ * HEARTBEAT carries WDG_RESET (app.wdg_reset).
  */
 #include <stdint.h>
 
@@ -24,6 +26,7 @@
 #include "bxcan.h"
 #include "clock.h"
 #include "iwdg.h"
+#include "loop.h"
 #include "ov7670.h" /* camera sensor bring-up (ov7670.c, sccb.c) */
 #include "port.h"
 
@@ -36,6 +39,7 @@ static hal_stm32f4_t port;
 /* Health of the start-up, for a debugger. */
 volatile int boot_clock_rc, boot_imu_rc, boot_cam_rc, boot_can_rc, boot_iwdg_rc;
 volatile uint32_t app_errors;
+volatile uint32_t boot_reset_flags; /* RCC_CSR reset flags found at boot */
 volatile int boot_sensor_rc;      /* camera sensor: OV7670_OK or error */
 uint16_t boot_sensor_id;          /* PID << 8 | VER as read (0x7673) */
 
@@ -46,17 +50,24 @@ static void inc(uint32_t *c)
     }
 }
 
+static int poll_app(void *ctx) { return app_poll(&app, (const hal_t *)ctx); }
+
 int main(void)
 {
     gpio_regs_t *const gpio[5] = {GPIOA, GPIOB, GPIOC, GPIOD, GPIOE};
     app_config_t c;
     hal_t h;
     int64_t next_imu_try = 0;
+    board_boot_t boot;
+    board_loop_t loop;
+    uint32_t cam_lost_seen = 0;
 
     boot_clock_rc = clock_init(RCC, FLASH_R);
     (void)port_time_init(boot_clock_rc == CLOCK_OK ? CLOCK_HCLK_HZ : HSI_HZ);
     board_pins_init(RCC, gpio);
-    boot_iwdg_rc = iwdg_start(IWDG, 100u);
+    board_watchdog_boot(IWDG, RCC, &boot);
+    boot_iwdg_rc = boot.iwdg_rc;
+    boot_reset_flags = boot.csr;
 
     port_init(&port);
     boot_imu_rc = port_imu_start(&port);
@@ -80,20 +91,22 @@ int main(void)
         for (;;) { /* configuration refused: constant, cannot recover */
         }
     }
+    app.wdg_reset = boot.wdg_reset;
     if (boot_imu_rc != 0) {
         inc(&app.imu_errors);
         next_imu_try = port_now_us() + IMU_RETRY_US;
     }
+    loop.poll = poll_app;
+    loop.ctx = &h;
+    loop.iwdg = IWDG;
+    loop.iterations = loop.app_errors = 0;
 
     for (;;) {
-        int rc = app_poll(&app, &h);
-        iwdg_kick(IWDG);
-        if (rc == APP_ERR) {
-            if (app_errors != UINT32_MAX) {
-                app_errors++;
-            }
-        }
-        app.cam_errors = port.cam_lost;
+        int rc = board_loop_once(&loop); /* app_poll, then the watchdog kick */
+        uint32_t lost = port.cam_lost - cam_lost_seen;
+        app_errors = loop.app_errors;
+        cam_lost_seen = port.cam_lost;
+        app.cam_errors = app.cam_errors > UINT32_MAX - lost ? UINT32_MAX : app.cam_errors + lost;
         if (!port.imu_on && port_now_us() >= next_imu_try) {
             if (port_imu_start(&port) != 0) {
                 inc(&app.imu_errors);

@@ -272,7 +272,10 @@ static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
     }
     p->rows_left = 0;
     if (c->errors != 0u) { /* DMA error, DCMI overrun or lost frame sync */
-        p->cam_lost++;
+        if (!p->frame_bad) { /* an aborted frame was counted by the loop */
+            p->cam_lost++;
+        }
+        p->frame_bad = 0;
         p->cam_restarts++;
         if (cam_setup(p) != 0) {
             p->cam_on = 0;
@@ -289,7 +292,12 @@ static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
         if (done - start > half) {
             start += h; /* its first rows are overwritten: wait for the next */
         }
-        p->cam_lost += (start - from + h - 1u) / h;
+        uint32_t lost = (start - from + h - 1u) / h;
+        if (p->frame_bad && lost > 0u) {
+            lost--; /* the frame aborted (HAL_FRAME_ABORT) is the loop's to count */
+        }
+        p->frame_bad = 0;
+        p->cam_lost += lost;
         c->rows_read = read = start;
     }
     if (done - read < half || done == read) {
@@ -318,7 +326,7 @@ static int cam_row(void *ctx, const uint8_t **row)
         return HAL_ERR;
     }
     p->rows_left--;
-    if (!p->frame_bad) {
+    {
         int64_t t0 = port_now_us();
         for (;;) {
             int rc = dcmi_row(&p->cam, row, 0);
@@ -327,15 +335,15 @@ static int cam_row(void *ctx, const uint8_t **row)
             }
             if (rc == HAL_ERR || p->cam.errors != 0u ||
                 port_now_us() - t0 > PORT_CAM_ROW_TIMEOUT_US) {
+                /* rows overwritten, DMA/DCMI error or camera stopped: the
+                 * loop drops the frame and counts it (cam_errors) */
                 p->frame_bad = 1;
-                p->cam_lost++;
-                break;
+                p->rows_left = 0;
+                return HAL_FRAME_ABORT;
             }
             __asm__ volatile("wfi"); /* next DMA half, or SysTick */
         }
     }
-    *row = p->flat; /* rest of a failed frame: flat rows (one edge at the seam) */
-    return HAL_OK;
 }
 
 /* ---- CAN ---------------------------------------------------------------- */

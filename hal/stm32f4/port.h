@@ -23,8 +23,9 @@
  * them (waiting, WFI, for the second half). A frame that could not be begun
  * in time, or a DMA/DCMI error, counts in cam_lost and cam_begin returns
  * HAL_NONE (never HAL_ERR); on a DMA/DCMI error the capture is restarted. A
- * frame that fails after cam_begin (camera stopped, rows overwritten) gets
- * its remaining rows as copies of a flat row, also counted in cam_lost.
+ * frame that fails after cam_begin (camera stopped, rows overwritten, DMA or
+ * DCMI error) ends with cam_row returning HAL_FRAME_ABORT: the loop drops it
+ * and counts it in its cam_errors, so cam_lost does not count it again.
  *
  * CAN: bxcan_send; without a working controller (init failed, or clock not
  * at 168 MHz so the bit timing would be wrong) every frame reports
@@ -80,7 +81,7 @@ typedef struct {
     uint8_t cam_on;
     volatile int64_t frame_t[2]; /* start stamps of frames n, n+1 (by n & 1) */
     uint32_t rows_left;          /* of the frame begun, 0: none */
-    uint8_t frame_bad;           /* the frame begun failed: flat rows */
+    uint8_t frame_bad;           /* the frame begun was aborted (HAL_FRAME_ABORT) */
     uint32_t cam_lost, cam_restarts;
     uint8_t flat[PORT_CAM_WIDTH];
     /* CAN */

@@ -110,6 +110,15 @@ ST_OFFSET(rcc_regs_t, PLLI2SCFGR, 0x84);
 #define RCC_APB2ENR_SYSCFGEN (1u << 14)
 #define RCC_CSR_LSION (1u << 0)
 #define RCC_CSR_LSIRDY (1u << 1)
+#define RCC_CSR_RMVF (1u << 24)     /* write 1: clear the reset flags below */
+#define RCC_CSR_BORRSTF (1u << 25)  /* brown-out */
+#define RCC_CSR_PINRSTF (1u << 26)  /* NRST pin (set with every reset) */
+#define RCC_CSR_PORRSTF (1u << 27)  /* power-on / power-down */
+#define RCC_CSR_SFTRSTF (1u << 28)  /* software (SYSRESETREQ) */
+#define RCC_CSR_IWDGRSTF (1u << 29) /* independent watchdog */
+#define RCC_CSR_WWDGRSTF (1u << 30) /* window watchdog */
+#define RCC_CSR_LPWRRSTF (1u << 31) /* low-power management */
+#define RCC_CSR_RSTF_MSK (0x7Fu << 25)
 
 /* ---- FLASH interface (RM0090 3.9) -------------------------------------- */
 typedef struct {
