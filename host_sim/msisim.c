@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "../firmware/app.h"
 #include "../hal/linux/replay.h"
@@ -70,6 +71,22 @@ static void usage(FILE *o)
         "\n"
         "Exit status: 0 ok, 1 write error, 2 usage error, 3 bad input.\n",
         o);
+}
+
+/* A name candump -L can carry: 1..15 printable ASCII characters, no space
+ * (a CR or LF would split the log's line). */
+static int ifname_ok(const char *v)
+{
+    size_t n = strlen(v), i;
+    if (n == 0 || n > 15) {
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        if ((unsigned char)v[i] <= ' ' || (unsigned char)v[i] > '~') {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 static int usage_error(const char *fmt, const char *arg)
@@ -136,8 +153,9 @@ static int parse_args(int argc, char **argv, args_t *a)
         } else if (!strcmp(o, "--can")) {
             a->can = v;
         } else if (!strcmp(o, "--can-name")) {
-            if (strlen(v) == 0 || strlen(v) > 15 || strchr(v, ' ')) {
-                return usage_error("--can-name: '%s' is not an interface name (1..15 chars)", v);
+            if (!ifname_ok(v)) {
+                return usage_error("--can-name: '%s' is not an interface name "
+                                   "(1..15 printable characters, no space)", v);
             }
             a->can_name = v;
         } else if (!strcmp(o, "--can-base")) {
@@ -220,12 +238,16 @@ static int parse_args(int argc, char **argv, args_t *a)
     return 0;
 }
 
-/* Output goes to OUT.partial and is renamed to OUT only once complete, so a
- * failed run never leaves a file that looks finished. */
+/* Output goes to OUT.partial and is renamed to OUT only once the run has
+ * succeeded and every output is complete, so a failed run never leaves a
+ * file that looks finished. The rule (docs/msisim.md, "Output files"): on
+ * any failure OUT.partial is removed and OUT is left exactly as it was (an
+ * earlier run's file stays, untouched, and stderr says so). */
 typedef struct {
     FILE *fp;
     char tmp[4096];
     const char *path; /* NULL: standard output */
+    int closed;       /* complete in tmp, waiting for out_commit */
 } out_t;
 
 static int out_open(out_t *o, const char *path)
@@ -240,6 +262,13 @@ static int out_open(out_t *o, const char *path)
         return -1;
     }
     o->path = path;
+    {
+        struct stat st; /* caught now, not by the rename after the whole run */
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "msisim: %s: is a directory\n", path);
+            return -1;
+        }
+    }
     if (!(o->fp = fopen(o->tmp, "w"))) {
         fprintf(stderr, "msisim: %s: %s\n", o->tmp, strerror(errno));
         return -1;
@@ -247,33 +276,59 @@ static int out_open(out_t *o, const char *path)
     return 0;
 }
 
+/* Drop an unfinished (or not yet committed) output; say what happened to
+ * OUT. */
 static void out_abort(out_t *o)
 {
-    if (o->path && o->fp) {
-        fclose(o->fp);
+    if (o->path && (o->fp || o->closed)) {
+        FILE *old;
+        if (o->fp) {
+            fclose(o->fp);
+        }
         remove(o->tmp);
+        if ((old = fopen(o->path, "r")) != NULL) {
+            fclose(old);
+            fprintf(stderr, "msisim: %s not written; the file there is from an earlier run, "
+                    "left unchanged\n", o->path);
+        } else {
+            fprintf(stderr, "msisim: %s not written\n", o->path);
+        }
     }
     o->fp = NULL;
+    o->closed = 0;
 }
 
-static int out_finish(out_t *o)
+/* Flush and close (a file output stays in OUT.partial): 0 or -1. */
+static int out_close(out_t *o)
 {
-    if (fflush(o->fp) != 0 || ferror(o->fp)) {
+    int bad = fflush(o->fp) != 0 || ferror(o->fp);
+    if (!bad && o->path) {
+        bad = fclose(o->fp) != 0;
+        o->fp = NULL;
+        o->closed = !bad;
+    }
+    if (bad) {
         fprintf(stderr, "msisim: %s: write error: %s\n", o->path ? o->tmp : "<stdout>",
                 strerror(errno));
-        out_abort(o);
         return -1;
     }
     if (!o->path) {
+        o->fp = NULL;
+    }
+    return 0;
+}
+
+/* Rename a closed OUT.partial to OUT: 0 or -1. */
+static int out_commit(out_t *o)
+{
+    if (!o->closed) {
         return 0;
     }
-    if (fclose(o->fp) != 0 || rename(o->tmp, o->path) != 0) {
+    if (rename(o->tmp, o->path) != 0) {
         fprintf(stderr, "msisim: %s: %s\n", o->path, strerror(errno));
-        o->fp = NULL;
-        remove(o->tmp);
         return -1;
     }
-    o->fp = NULL;
+    o->closed = 0;
     return 0;
 }
 
@@ -379,7 +434,8 @@ static void video_close(video_t *w)
 typedef struct {
     double t, theta_vv, theta_g, msi[2], dv[2], g[3];
     unsigned flags;
-    unsigned status; /* MSI_ST_* as sent on CAN (docs/can.md) */
+    unsigned status; /* MSI_ST_* of this step (docs/can.md; CAN latches IMU_STALE, NO_TILT) */
+    double msdv;     /* m/s^1.5, ISO 2631-1 MSDV_z since start (docs/msdv.md) */
 } row_t;
 
 /* The simulation: the firmware loop on the Linux HAL (fixed engine), or the
@@ -472,8 +528,12 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
 {
     int i;
     if (m->fixed) {
-        int rc = app_poll(&m->app, &m->h);
+        int rc;
         const app_t *a = &m->app;
+        do { /* a rejected sample (APP_DISCARDED) makes no row; the CSV
+              * reader already refuses non-increasing time */
+            rc = app_poll(&m->app, &m->h);
+        } while (rc == APP_DISCARDED);
         if (rc == APP_END) {
             return 0;
         }
@@ -498,6 +558,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         }
         y->flags = a->out.flags | ((unsigned)a->vvp_no_edges << 1);
         y->status = a->status;
+        y->msdv = ldexp((double)msdv_value(&a->msdv), -MSDV_VALUE_FRAC);
     } else {
         imu_csv_row_t s;
         engine_out_t o;
@@ -525,6 +586,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
             y->g[i] = o.g[i];
         }
         y->flags = o.flags | (m->vid.flags << 1);
+        y->msdv = o.msdv;
         /* the firmware loop's status rules (firmware/app.c), for the
          * double engine */
         y->status = 0;
@@ -560,7 +622,7 @@ int main(int argc, char **argv)
     out_t out = {0}, dump = {0};
     char err[512];
     double t0 = 0, t_prev = 0, max_msi[2] = {0, 0}, last_msi[2] = {0, 0};
-    double dt_max = 0;
+    double dt_max = 0, last_msdv = 0;
     long n = 0, gaps = 0, no_tilt = 0;
     int rc, j;
     FILE *summary;
@@ -580,7 +642,7 @@ int main(int argc, char **argv)
         hal_linux_set_candump(&sim.hal, dump.fp, a.can ? a.can : a.can_name);
     }
     if (out.fp) {
-        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status\n",
+        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status,msdv_z\n",
               out.fp);
     }
     while ((rc = sim_next(&sim, &y, err, sizeof err)) == 1) {
@@ -596,11 +658,12 @@ int main(int argc, char **argv)
             if (y.msi[j] > max_msi[j]) max_msi[j] = y.msi[j];
             last_msi[j] = y.msi[j];
         }
+        last_msdv = y.msdv;
         if (y.flags & SVC_FLAG_NO_TILT) no_tilt++;
         if (out.fp) {
-            fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u\n",
+            fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f\n",
                     y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
-                    y.g[0], y.g[1], y.g[2], y.flags, y.status);
+                    y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv);
         }
         n++;
     }
@@ -615,8 +678,11 @@ int main(int argc, char **argv)
         sim_close(&sim);
         return EXIT_INPUT;
     }
-    if ((out.fp && out_finish(&out) != 0) || (dump.fp && out_finish(&dump) != 0)) {
+    /* both complete before either is renamed: a failure leaves neither */
+    if ((out.fp && out_close(&out) != 0) | (dump.fp && out_close(&dump) != 0) ||
+        out_commit(&out) != 0 || out_commit(&dump) != 0) {
         out_abort(&out);
+        out_abort(&dump);
         sim_close(&sim);
         return EXIT_WRITE;
     }
@@ -624,13 +690,15 @@ int main(int argc, char **argv)
                   ? stderr : stdout;
     {
         double dur = t_prev - t0, rate = n > 1 ? (double)(n - 1) / dur : 0;
-        uint32_t sat = sim.fixed ? svc_saturations(&sim.app.m) + (uint32_t)sim.hal.clamped : 0;
+        uint32_t sat = sim.fixed ? svc_saturations(&sim.app.m) + msdv_saturations(&sim.app.msdv) +
+                                       (uint32_t)sim.hal.clamped : 0;
         fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d\n",
                 n, dur, rate, sim.fixed ? "fixed" : "double",
                 a.eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a.eo.hill_n);
         fprintf(summary, "  model     MSI final   MSI max\n");
         fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", last_msi[0], max_msi[0]);
         fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", last_msi[1], max_msi[1]);
+        fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", last_msdv);
         if (a.video) {
             const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
             long used = sim.fixed ? (long)sim.app.frames : sim.vid.used;

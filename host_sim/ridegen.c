@@ -37,6 +37,12 @@
  *
  * Deterministic: the same options give byte-identical files.
  * Summary on stderr: max speed, max |a|, completed left / right half turns.
+ *
+ * Output files are written as FILE.partial and renamed to FILE only when
+ * both (IMU and video) are complete; on any failure the .partial files are
+ * removed and an earlier FILE is left unchanged. Exit status: 0 ok,
+ * 1 a speed/acceleration limit was violated, 2 usage error, 3 an output
+ * could not be written.
  */
 #include <errno.h>
 #include <math.h>
@@ -307,6 +313,47 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     }
 }
 
+/* FILE.partial outputs, removed at exit unless committed. */
+static char part_path[2][4096];
+static int part_open[2];
+
+static void part_cleanup(void)
+{
+    int i;
+    for (i = 0; i < 2; i++) {
+        if (part_open[i]) {
+            remove(part_path[i]);
+        }
+    }
+}
+
+/* fopen(path.partial, mode) as output i; NULL (errno set) on failure. */
+static FILE *part_fopen(int i, const char *path, const char *mode)
+{
+    FILE *f;
+    if (snprintf(part_path[i], sizeof part_path[i], "%s.partial", path) >=
+        (int)sizeof part_path[i]) {
+        errno = ENAMETOOLONG;
+        return NULL;
+    }
+    f = fopen(part_path[i], mode);
+    part_open[i] = f != NULL;
+    return f;
+}
+
+static int part_commit(int i, const char *path)
+{
+    if (!part_open[i]) {
+        return 0;
+    }
+    if (rename(part_path[i], path) != 0) {
+        fprintf(stderr, "ridegen: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    part_open[i] = 0;
+    return 0;
+}
+
 static int usage(const char *msg)
 {
     if (msg) {
@@ -315,7 +362,9 @@ static int usage(const char *msg)
     fprintf(stderr,
             "usage: ridegen --condition LAD|WAD [--minutes M] [--drive-minutes D]\n"
             "               [--seed N] [--width W --height H] [--fps F] [--no-video]\n"
-            "               --imu OUT.csv [--video OUT.y4m]\n");
+            "               --imu OUT.csv [--video OUT.y4m|-]\n"
+            "Exit status: 0 ok, 1 limit violated, 2 usage error, 3 output not written\n"
+            "(outputs appear only when complete; see docs/study.md).\n");
     return 2;
 }
 
@@ -415,7 +464,8 @@ int main(int argc, char **argv)
     }
     ride_init(&r, cond, minutes * 60.0, drive_min * 60.0, seed);
 
-    fi = fopen(imu_path, "w");
+    atexit(part_cleanup);
+    fi = part_fopen(0, imu_path, "w");
     if (!fi) {
         fprintf(stderr, "ridegen: %s: %s\n", imu_path, strerror(errno));
         return 3;
@@ -438,7 +488,7 @@ int main(int argc, char **argv)
         fprintf(fi, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, f[0], f[1],
                 f[2], w[0], w[1], w[2]);
     }
-    if (fclose(fi)) {
+    if (ferror(fi) | fclose(fi)) {
         fprintf(stderr, "ridegen: %s: write error\n", imu_path);
         return 3;
     }
@@ -463,7 +513,7 @@ int main(int argc, char **argv)
         scene_opts_t so;
         size_t npix = (size_t)width * (size_t)height;
         int room_rows = (int)floor(WAD_ROOM_FRAC * height + 0.5);
-        fv = strcmp(video_path, "-") ? fopen(video_path, "wb") : stdout;
+        fv = strcmp(video_path, "-") ? part_fopen(1, video_path, "wb") : stdout;
         if (!fv) {
             fprintf(stderr, "ridegen: %s: %s\n", video_path, strerror(errno));
             return 3;
@@ -506,12 +556,15 @@ int main(int argc, char **argv)
                 return 3;
             }
         }
-        if (fv != stdout ? fclose(fv) : fflush(fv)) {
+        if (ferror(fv) | (fv != stdout ? fclose(fv) : fflush(fv))) {
             fprintf(stderr, "ridegen: %s: write error\n", video_path);
             return 3;
         }
         free(img);
         free(room);
+    }
+    if (part_commit(0, imu_path) != 0 || (video_path && part_commit(1, video_path) != 0)) {
+        return 3;
     }
     fprintf(stderr,
             "ridegen: %s %.2f min (drive %.2f min), max speed %.3f m/s, "

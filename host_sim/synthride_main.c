@@ -3,6 +3,10 @@
  * (INTERFACES.md section 2, default columns).
  *
  *   synthride [--minutes M] [--drive-minutes D] [--seed N] [--noise X] [-o FILE]
+ *
+ * -o FILE is written as FILE.partial and renamed when complete (a failure
+ * removes it and leaves an earlier FILE unchanged). Exit status: 0 ok,
+ * 2 usage error (unknown option, bad value), 3 output not written.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -19,7 +23,8 @@ static void usage(FILE *o)
           "  --drive-minutes D  slalom driving, then stopped (default 20)\n"
           "  --seed N           head-motion and noise seed (default 1)\n"
           "  --noise X          sensor noise scale, 0 = none (default 1)\n"
-          "  -o FILE            output CSV (default standard output)\n",
+          "  -o FILE            output CSV (default standard output)\n"
+          "Exit status: 0 ok, 2 usage error, 3 output not written.\n",
           o);
 }
 
@@ -37,6 +42,7 @@ int main(int argc, char **argv)
     synthride_t s;
     double minutes = 25, drive = 20, v, f[3], w[3];
     const char *out = NULL;
+    static char part[4096];
     FILE *fp = stdout;
     long k, n;
     int i;
@@ -57,7 +63,10 @@ int main(int argc, char **argv)
             out = argv[++i];
             continue;
         }
-        if (!num(argv[i + 1], &v) || v < 0) {
+        /* bounded so that the sample count and the seed convert exactly */
+        if (!num(argv[i + 1], &v) || v < 0 || v > 9007199254740992.0 ||
+            (strcmp(a, "--seed") == 0 && v != (double)(unsigned long long)v) ||
+            (strcmp(a, "--seed") != 0 && v > 1e4)) {
             fprintf(stderr, "synthride: %s: bad value '%s'\n", a, argv[i + 1]);
             return 2;
         }
@@ -77,9 +86,15 @@ int main(int argc, char **argv)
         }
     }
     o.drive_s = drive * 60.0;
-    if (out && !(fp = fopen(out, "w"))) {
-        fprintf(stderr, "synthride: %s: %s\n", out, strerror(errno));
-        return 3;
+    if (out) {
+        if (snprintf(part, sizeof part, "%s.partial", out) >= (int)sizeof part) {
+            fprintf(stderr, "synthride: %s: path too long\n", out);
+            return 3;
+        }
+        if (!(fp = fopen(part, "w"))) {
+            fprintf(stderr, "synthride: %s: %s\n", part, strerror(errno));
+            return 3;
+        }
     }
     synthride_init(&s, &o);
     n = (long)(minutes * 6000.0 + 0.5);
@@ -90,8 +105,12 @@ int main(int argc, char **argv)
         fprintf(fp, "%.2f,%.7f,%.7f,%.7f,%.8f,%.8f,%.8f\n", t, f[0], f[1], f[2],
                 w[0], w[1], w[2]);
     }
-    if (fflush(fp) != 0 || (out && fclose(fp) != 0)) {
-        fprintf(stderr, "synthride: write error: %s\n", strerror(errno));
+    if (fflush(fp) != 0 || ferror(fp) || (out && (fclose(fp) != 0 || rename(part, out) != 0))) {
+        fprintf(stderr, "synthride: %s: write error: %s\n", out ? out : "<stdout>",
+                strerror(errno));
+        if (out) {
+            remove(part);
+        }
         return 3;
     }
     return 0;
