@@ -204,6 +204,13 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
     return 0;
 }
 
+/* A name candump_parse() reads back whole: 1..15 characters, none that
+ * ends the name there (space) or the line ('\r', '\n'). */
+static int ifname_ok(const char *s, size_t len)
+{
+    return len > 0 && len < CANDUMP_IFNAME_MAX && strpbrk(s, " \r\n") == NULL;
+}
+
 int candump_format(char *buf, size_t n, uint64_t t_us, const char *ifname,
                    const can_frame_t *f)
 {
@@ -213,7 +220,7 @@ int candump_format(char *buf, size_t n, uint64_t t_us, const char *ifname,
     int i, w;
     uint32_t id = f->id;
 
-    if (f->dlc > 8 || len == 0 || len >= CANDUMP_IFNAME_MAX || strchr(ifname, ' ') != NULL) {
+    if (f->dlc > 8 || !ifname_ok(ifname, len)) {
         if (n > 0) {
             buf[0] = '\0';
         }

@@ -102,8 +102,8 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen);
  * remote frames (can-utils' sprint_canframe()). Returns the length written
  * (< n), or -1 when buf is too small (buf then holds a truncated line),
  * f->dlc > 8, or ifname is empty, longer than 15 characters or contains a
- * space; candump_parse() reads every line this writes back to the same
- * t_us, ifname and frame.
+ * space, '\r' or '\n'; candump_parse() reads every line this writes back
+ * to the same t_us, ifname and frame.
  */
 int candump_format(char *buf, size_t n, uint64_t t_us, const char *ifname,
                    const can_frame_t *f);

@@ -151,7 +151,8 @@ static int header_token(y4m_t *r, const char *b, size_t n, int seen[3],
         }
         return 0;
     case 'I':
-        if (n != 2 || strchr("ptbm?", b[1]) == NULL) {
+        /* b[1] != '\0': strchr would match the terminator of "ptbm?" */
+        if (n != 2 || b[1] == '\0' || strchr("ptbm?", b[1]) == NULL) {
             return file_err(r, err, errlen,
                             "header: bad interlacing token \"%s\" (need Ip, "
                             "It, Ib, Im or I?)",

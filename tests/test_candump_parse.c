@@ -226,6 +226,16 @@ static void writer(void)
     CHECK(candump_format(line, sizeof line, 0, "", &f) == -1, "empty name");
     CHECK(candump_format(line, sizeof line, 0, "a b", &f) == -1, "space in name");
     CHECK(candump_format(line, sizeof line, 0, "abcdefghijklmnop", &f) == -1, "long name");
+    /* found by tests/fuzz/fuzz_candump (regress/fuzz_candump/ifname_cr): a
+     * name with '\r' or '\n' was written, and the line did not parse back */
+    CHECK(candump_format(line, sizeof line, 0, "can\r0", &f) == -1, "CR in name");
+    CHECK(candump_format(line, sizeof line, 0, "can0\n", &f) == -1, "LF in name");
+    {
+        candump_rec_t r;
+        CHECK(candump_format(line, sizeof line, 7, "can0-#()", &f) > 0 &&
+                  candump_parse(line, &r, NULL, 0) == 0 && strcmp(r.ifname, "can0-#()") == 0,
+              "printable name round trip: \"%s\"", line);
+    }
 }
 
 int main(void)

@@ -428,6 +428,10 @@ static void test_header_errors(void)
     OPEN_ERR("YUV4MPEG2 W7 H5 F30:1x\n", "bad frame rate token");
     OPEN_ERR("YUV4MPEG2 W7 H5 F30:1 Ax\n", "bad aspect token \"Ax\"");
     OPEN_ERR("YUV4MPEG2 W7 H5 F30:1 Iq\n", "bad interlacing token \"Iq\"");
+    /* found by tests/fuzz/fuzz_y4m (regress/fuzz_y4m/interlace_nul_byte):
+     * strchr() matched the terminator, so "I" + NUL was taken as interlace 0 */
+    expect_open_err("I + NUL byte", "YUV4MPEG2 W7 H5 F30:1 I\0\n", 25, NULL,
+                    "bad interlacing token \"I\\x00\"");
     OPEN_ERR("YUV4MPEG2 W7 H5 F30:1 C444alpha\n",
              "unsupported colour space \"C444alpha\"");
     OPEN_ERR("YUV4MPEG2 W7 H5 F30:1 C411\n", "unsupported colour space \"C411\"");
