@@ -7,6 +7,7 @@
 #   make firmware BOARD=stm32f407-helmet|qemu-netduinoplus2   board images
 #   make budget   flash/RAM/stack/instruction budgets of the images
 #   make flash    write the helmet image with openocd (or st-flash)
+#   make fuzz     run each libFuzzer target for FUZZ_SECONDS (60) (docs/fuzzing.md)
 #
 # Everything builds from source with the Debian toolchain; nothing is
 # downloaded except Debian packages through apt-get (tests/deps.sh).
@@ -23,31 +24,34 @@ HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
 # Debian packages the tests need (installed by tests/deps.sh when missing).
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
-             util-linux qemu-system-arm
+             util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
 DEMO_DEPS := gcc make libc6-dev
 
 MODEL_SRC := $(wildcard model/*.c)
 MODEL_HDR := $(wildcard model/*.h)
 HOST_SRC  := host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
              host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c \
-             host_sim/errmsg.c host_sim/stats.c
+             host_sim/errmsg.c host_sim/stats.c host_sim/ref/msdv_ref.c
 HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h firmware/*.h hal/*.h hal/linux/*.h)
 FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_socket.c \
              host_sim/candump_parse.c
 LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
-DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h
+DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h tests/fault_hal.h
 
 TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy $(B)/ridegen
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
               $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
 # the same unit tests built with AddressSanitizer + UndefinedBehaviorSanitizer
 ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/test_*.c))
+# long runs (24 h ride, 7-day still head; tests/long), -O2, not under ASan
+LONG_TESTS := $(B)/tests/long/test_longrun
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
                 tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh \
-                tests/test_msistudy.sh tests/test_ridegen.sh
+                tests/test_msistudy.sh tests/test_ridegen.sh tests/test_bad_input.sh \
+                tests/fuzz/run_fuzz.sh tests/test_valgrind.sh
 
-.PHONY: all demo test bench deps clean
+.PHONY: all demo test bench deps clean fuzz
 
 all: $(TOOLS)
 
@@ -74,6 +78,11 @@ $(B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_
 $(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ $< $(LIB_SRC) -lm
+
+# long runs: always -O2 (about a minute), whatever CFLAGS says
+$(B)/tests/long/%: tests/long/%.c $(LIB_SRC) $(DEPS_H)
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(WARN) -O2 -g -Ihost_sim -Itests -o $@ $< $(LIB_SRC) -lm
 
 # board drivers against fake register files (host)
 $(B)/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
@@ -145,8 +154,8 @@ deps:
 	@tests/deps.sh $(TEST_DEPS)
 
 test: deps
-	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS)
-	@tests/run.sh $(UNIT_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
+	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS) $(FUZZ_TARGETS) $(LONG_TESTS)
+	@tests/run.sh $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
 
 DEMO_DIR := build/demo
 DEMO_DEPS += gnuplot-nox
@@ -162,3 +171,5 @@ bench: deps all $(B)/bench_model $(B)/bench_vvp
 
 clean:
 	rm -rf build
+
+include tests/fuzz/fuzz.mk
