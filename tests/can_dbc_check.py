@@ -10,7 +10,8 @@ of the C code: the CRC-8/SAE-J1850 of every frame, the 4-bit counters (no
 gap, per identifier), the schedule (MSI/ANGLES/CONFLICT every 100 ms,
 HEARTBEAT every 1000 ms), every status bit against the CSV's status column,
 the heartbeat (uptime from the recording's time; no errors in a clean
-run), and MSDV_Z (never decreasing, above 0 at the end).
+run), and MSDV_Z (never decreasing, above 0 at the end when the CSV's
+dose reaches one CAN step).
 Prints "can_dbc_check: N passed, N failed".
 """
 import csv
@@ -51,6 +52,7 @@ def main():
 
     last_counter, last_time, counts = {}, {}, {}
     msdv_last = 0.0
+    msdv_csv_last = 0.0
     t_first = min(rows) if rows else 0
     step = {"MSI_SVC": 0.002, "MSI_SVCVV": 0.002, "THETA_VV": 0.01, "THETA_G": 0.01,
             "DV_SVC": 0.001, "DV_SVCVV": 0.001, "MSDV_Z": 0.01}
@@ -101,6 +103,7 @@ def main():
                 m = float(sig["MSDV_Z"].phys_value)
                 check(m >= msdv_last, f"line {n}: MSDV_Z {m} after {msdv_last}")
                 msdv_last = m
+                msdv_csv_last = float(row["msdv_z"])
             if fr.name == "HEARTBEAT":   # a clean run: no errors, uptime from the recording
                 check(int(sig["UPTIME"].raw_value) == (t_us - t_first) // 1000000, f"line {n}: UPTIME")
                 for name in ("TX_DROPPED", "IMU_ERRORS", "CAM_ERRORS", "WDG_RESET"):
@@ -109,7 +112,10 @@ def main():
     for name, per in (("MSI", 0.1), ("ANGLES", 0.1), ("CONFLICT", 0.1), ("HEARTBEAT", 1.0)):
         want = int(duration / per + 1e-9) + 1
         check(counts.get(name, 0) == want, f"{name}: {counts.get(name, 0)} frames, expected {want}")
-    check(msdv_last > 0, f"MSDV_Z never above 0 (last {msdv_last})")
+    # not stuck at 0: whenever the ride's dose reaches one CAN step (a short
+    # ride may stay below 0.01 m/s^1.5), the bus must show it
+    if msdv_csv_last >= 0.01:
+        check(msdv_last > 0, f"MSDV_Z never above 0 (last {msdv_last}, CSV {msdv_csv_last})")
     print(f"  MSDV_Z at the end: {msdv_last:.2f} m/s^1.5")
     for m in fails:
         print("FAIL:", m, file=sys.stderr)
