@@ -42,14 +42,20 @@ TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy $(B)/ridegen
 UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
               $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
 # the same unit tests built with AddressSanitizer + UndefinedBehaviorSanitizer
-ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/test_*.c))
+ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/test_*.c)) \
+              $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/board/test_*.c))
+# the host tools built with the same sanitizers: tests/test_asan_tools.sh runs
+# the CLI test scripts against them (TOOLS=build/asan/host)
+ASAN_B     := build/asan/host
+ASAN_TOOLS := $(ASAN_B)/msisim $(ASAN_B)/synthride $(ASAN_B)/msimon $(ASAN_B)/msistudy $(ASAN_B)/ridegen
+SANITIZE   := -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 # long runs (24 h ride, 7-day still head; tests/long), -O2, not under ASan
 LONG_TESTS := $(B)/tests/long/test_longrun
 SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
                 tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
                 tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh \
                 tests/test_msistudy.sh tests/test_ridegen.sh tests/test_bad_input.sh \
-                tests/fuzz/run_fuzz.sh tests/test_valgrind.sh
+                tests/fuzz/run_fuzz.sh tests/test_valgrind.sh tests/test_asan_tools.sh
 
 .PHONY: all demo test bench deps clean fuzz
 
@@ -143,8 +149,29 @@ flash: firmware-stm32f407-helmet
 
 build/asan/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all \
-	    -fno-omit-frame-pointer -Ihost_sim -Itests -o $@ $< $(LIB_SRC) -lm
+	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Ihost_sim -Itests -o $@ $< $(LIB_SRC) -lm
+
+build/asan/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Ihost_sim -Itests -o $@ $< \
+	    $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,$(wildcard hal/stm32f4/*.c)) -lm
+
+ASANCC = $(CC) $(CSTD) $(WARN) $(SANITIZE) -Ihost_sim -Itests
+$(ASAN_B)/msisim: host_sim/msisim.c $(LIB_SRC) $(DEPS_H)
+	@mkdir -p $(@D)
+	$(ASANCC) -o $@ host_sim/msisim.c $(LIB_SRC) -lm
+$(ASAN_B)/msimon: host_sim/msimon.c $(LIB_SRC) $(DEPS_H)
+	@mkdir -p $(@D)
+	$(ASANCC) -o $@ host_sim/msimon.c $(LIB_SRC) -lm
+$(ASAN_B)/ridegen: host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
+	@mkdir -p $(@D)
+	$(ASANCC) -o $@ host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c -lm
+$(ASAN_B)/msistudy: host_sim/msistudy.c host_sim/stats.c host_sim/stats.h
+	@mkdir -p $(@D)
+	$(ASANCC) -o $@ host_sim/msistudy.c host_sim/stats.c -lm
+$(ASAN_B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
+	@mkdir -p $(@D)
+	$(ASANCC) -o $@ host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c -lm
 
 $(B)/bench_model: tests/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
@@ -154,7 +181,7 @@ deps:
 	@tests/deps.sh $(TEST_DEPS)
 
 test: deps
-	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS) $(FUZZ_TARGETS) $(LONG_TESTS)
+	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS)
 	@tests/run.sh $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
 
 DEMO_DIR := build/demo

@@ -12,7 +12,7 @@
 # (and the good runs); this script is the systematic table.
 set -u
 cd "$(dirname "$0")/.."
-B=build/host; M=$B/msisim
+B=${TOOLS:-build/host}; M=$B/msisim
 . tests/lib.sh
 
 EARLIER="earlier run, complete"

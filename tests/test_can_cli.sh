@@ -5,7 +5,7 @@
 # without finding a problem, and the CAN options behave.
 set -u
 cd "$(dirname "$0")/.."
-M=build/host/msisim; MON=build/host/msimon; S=build/host/synthride
+M=${TOOLS:-build/host}/msisim; MON=${TOOLS:-build/host}/msimon; S=${TOOLS:-build/host}/synthride
 . tests/lib.sh
 $S --minutes 1 --seed 11 -o "$tmp/ride.csv"
 ffmpeg -loglevel error -loop 1 -i tests/data/camera_320x240.png -t 30 -r 30 \

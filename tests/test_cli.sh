@@ -4,7 +4,7 @@
 # engine, and the third-party Fusion recording replayed with import options.
 set -u
 cd "$(dirname "$0")/.."
-M=build/host/msisim; S=build/host/synthride
+M=${TOOLS:-build/host}/msisim; S=${TOOLS:-build/host}/synthride
 . tests/lib.sh
 
 # --help

@@ -5,7 +5,7 @@
 # against the encoded physical values; stdin; plain and TTY output; usage.
 set -u
 cd "$(dirname "$0")/.."
-M=build/host/msimon
+M=${TOOLS:-build/host}/msimon
 . tests/lib.sh
 
 # gen MODE BASE N EXPECTED.csv > log: N cycles of 100 ms from t0 1700000000 s,

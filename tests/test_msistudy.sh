@@ -6,7 +6,7 @@
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib.sh
-S=build/host/synthride; M=build/host/msistudy
+S=${TOOLS:-build/host}/synthride; M=${TOOLS:-build/host}/msistudy
 mkdir -p "$tmp/c"
 ffmpeg -loglevel error -loop 1 -i tests/data/camera_320x240.png -t 60 -r 10 \
     -vf "scale=160:120,rotate='0.15*sin(2*PI*t/9)':fillcolor=gray" -f yuv4mpegpipe -pix_fmt gray "$tmp/c/v.y4m"
@@ -29,7 +29,7 @@ grep -q '^Paired t-test of r(theta_vv, theta_g), LAD vs WAD: .* t(3) = ' "$tmp/o
 [ "$(grep -c '^MSI vs MISC' "$tmp/out3")" = 4 ] && ok || bad "confusion lines"
 grep -q '8/8 trials done\|8/8 trials' "$tmp/err3" && ok || bad "progress: $(cat "$tmp/err3")"
 # per-trial mean MSI (SVC) against awk over msisim's CSV for P3 WAD
-build/host/msisim --imu "$tmp/c/P3-WAD.csv" --video "$tmp/c/v.y4m" --decimate 2 --out "$tmp/p3w.csv" >/dev/null
+${TOOLS:-build/host}/msisim --imu "$tmp/c/P3-WAD.csv" --video "$tmp/c/v.y4m" --decimate 2 --out "$tmp/p3w.csv" >/dev/null
 want=$(awk -F, 'NR>1 {s+=$4; n++} END {printf "%.4f", s/n}' "$tmp/p3w.csv")
 got=$(awk '$1=="P3" && $3=="WAD" {sub("%","",$4); printf "%.4f", $4}' "$tmp/out3")
 [ -n "$got" ] && [ "$got" = "$want" ] && ok || bad "P3 WAD mean SVC: msistudy $got, msisim CSV $want"

@@ -2,8 +2,8 @@
 # ridegen: synthetic LAD / WAD rides (IMU CSV + Y4M video), 1 minute each.
 cd "$(dirname "$0")/.." || exit 1
 . tests/lib.sh
-RG=build/host/ridegen
-MSISIM=build/host/msisim
+RG=${TOOLS:-build/host}/ridegen
+MSISIM=${TOOLS:-build/host}/msisim
 [ -x "$MSISIM" ] || make -C . all >/dev/null 2>&1 || bad "make all failed"
 
 expect 2 "condition" -- "$RG" --imu "$tmp/x.csv"

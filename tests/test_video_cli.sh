@@ -5,7 +5,7 @@
 # videos are rejected with the frame named and exit status 3.
 set -u
 cd "$(dirname "$0")/.."
-M=build/host/msisim; S=build/host/synthride
+M=${TOOLS:-build/host}/msisim; S=${TOOLS:-build/host}/synthride
 . tests/lib.sh
 
 $S --minutes 0.1 --seed 3 -o "$tmp/imu.csv"     # 6 s of IMU at 100 Hz
