@@ -19,15 +19,17 @@ done
 gnuplot -e "dir='$D'" tests/demo/plots.gp
 echo "demo: plots $D/msi.svg (MSI over time), $D/theta.svg (theta_vv against theta_g)"
 echo
-printf '  %-4s %12s %12s %12s %12s %10s %12s\n' cond "SVC mean" "SVC max" "SVC-VV mean" "SVC-VV max" "r(vv,g)" "CAN frames"
+printf '  %-4s %12s %12s %12s %12s %10s %12s %12s\n' cond "SVC mean" "SVC max" "SVC-VV mean" "SVC-VV max" "r(vv,g)" "MSDV_z" "CAN frames"
 for c in LAD WAD; do
     l=$(echo $c | tr A-Z a-z)
-    awk -F, -v c=$c -v fr="$(grep -c '' "$D/${l}_can.log")" 'NR>1 {
-        n++; s1+=$4; s2+=$5; if($4>m1)m1=$4; if($5>m2)m2=$5
+    awk -F, -v c=$c -v fr="$(grep -c '' "$D/${l}_can.log")" 'NR==1 { for (i = 1; i <= NF; i++) if ($i == "msdv_z") col = i }
+      NR>1 {
+        n++; s1+=$4; s2+=$5; if($4>m1)m1=$4; if($5>m2)m2=$5; msdv=$col
         x=$3; y=$2; sx+=x; sy+=y; sxx+=x*x; syy+=y*y; sxy+=x*y }
       END { r=(n*sxy-sx*sy)/sqrt((n*sxx-sx*sx)*(n*syy-sy*sy));
-        printf "  %-4s %11.4f%% %11.4f%% %11.4f%% %11.4f%% %10.3f %12d\n", c, s1/n, m1, s2/n, m2, r, fr }' "$D/${l}_msi.csv"
+        printf "  %-4s %11.4f%% %11.4f%% %11.4f%% %11.4f%% %10.3f %12.3f %12d\n", c, s1/n, m1, s2/n, m2, r, msdv, fr }' "$D/${l}_msi.csv"
 done
 echo
+echo "demo: MSDV_z is the ISO 2631-1 motion sickness dose value at the end, m/s^1.5 (docs/msdv.md)"
 echo "demo: the MSI grows slowly (time constant 720 s); for the paper's 25 min rides run"
 echo "      build/host/ridegen --condition LAD --imu lad.csv --video lad.y4m   (and WAD), then msisim"
