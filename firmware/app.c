@@ -66,6 +66,7 @@ int app_init(app_t *a, const app_config_t *c)
     a->st_latched = 0;
     a->vvp_no_edges = 0;
     a->started = 0;
+    a->idle_started = 0;
     a->cam_ready = 0;
     a->clamped_seen = 0;
     a->steps = a->frames = a->frames_no_edges = 0;
@@ -161,12 +162,12 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
 }
 
 static void send(app_t *a, const hal_t *h, int kind, const msi_can_signals_t *s,
-                 const msi_can_health_t *hl)
+                 const msi_can_health_t *hl, int64_t t)
 {
     can_frame_t f;
     int rc;
     msi_can_encode(&a->tx, kind, s, hl, &f);
-    rc = h->can_send(h->ctx, &f, a->t_us);
+    rc = h->can_send(h->ctx, &f, t);
     if (rc == HAL_OK) {
         inc(&a->tx_sent);
     } else {
@@ -209,11 +210,30 @@ static int64_t next_due(int64_t next, int64_t t, uint16_t period_ms)
     return n > INT64_MAX / p ? INT64_MAX : add_sat64(next, n * p);
 }
 
-static void can_schedule(app_t *a, const hal_t *h)
+/* HEARTBEAT if due at time t. */
+static void heartbeat(app_t *a, const hal_t *h, int64_t t)
+{
+    msi_can_health_t hl;
+    if (t >= a->next_hb_us) {
+        /* whole seconds since start, clamped (not wrapped) to 32 bits after
+         * 136 years; the CAN encoder clamps it again to u24 (194 days) */
+        int64_t up = sub_sat64(t, a->t_start_us) / 1000000;
+        hl.uptime_s = up < 0 ? 0u : (up > (int64_t)UINT32_MAX ? UINT32_MAX : (uint32_t)up);
+        hl.tx_dropped = a->tx_dropped;
+        hl.imu_errors = a->imu_errors;
+        hl.cam_errors = a->cam_errors;
+        hl.wdg_reset = a->wdg_reset;
+        send(a, h, MSI_CAN_HEARTBEAT, 0, &hl, t);
+        a->next_hb_us = next_due(a->next_hb_us, t, a->cfg.hb_period_ms);
+    }
+}
+
+/* The frames due at time t (the step's sample time; on a live port whose
+ * IMU went silent, the port's clock), with the last step's values. */
+static void can_schedule(app_t *a, const hal_t *h, int64_t t)
 {
     msi_can_signals_t s;
-    msi_can_health_t hl;
-    if (a->t_us >= a->next_can_us) {
+    if (t >= a->next_can_us) {
         s.msi[0] = a->out.msi[0];
         s.msi[1] = a->out.msi[1];
         s.theta_vv = a->theta_vv;
@@ -223,23 +243,34 @@ static void can_schedule(app_t *a, const hal_t *h)
         s.msdv = msdv_value(&a->msdv);
         s.status = (uint8_t)(a->status | a->st_latched);
         /* MSI last: a receiver acting on it has this cycle's other two */
-        send(a, h, MSI_CAN_ANGLES, &s, 0);
-        send(a, h, MSI_CAN_CONFLICT, &s, 0);
-        send(a, h, MSI_CAN_MSI, &s, 0);
+        send(a, h, MSI_CAN_ANGLES, &s, 0, t);
+        send(a, h, MSI_CAN_CONFLICT, &s, 0, t);
+        send(a, h, MSI_CAN_MSI, &s, 0, t);
         a->st_latched = 0; /* reported (or counted as dropped) */
-        a->next_can_us = next_due(a->next_can_us, a->t_us, a->cfg.can_period_ms);
+        a->next_can_us = next_due(a->next_can_us, t, a->cfg.can_period_ms);
     }
-    if (a->t_us >= a->next_hb_us) {
-        /* whole seconds since start, clamped (not wrapped) to 32 bits after
-         * 136 years; the CAN encoder clamps it again to u24 (194 days) */
-        int64_t up = sub_sat64(a->t_us, a->t_start_us) / 1000000;
-        hl.uptime_s = up < 0 ? 0u : (up > (int64_t)UINT32_MAX ? UINT32_MAX : (uint32_t)up);
-        hl.tx_dropped = a->tx_dropped;
-        hl.imu_errors = a->imu_errors;
-        hl.cam_errors = a->cam_errors;
-        hl.wdg_reset = a->wdg_reset;
-        send(a, h, MSI_CAN_HEARTBEAT, 0, &hl);
-        a->next_hb_us = next_due(a->next_hb_us, a->t_us, a->cfg.hb_period_ms);
+    heartbeat(a, h, t);
+}
+
+/* A live port has no sample now (HAL_NONE) and its clock says `now`. The bus
+ * must not fall silent with the IMU: before the first sample only HEARTBEAT
+ * goes out (uptime from the first call; no model values exist yet); once the
+ * last sample is more than 50 ms old, the schedule goes on with the last
+ * step's values and ST_IMU_STALE, until samples come back. */
+static void imu_silent(app_t *a, const hal_t *h, int64_t now)
+{
+    if (!a->started) {
+        if (!a->idle_started) {
+            a->idle_started = 1;
+            a->t_start_us = now;
+            a->next_hb_us = now;
+        }
+        heartbeat(a, h, now);
+        return;
+    }
+    if (sub_sat64(now, a->t_us) > IMU_STALE_US) {
+        a->st_latched |= MSI_ST_IMU_STALE;
+        can_schedule(a, h, now);
     }
 }
 
@@ -283,8 +314,14 @@ int app_poll(app_t *a, const hal_t *h)
     int rc = h->imu_read(h->ctx, &s), i;
     uint8_t st = 0;
 
-    if (rc == HAL_NONE || rc == HAL_END) {
-        return rc == HAL_NONE ? APP_IDLE : APP_END;
+    if (rc == HAL_NONE) {
+        if (h->now_us) {
+            imu_silent(a, h, h->now_us(h->ctx));
+        }
+        return APP_IDLE;
+    }
+    if (rc == HAL_END) {
+        return APP_END;
     }
     if (rc != HAL_OK) {
         return APP_ERR;
@@ -311,9 +348,11 @@ int app_poll(app_t *a, const hal_t *h)
             return APP_ERR;
         }
         a->started = 1;
-        a->t_start_us = s.t_us;
         a->next_can_us = s.t_us;
-        a->next_hb_us = s.t_us;
+        if (!a->idle_started) { /* else uptime and heartbeats go on from then */
+            a->t_start_us = s.t_us;
+            a->next_hb_us = s.t_us;
+        }
     } else if (sub_sat64(s.t_us, a->t_us) > IMU_STALE_US) {
         st |= MSI_ST_IMU_STALE;
         inc(&a->imu_errors);
@@ -359,6 +398,6 @@ int app_poll(app_t *a, const hal_t *h)
     }
     a->status = st;
     a->st_latched |= (uint8_t)(st & (MSI_ST_IMU_STALE | MSI_ST_NO_TILT));
-    can_schedule(a, h);
+    can_schedule(a, h, a->t_us);
     return APP_STEPPED;
 }

@@ -60,6 +60,7 @@ typedef struct {
     int64_t t_us, t_start_us, t_cam_us; /* last sample, first, last frame */
     int64_t next_can_us, next_hb_us;
     uint8_t started, cam_ready;
+    uint8_t idle_started;   /* a live port's clock was seen before the first sample */
     uint8_t clamped_seen;   /* an IMU value was clamped since start */
     /* IMU fault detection (docs/hal.md, "Faults") */
     uint8_t imu_rejects;    /* consecutive samples discarded (time not increasing) */

@@ -66,6 +66,11 @@ typedef struct hal {
     int (*can_send)(void *ctx, const can_frame_t *f, int64_t t_us);
     /* One-line description of the last HAL_ERR. */
     const char *(*last_error)(void *ctx);
+    /* Live ports: the port's monotonic clock, us, on the IMU stamps' time
+     * base; the loop uses it only when imu_read has nothing (HAL_NONE), to
+     * keep the CAN schedule going while the IMU is silent. NULL in replay,
+     * where time is the recording's. */
+    int64_t (*now_us)(void *ctx);
 } hal_t;
 
 #endif

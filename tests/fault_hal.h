@@ -23,6 +23,11 @@
  *        clamp_at/clamp_n   f[0] at the Q10.21 limit with `clamped` set (a
  *                           value the port had to clamp to its format)
  *        fall_at/fall_n     f = the noise only (|f| < 1 m/s^2: free fall)
+ *   live: live = 1 gives the HAL a clock (hal_t.now_us: the stamp of the
+ *        sample last delivered); with dead_from_us/dead_until_us the IMU
+ *        falls silent: imu_read returns HAL_NONE and the clock advances 1 ms
+ *        per call (a loop woken by a 1 kHz tick) until dead_until_us; the
+ *        samples stamped in between are lost
  *   camera: cdrop_at/cdrop_n  frames never delivered
  *        late_at/late_n/late_us frames ready only late_us after their stamp
  *                           (later frames queue behind them: FIFO)
@@ -60,6 +65,9 @@ typedef struct {
     long n_imu;
     long drop_at, drop_n, dup_at, dup_n, stuck_at, stuck_n, swap_at;
     long jump_at, glitch_at, clamp_at, clamp_n, fall_at, fall_n;
+    int live, silent;
+    int64_t now, dead_from_us, dead_until_us;
+    long idle_calls;
     int64_t jump_us, glitch_us;
     int camera;
     uint16_t cam_w, cam_h;
@@ -93,6 +101,7 @@ static void fh_init(fault_hal_t *f, long n_imu)
     f->n_imu = n_imu;
     f->drop_at = f->dup_at = f->stuck_at = f->swap_at = f->jump_at = f->glitch_at = -1;
     f->clamp_at = f->fall_at = -1;
+    f->dead_from_us = f->dead_until_us = -1;
     f->cdrop_at = f->late_at = f->blank_at = f->trunc_at = f->size_at = f->img2_from = -1;
     f->full_at = -1;
     f->busoff_from_us = f->busoff_until_us = -1;
@@ -137,6 +146,22 @@ static int fh_imu(void *c, hal_imu_sample_t *s)
         f->delivered++;
         return HAL_OK;
     }
+    if (f->live && f->dead_from_us >= 0) {
+        while (f->i < f->n_imu && fh_sample_t(f, f->i) >= f->dead_from_us &&
+               fh_sample_t(f, f->i) < f->dead_until_us) {
+            if (!f->silent) { /* the first silent call: the clock at dead_from_us */
+                f->silent = 1;
+                if (f->now < f->dead_from_us) f->now = f->dead_from_us;
+            } else {
+                f->now += 1000;
+            }
+            if (f->now < f->dead_until_us) {
+                f->idle_calls++;
+                return HAL_NONE;
+            }
+            f->i++; /* stamped while silent: lost */
+        }
+    }
     for (;;) {
         if (f->i >= f->n_imu) return HAL_END;
         k = f->i++;
@@ -155,8 +180,11 @@ static int fh_imu(void *c, hal_imu_sample_t *s)
     if (f->dup_at >= 0 && k == f->dup_at) f->rep_left = f->dup_n;
     f->last = *s;
     f->delivered++;
+    if (f->live) f->now = s->t_us;
     return HAL_OK;
 }
+
+static int64_t fh_now(void *c) { return ((fault_hal_t *)c)->now; }
 
 static int64_t fh_frame_t(long k) { return (int64_t)k * 100000 / 3; }
 
@@ -244,6 +272,7 @@ static void fh_bind(fault_hal_t *f, hal_t *h)
     h->cam_row = fh_cam_row;
     h->can_send = fh_send;
     h->last_error = fh_err;
+    h->now_us = f->live ? fh_now : 0;
 }
 
 #endif

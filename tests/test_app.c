@@ -99,6 +99,7 @@ static void bind(fake_t *f, hal_t *h)
     h->cam_row = f_cam_row;
     h->can_send = f_send;
     h->last_error = f_err;
+    h->now_us = 0; /* replay: the samples' time only */
 }
 
 static app_t app;

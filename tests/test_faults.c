@@ -764,6 +764,108 @@ static void test_imu_garbage_stamps(void)
           crc_bad, hb, (unsigned)up_prev);
 }
 
+/* A live port whose IMU falls silent (HAL_NONE, the port's clock running):
+ * the bus keeps its schedule with the last values and ST_IMU_STALE; before
+ * the first sample only HEARTBEAT goes out. */
+static void run_live(const char *name, long *steps, long *idles, long *others)
+{
+    app_config_t cfg;
+    hal_t h;
+    int rc;
+    fh_bind(&fh, &h);
+    app_config_default(&cfg);
+    CHECK(app_init(&app, &cfg) == 0, "%s: init", name);
+    *steps = *idles = *others = 0;
+    while ((rc = app_poll(&app, &h)) != APP_END) {
+        if (rc == APP_STEPPED) (*steps)++;
+        else if (rc == APP_IDLE) (*idles)++;
+        else { (*others)++; break; }
+    }
+}
+
+static void test_imu_silent(void)
+{
+    long steps, idles, others, i, n_msi = 0, n_quiet = 0, bad_quiet = 0, stale_after = 0, bad = 0;
+    int64_t last_msi = -1, max_dt = 0, t_first_msi = -1;
+    uint16_t held[2] = {0, 0};
+    int have_held = 0, hb16 = 0, hb_bad = 0, n_hb = 0;
+    fh_init(&fh, 3000);
+    fh.live = 1;
+    fh.dead_from_us = 15 * SEC; /* silent 15.0 .. 17.0 s: samples 1500..1699 lost */
+    fh.dead_until_us = 17 * SEC;
+    run_live("silent", &steps, &idles, &others);
+    CHECK(steps == 2800 && others == 0 && idles == fh.idle_calls && idles == 2000,
+          "silent: %ld steps, %ld idle polls (want 2800, 2000)", steps, idles);
+    for (i = 0; i < fh.natt; i++) {
+        msi_can_decoded_t d;
+        int64_t t = fh.att[i].t_us;
+        if (msi_can_decode(&fh.att[i].f, BASE, &d) < 0 || !d.crc_ok || !d.range_ok) {
+            bad++;
+            continue;
+        }
+        if (d.kind == MSI_CAN_HEARTBEAT) {
+            n_hb++;
+            if ((int64_t)d.uptime_s != t / SEC) hb_bad++;
+            if (t == 16 * SEC) hb16 = 1 + (d.imu_errors == 0);
+            continue;
+        }
+        if (d.kind != MSI_CAN_MSI) continue;
+        n_msi++;
+        if (last_msi >= 0 && t - last_msi > max_dt) max_dt = t - last_msi;
+        last_msi = t;
+        if (t > 15 * SEC && t < 17 * SEC) { /* sent while the IMU is silent */
+            n_quiet++;
+            if (!(d.status & MSI_ST_IMU_STALE)) bad_quiet++;
+            if (!have_held) {
+                held[0] = d.msi_raw[0];
+                held[1] = d.msi_raw[1];
+                have_held = 1;
+            } else if (d.msi_raw[0] != held[0] || d.msi_raw[1] != held[1]) {
+                bad_quiet++;
+            }
+        } else if (t >= 17100 * MS && (d.status & MSI_ST_IMU_STALE)) {
+            stale_after++;
+        }
+    }
+    CHECK(bad == 0, "silent: %ld frames bad", bad);
+    CHECK(n_quiet == 20 && bad_quiet == 0,
+          "silent: 20 MSI frames while silent (%ld), all IMU_STALE with the held MSI (%ld bad)",
+          n_quiet, bad_quiet);
+    CHECK(max_dt <= 150 * MS && n_msi == 300,
+          "silent: MSI frames never more than 150 ms apart (%lld us), %ld in 30 s",
+          (long long)max_dt, n_msi);
+    CHECK(stale_after == 0, "silent: IMU_STALE ends with the samples (%ld after 17.1 s)", stale_after);
+    CHECK(n_hb == 30 && hb_bad == 0 && hb16 == 2,
+          "silent: %d heartbeats, uptime right (%d bad), the one at 16 s sent while silent (%d)",
+          n_hb, hb_bad, hb16);
+
+    fh_init(&fh, 1000); /* silent from boot: no sample before 3 s */
+    fh.live = 1;
+    fh.dead_from_us = 0;
+    fh.dead_until_us = 3 * SEC;
+    run_live("silent at boot", &steps, &idles, &others);
+    n_hb = hb_bad = 0;
+    n_msi = 0;
+    for (i = 0; i < fh.natt; i++) {
+        msi_can_decoded_t d;
+        int64_t t = fh.att[i].t_us;
+        if (msi_can_decode(&fh.att[i].f, BASE, &d) < 0 || !d.crc_ok) continue;
+        if (d.kind == MSI_CAN_HEARTBEAT) {
+            n_hb++;
+            if ((int64_t)d.uptime_s != t / SEC || t % SEC != 0) hb_bad++;
+        } else if (d.kind == MSI_CAN_MSI) {
+            if (t_first_msi < 0) t_first_msi = t;
+            n_msi++;
+        }
+    }
+    CHECK(steps == 700 && others == 0, "silent at boot: %ld steps", steps);
+    CHECK(n_hb == 10 && hb_bad == 0,
+          "silent at boot: HEARTBEAT at 0..9 s with the uptime since boot (%d, %d bad)", n_hb, hb_bad);
+    CHECK(t_first_msi == 3 * SEC && n_msi == 70,
+          "silent at boot: no MSI frame before the first sample (first at %lld us, %ld frames)",
+          (long long)t_first_msi, n_msi);
+}
+
 static void test_wdg_flag(void)
 {
     long i;
@@ -844,6 +946,7 @@ int main(void)
     test_imu_jump_backward();
     test_imu_glitch();
     test_imu_garbage_stamps();
+    test_imu_silent();
     test_cam_clean();
     test_cam_drop();
     test_cam_late();

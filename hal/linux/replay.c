@@ -163,6 +163,7 @@ void hal_linux_bind(hal_linux_t *p, hal_t *h)
     h->cam_row = cam_row;
     h->can_send = can_send;
     h->last_error = last_error;
+    h->now_us = 0; /* replay: the samples' time only */
 }
 
 void hal_linux_close(hal_linux_t *p)

@@ -179,4 +179,5 @@ void hal_qemu_bind(hal_qemu_t *p, hal_t *h)
     h->cam_row = cam_row;
     h->can_send = can_send;
     h->last_error = last_error;
+    h->now_us = 0; /* replay: the samples' time only */
 }

@@ -369,6 +369,12 @@ static int can_send(void *ctx, const can_frame_t *f, int64_t t_us)
     return bxcan_send(CAN1, f);
 }
 
+static int64_t now_us(void *ctx)
+{
+    (void)ctx;
+    return port_now_us();
+}
+
 static const char *last_error(void *ctx) { return ((hal_stm32f4_t *)ctx)->err; }
 
 void port_bind(hal_stm32f4_t *p, hal_t *h)
@@ -379,4 +385,5 @@ void port_bind(hal_stm32f4_t *p, hal_t *h)
     h->cam_row = cam_row;
     h->can_send = can_send;
     h->last_error = last_error;
+    h->now_us = now_us;
 }

@@ -269,6 +269,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     h.cam_row = c.camera ? f_cam_row : NULL;
     h.can_send = f_send;
     h.last_error = f_last_error;
+    h.now_us = 0; /* replay: the samples' time only */
 
     for (polls = 0; polls < MAX_POLLS && !f.failed; polls++) {
         int sends = f.sends;

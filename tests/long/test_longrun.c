@@ -199,6 +199,7 @@ static void bind(mem_t *m, hal_t *h)
     h->imu_read = m_imu;
     h->can_send = m_send; /* no camera: cam_begin stays NULL */
     h->last_error = m_err;
+    h->now_us = 0; /* replay: the samples' time only */
 }
 
 static void mem_init(mem_t *m, int src, long n, int64_t t0_us)
