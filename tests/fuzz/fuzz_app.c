@@ -14,7 +14,10 @@
  *
  * Invariants: app_init accepts exactly the valid configurations; app_poll
  * returns only documented codes, APP_IDLE / APP_END when the IMU had
- * nothing / had ended, APP_ERR when it failed; CAN frames only on a step;
+ * nothing / had ended, APP_ERR when it failed; CAN frames only on a step,
+ * or, on a live port (half the runs: hal_t.now_us, the IMU clock moving on
+ * while imu_read has nothing), on an idle poll: HEARTBEAT before the first
+ * sample, after it frames whose MSI status has IMU_STALE;
  * every frame sent decodes (msi_can_decode) as one of ours with crc_ok = 1,
  * range_ok = 1, MSI within [0, P], and the counter of its kind advancing by
  * one each time; the loop's MSI in [0, P]; no memory error, leak or UB.
@@ -42,7 +45,18 @@ typedef struct {
     int have_counter[MSI_CAN_NFRAMES];
     uint8_t counter[MSI_CAN_NFRAMES];
     int32_t P;
+    int live;                /* the HAL has a clock (hal_t.now_us) */
+    int last_kind;           /* the last frame sent, and its MSI status */
+    uint8_t last_status;
 } fake_t;
+
+static int64_t f_now(void *c)
+{
+    const fake_t *f = c;
+    int64_t t;
+    memcpy(&t, &f->t, sizeof t);
+    return t;
+}
 
 static int f_imu(void *c, hal_imu_sample_t *s)
 {
@@ -56,7 +70,16 @@ static int f_imu(void *c, hal_imu_sample_t *s)
     }
     op = fz_u8(&f->in);
     switch (op & 15u) {
-    case 12: return f->imu_rc = HAL_NONE;
+    case 12:
+        /* nothing now; a live port's clock moves on (now_us) */
+        if (f->live) {
+            if (op & 0x80u) {
+                f->t = (uint64_t)fz_i64(&f->in); /* any clock value */
+            } else {
+                f->t += (uint64_t)fz_u16(&f->in) * 16u; /* up to ~1 s */
+            }
+        }
+        return f->imu_rc = HAL_NONE;
     case 13: f->ended = 1; return f->imu_rc = HAL_END;
     case 14: f->failed = 1; return f->imu_rc = HAL_ERR;
     default: break;
@@ -209,6 +232,8 @@ static int f_send(void *c, const can_frame_t *fr, int64_t t)
     }
     f->have_counter[kind] = 1;
     f->counter[kind] = d.counter;
+    f->last_kind = kind;
+    f->last_status = kind == MSI_CAN_MSI ? d.status : 0;
     f->sends++;
     switch (fz_u8(&f->in) & 7u) {
     case 5: return HAL_CAN_FULL;
@@ -269,7 +294,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     h.cam_row = c.camera ? f_cam_row : NULL;
     h.can_send = f_send;
     h.last_error = f_last_error;
-    h.now_us = 0; /* replay: the samples' time only */
+    f.live = (b1 & 0x10u) != 0; /* half the runs as a live port */
+    h.now_us = f.live ? f_now : 0;
 
     for (polls = 0; polls < MAX_POLLS && !f.failed; polls++) {
         int sends = f.sends;
@@ -287,7 +313,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_ASSERT(rc == APP_ERR, "IMU failed, app_poll %d", rc);
         }
         if (rc != APP_STEPPED) {
-            FZ_ASSERT(f.sends == sends, "CAN frames sent without a step (app_poll %d)", rc);
+            /* without a step, frames only from a live port with a silent
+             * IMU: HEARTBEAT before the first sample, else with IMU_STALE
+             * (each checked by f_send like any frame) */
+            FZ_ASSERT(f.sends == sends || (rc == APP_IDLE && f.live),
+                      "CAN frames sent without a step (app_poll %d)", rc);
+            FZ_ASSERT(f.sends == sends || a.started || f.last_kind == MSI_CAN_HEARTBEAT,
+                      "model frames before the first sample");
+            FZ_ASSERT(f.sends == sends || !a.started || f.last_kind == MSI_CAN_HEARTBEAT ||
+                          (f.last_status & MSI_ST_IMU_STALE),
+                      "frames without a step and without IMU_STALE");
             FZ_ASSERT(a.steps == steps, "steps moved without APP_STEPPED");
         } else {
             FZ_ASSERT(a.steps == steps + 1 || steps == UINT32_MAX, "APP_STEPPED without a step");
