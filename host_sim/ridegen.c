@@ -77,9 +77,7 @@ static const int loop_sign[8] = {-1, +1, -1, +1, +1, -1, +1, -1};
 typedef struct {
     int cond;
     double total_s, drive_s, V;
-    double ph[12], amp[12];
-    double bias_f[3], bias_w[3];
-    uint64_t rng;
+    kin_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
 } ride_t;
 
 
@@ -217,7 +215,7 @@ static void qaxis(double ang, int axis, double q[4])
 static void head_angles(const ride_t *r, double t, double *roll, double *pitch,
                         double *yaw)
 {
-    const double *a = r->amp, *p = r->ph, lag = 0.2;
+    const double *a = r->rnd.amp, *p = r->rnd.ph, lag = 0.2;
     double psi, yr, alat, along, glance, gscale = r->cond == WAD ? 0.3 : 1.0;
     chair(r, t - lag, &psi, &yr, &alat);
     along = accel_long(r, t - lag);
@@ -259,7 +257,6 @@ static void imu_sample(ride_t *r, double t, double f[3], double w[3])
     const double h = 1e-4;
     double q[4], q0[4], q1[4], acc[3];
     double psi, alat, along, k;
-    int i;
     attitude(r, t, q, NULL);
     attitude(r, t - h / 2, q0, NULL);
     attitude(r, t + h / 2, q1, NULL);
@@ -273,10 +270,7 @@ static void imu_sample(ride_t *r, double t, double f[3], double w[3])
     acc[1] = 0;
     acc[2] = -along * cos(psi) + alat * sin(psi);
     kin_specific_force(q, acc, f);
-    for (i = 0; i < 3; i++) {
-        f[i] += r->bias_f[i] + 0.03 * rng_gauss(&r->rng);
-        w[i] += r->bias_w[i] + 0.004 * rng_gauss(&r->rng);
-    }
+    kin_imu_errors(&r->rnd, 1.0, f, w);
 }
 
 static double true_theta_g(const ride_t *r, double t, double *pan)
@@ -290,7 +284,6 @@ static double true_theta_g(const ride_t *r, double t, double *pan)
 static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
                       uint64_t seed)
 {
-    int i;
     memset(r, 0, sizeof *r);
     r->cond = cond;
     r->total_s = total_s;
@@ -299,18 +292,7 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     if (r->V > V_MAX) {
         r->V = V_MAX;
     }
-    r->rng = seed * 0x9E3779B97F4A7C15ULL + 0x7654321ULL + (uint64_t)cond;
-    if (r->rng == 0) {
-        r->rng = 1;
-    }
-    for (i = 0; i < 12; i++) {
-        r->ph[i] = 2.0 * PI * rng_uniform(&r->rng);
-        r->amp[i] = 0.5 + rng_uniform(&r->rng);
-    }
-    for (i = 0; i < 3; i++) {
-        r->bias_f[i] = 0.05 * (2.0 * rng_uniform(&r->rng) - 1.0);
-        r->bias_w[i] = 0.003 * (2.0 * rng_uniform(&r->rng) - 1.0);
-    }
+    kin_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
 }
 
 /* FILE.partial outputs, removed at exit unless committed. */

@@ -20,21 +20,9 @@ void synthride_opts_default(synthride_opts_t *o)
 
 void synthride_init(synthride_t *s, const synthride_opts_t *o)
 {
-    int i;
     memset(s, 0, sizeof *s);
     s->o = *o;
-    s->rng = o->seed * 0x9E3779B97F4A7C15ULL + 0x1234567ULL;
-    if (s->rng == 0) {
-        s->rng = 1;
-    }
-    for (i = 0; i < 12; i++) {
-        s->ph[i] = 2.0 * PI * rng_uniform(&s->rng);
-        s->amp[i] = 0.5 + rng_uniform(&s->rng);
-    }
-    for (i = 0; i < 3; i++) {
-        s->bias_f[i] = o->noise * 0.05 * (2.0 * rng_uniform(&s->rng) - 1.0);
-        s->bias_w[i] = o->noise * 0.003 * (2.0 * rng_uniform(&s->rng) - 1.0);
-    }
+    kin_random_init(&s->rnd, o->seed, 0x1234567ULL, o->noise);
 }
 
 /* Vehicle speed (m/s) and yaw rate (rad/s): 10 s ramp up, slalom of
@@ -105,7 +93,7 @@ static void qaxis(double ang, int axis, double q[4])
 static void head_angles(const synthride_t *s, double t, double *roll,
                         double *pitch, double *yaw)
 {
-    const double *a = s->amp, *p = s->ph;
+    const double *a = s->rnd.amp, *p = s->rnd.ph;
     double alat = speed(s, t) * yaw_rate(s, t); /* m/s^2, + = left turn */
     double along = (speed(s, t + 0.05) - speed(s, t - 0.05)) / 0.1;
     double glance = sin(2 * PI * t / 37.0 + p[9]);
@@ -139,7 +127,6 @@ void synthride_sample(synthride_t *s, double t, double f[3], double w[3])
 {
     const double h = 1e-4;
     double q[4], q0[4], q1[4], acc[3], psi, v;
-    int i;
     synthride_attitude(s, t, q);
     synthride_attitude(s, t - h / 2, q0);
     synthride_attitude(s, t + h / 2, q1);
@@ -155,8 +142,5 @@ void synthride_sample(synthride_t *s, double t, double f[3], double w[3])
         acc[2] = -vdot * cos(psi) + v * r * sin(psi);
     }
     kin_specific_force(q, acc, f);
-    for (i = 0; i < 3; i++) {
-        f[i] += s->bias_f[i] + s->o.noise * 0.03 * rng_gauss(&s->rng);
-        w[i] += s->bias_w[i] + s->o.noise * 0.004 * rng_gauss(&s->rng);
-    }
+    kin_imu_errors(&s->rnd, s->o.noise, f, w);
 }

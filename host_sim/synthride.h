@@ -16,6 +16,8 @@
 
 #include <stdint.h>
 
+#include "kinematics.h"
+
 typedef struct {
     uint64_t seed;     /* any value; same seed, same ride */
     double drive_s;    /* seconds of slalom driving, then stopped */
@@ -24,10 +26,7 @@ typedef struct {
 
 typedef struct {
     synthride_opts_t o;
-    double ph[12];     /* random phases of the head-motion components */
-    double amp[12];    /* random amplitudes */
-    double bias_f[3], bias_w[3];
-    uint64_t rng;
+    kin_random_t rnd;  /* head-motion phases and amplitudes, IMU biases, noise stream */
     long hc_n;         /* heading cache: grid index and heading (rad) */
     double hc_psi, hc_psi_prev; /* at hc_n and hc_n - 1 */
 } synthride_t;
