@@ -48,6 +48,20 @@ static double stats_lgamma(double x)
     return 0.91893853320467274178 + (z + 0.5) * log(t) - t + log(a);
 }
 
+/* One modified-Lentz step with the coefficient aa: updates c and d (kept
+ * away from 0) and returns the factor d c for the fraction. */
+static double stats_lentz_step(double aa, double *c, double *d)
+{
+    *d = 1.0 + aa * *d;
+    if (fabs(*d) < STATS_CF_TINY)
+        *d = STATS_CF_TINY;
+    *c = 1.0 + aa / *c;
+    if (fabs(*c) < STATS_CF_TINY)
+        *c = STATS_CF_TINY;
+    *d = 1.0 / *d;
+    return *d * *c;
+}
+
 /* Continued fraction of I_x(a, b) (modified Lentz), as in Numerical Recipes
  * betacf. Returns 0 and *out, or STATS_ECONV. */
 static int stats_betacf(double a, double b, double x, double *out)
@@ -61,25 +75,10 @@ static int stats_betacf(double a, double b, double x, double *out)
     d = 1.0 / d;
     h = d;
     for (m = 1; m <= STATS_CF_MAXIT; m++) {
-        double m2 = 2.0 * m, aa, del;
-        aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if (fabs(d) < STATS_CF_TINY)
-            d = STATS_CF_TINY;
-        c = 1.0 + aa / c;
-        if (fabs(c) < STATS_CF_TINY)
-            c = STATS_CF_TINY;
-        d = 1.0 / d;
-        h *= d * c;
-        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if (fabs(d) < STATS_CF_TINY)
-            d = STATS_CF_TINY;
-        c = 1.0 + aa / c;
-        if (fabs(c) < STATS_CF_TINY)
-            c = STATS_CF_TINY;
-        d = 1.0 / d;
-        del = d * c;
+        double m2 = 2.0 * m, del;
+        /* the even and then the odd coefficient of the fraction */
+        h *= stats_lentz_step(m * (b - m) * x / ((qam + m2) * (a + m2)), &c, &d);
+        del = stats_lentz_step(-(a + m) * (qab + m) * x / ((a + m2) * (qap + m2)), &c, &d);
         h *= del;
         if (fabs(del - 1.0) < STATS_CF_EPS) {
             *out = h;
