@@ -103,9 +103,6 @@ void port_init(hal_stm32f4_t *p)
     for (i = 0; i < sizeof *p; i++) {
         b[i] = 0;
     }
-    for (i = 0; i < PORT_CAM_WIDTH; i++) {
-        p->flat[i] = 128u;
-    }
     p->spi.spi = SPI1;
     p->spi.cs_port = GPIOC;
     p->spi.cs_pin = BOARD_IMU_CS_PIN;

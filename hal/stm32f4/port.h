@@ -83,7 +83,6 @@ typedef struct {
     uint32_t rows_left;          /* of the frame begun, 0: none */
     uint8_t frame_bad;           /* the frame begun was aborted (HAL_FRAME_ABORT) */
     uint32_t cam_lost, cam_restarts;
-    uint8_t flat[PORT_CAM_WIDTH];
     /* CAN */
     uint8_t can_on;
     const char *err;
