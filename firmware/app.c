@@ -23,16 +23,8 @@
 #include "app.h"
 
 #define INIT_STEPS 1000u
-#define IMU_STALE_US APP_IMU_STALE_US
-#define CAM_STALE_US APP_CAM_STALE_US
 #define IMU_PERIOD_US (1000000 / SVC_RATE_HZ)
 
-static void inc(uint32_t *c)
-{
-    if (*c != UINT32_MAX) {
-        (*c)++;
-    }
-}
 
 void app_config_default(app_config_t *c)
 {
@@ -77,6 +69,7 @@ int app_init(app_t *a, const app_config_t *c)
     a->imu_same = 0;
     a->wdg_reset = 0;
     a->t_cam_us = 0;
+    a->time_sat = 0;
     msdv_init(&a->msdv);
     return 0;
 }
@@ -115,16 +108,16 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
             if (vvp_init(&a->vvp, &vc) != VVP_OK) {
                 /* too big or too small for the VVP: dropped, counted, the
                  * previous size (if any) stays configured, theta_vv held */
-                inc(&a->frames_bad_size);
-                inc(&a->cam_errors);
+                fx_count(&a->frames_bad_size);
+                fx_count(&a->cam_errors);
                 if (camera_skip(h, fr.height) != 0) {
                     return -1;
                 }
                 continue;
             }
             if (a->cam_ready) { /* size changed mid-stream */
-                inc(&a->cam_resizes);
-                inc(&a->cam_errors);
+                fx_count(&a->cam_resizes);
+                fx_count(&a->cam_errors);
             }
             a->vvp.theta = keep;
             a->cam_ready = 1;
@@ -139,8 +132,8 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
             vvp_row(&a->vvp, row);
         }
         if (rr == HAL_FRAME_ABORT) { /* live camera lost the frame: drop it */
-            inc(&a->frames_aborted);
-            inc(&a->cam_errors);
+            fx_count(&a->frames_aborted);
+            fx_count(&a->cam_errors);
             continue;
         }
         if (rr != HAL_OK) {
@@ -153,9 +146,9 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
         a->theta_vv = r.theta;
         a->vvp_no_edges = (r.flags & VVP_FLAG_NO_EDGES) ? 1u : 0u;
         a->t_cam_us = fr.t_us;
-        inc(&a->frames);
+        fx_count(&a->frames);
         if (a->vvp_no_edges) {
-            inc(&a->frames_no_edges);
+            fx_count(&a->frames_no_edges);
         }
     }
     return rc == HAL_ERR ? -1 : 0;
@@ -169,45 +162,28 @@ static void send(app_t *a, const hal_t *h, int kind, const msi_can_signals_t *s,
     msi_can_encode(&a->tx, kind, s, hl, &f);
     rc = h->can_send(h->ctx, &f, t);
     if (rc == HAL_OK) {
-        inc(&a->tx_sent);
+        fx_count(&a->tx_sent);
     } else {
-        inc(&a->tx_dropped); /* full, bus-off or error: never block */
+        fx_count(&a->tx_dropped); /* full, bus-off or error: never block */
     }
 }
 
-/* Time arithmetic on the ports' stamps saturates: a garbage stamp (a
- * corrupted register, a port bug) may sit anywhere in int64, and a signed
- * overflow would be undefined behaviour. Within the +-2^62 us (146,000
- * years) of any real clock these are the plain + and -. */
-static int64_t add_sat64(int64_t a, int64_t b)
-{
-    if (b > 0 && a > INT64_MAX - b) {
-        return INT64_MAX;
-    }
-    if (b < 0 && a < INT64_MIN - b) {
-        return INT64_MIN;
-    }
-    return a + b;
-}
-
-static int64_t sub_sat64(int64_t a, int64_t b)
-{
-    if (b < 0 && a > INT64_MAX + b) {
-        return INT64_MAX;
-    }
-    if (b > 0 && a < INT64_MIN + b) {
-        return INT64_MIN;
-    }
-    return a - b;
-}
-
+/* Time arithmetic on the ports' stamps saturates (model/fx.h), counted in
+ * time_sat: a garbage stamp (a corrupted register, a port bug) may sit
+ * anywhere in int64, and a signed overflow would be undefined behaviour.
+ * Within the +-2^62 us (146,000 years) of any real clock these are the
+ * plain + and -. */
 /* The first point of the grid next + n * period after t (next <= t): O(1),
  * so a time stamp jumping ahead by hours costs one division. */
-static int64_t next_due(int64_t next, int64_t t, uint16_t period_ms)
+static int64_t next_due(int64_t next, int64_t t, uint16_t period_ms, uint32_t *sat)
 {
     int64_t p = (int64_t)period_ms * 1000;
-    int64_t n = sub_sat64(t, next) / p + 1; /* >= 1 */
-    return n > INT64_MAX / p ? INT64_MAX : add_sat64(next, n * p);
+    int64_t n = fx_sub64(t, next, sat) / p + 1; /* >= 1 */
+    if (n > INT64_MAX / p) {
+        fx_count(sat);
+        return INT64_MAX;
+    }
+    return fx_add64(next, n * p, sat);
 }
 
 /* HEARTBEAT if due at time t. */
@@ -217,14 +193,14 @@ static void heartbeat(app_t *a, const hal_t *h, int64_t t)
     if (t >= a->next_hb_us) {
         /* whole seconds since start, clamped (not wrapped) to 32 bits after
          * 136 years; the CAN encoder clamps it again to u24 (194 days) */
-        int64_t up = sub_sat64(t, a->t_start_us) / 1000000;
+        int64_t up = fx_sub64(t, a->t_start_us, &a->time_sat) / 1000000;
         hl.uptime_s = up < 0 ? 0u : (up > (int64_t)UINT32_MAX ? UINT32_MAX : (uint32_t)up);
         hl.tx_dropped = a->tx_dropped;
         hl.imu_errors = a->imu_errors;
         hl.cam_errors = a->cam_errors;
         hl.wdg_reset = a->wdg_reset;
         send(a, h, MSI_CAN_HEARTBEAT, 0, &hl, t);
-        a->next_hb_us = next_due(a->next_hb_us, t, a->cfg.hb_period_ms);
+        a->next_hb_us = next_due(a->next_hb_us, t, a->cfg.hb_period_ms, &a->time_sat);
     }
 }
 
@@ -247,7 +223,7 @@ static void can_schedule(app_t *a, const hal_t *h, int64_t t)
         send(a, h, MSI_CAN_CONFLICT, &s, 0, t);
         send(a, h, MSI_CAN_MSI, &s, 0, t);
         a->st_latched = 0; /* reported (or counted as dropped) */
-        a->next_can_us = next_due(a->next_can_us, t, a->cfg.can_period_ms);
+        a->next_can_us = next_due(a->next_can_us, t, a->cfg.can_period_ms, &a->time_sat);
     }
     heartbeat(a, h, t);
 }
@@ -268,7 +244,7 @@ static void imu_silent(app_t *a, const hal_t *h, int64_t now)
         heartbeat(a, h, now);
         return;
     }
-    if (sub_sat64(now, a->t_us) > IMU_STALE_US) {
+    if (fx_sub64(now, a->t_us, &a->time_sat) > APP_IMU_STALE_US) {
         a->st_latched |= MSI_ST_IMU_STALE;
         can_schedule(a, h, now);
     }
@@ -277,11 +253,11 @@ static void imu_silent(app_t *a, const hal_t *h, int64_t now)
 /* Move the loop's time base by d (after the sample clock went back). */
 static void time_shift(app_t *a, int64_t d)
 {
-    a->t_us = add_sat64(a->t_us, d);
-    a->t_start_us = add_sat64(a->t_start_us, d);
-    a->t_cam_us = add_sat64(a->t_cam_us, d);
-    a->next_can_us = add_sat64(a->next_can_us, d);
-    a->next_hb_us = add_sat64(a->next_hb_us, d);
+    a->t_us = fx_add64(a->t_us, d, &a->time_sat);
+    a->t_start_us = fx_add64(a->t_start_us, d, &a->time_sat);
+    a->t_cam_us = fx_add64(a->t_cam_us, d, &a->time_sat);
+    a->next_can_us = fx_add64(a->next_can_us, d, &a->time_sat);
+    a->next_hb_us = fx_add64(a->next_hb_us, d, &a->time_sat);
 }
 
 /* Stuck IMU: f and w bit-identical to the previous sample APP_IMU_STUCK_N
@@ -301,8 +277,8 @@ static void stuck_check(app_t *a, const hal_imu_sample_t *s)
         a->imu_same++;
         if (a->imu_same + 1u >= APP_IMU_STUCK_N && !a->imu_stuck) {
             a->imu_stuck = 1;
-            inc(&a->imu_stuck_runs);
-            inc(&a->imu_errors);
+            fx_count(&a->imu_stuck_runs);
+            fx_count(&a->imu_errors);
         }
     }
 }
@@ -329,15 +305,17 @@ int app_poll(app_t *a, const hal_t *h)
     if (a->started && s.t_us <= a->t_us) { /* duplicate or out of order */
         if (a->imu_rejects < APP_IMU_RESYNC_N) {
             a->imu_rejects++;
-            inc(&a->imu_discarded);
-            inc(&a->imu_errors);
+            fx_count(&a->imu_discarded);
+            fx_count(&a->imu_errors);
             return APP_DISCARDED;
         }
         /* still going back: the clock jumped. New time base, as if this
          * sample came one period after each rejected one (a gap, so
          * IMU_STALE below and CAN frames due at once). */
-        time_shift(a, sub_sat64(s.t_us, add_sat64(a->t_us, (int64_t)(a->imu_rejects + 1) * IMU_PERIOD_US)));
-        inc(&a->imu_resyncs);
+        int64_t expected = fx_add64(a->t_us, (int64_t)(a->imu_rejects + 1) * IMU_PERIOD_US,
+                                    &a->time_sat);
+        time_shift(a, fx_sub64(s.t_us, expected, &a->time_sat));
+        fx_count(&a->imu_resyncs);
     }
     if (a->cfg.camera && camera_until(a, h, s.t_us) != 0) {
         return APP_ERR;
@@ -353,19 +331,21 @@ int app_poll(app_t *a, const hal_t *h)
             a->t_start_us = s.t_us;
             a->next_hb_us = s.t_us;
         }
-    } else if (sub_sat64(s.t_us, a->t_us) > IMU_STALE_US) {
-        st |= MSI_ST_IMU_STALE;
-        inc(&a->imu_errors);
-        inc(&a->imu_gaps);
-    } else if (sub_sat64(s.t_us, a->t_us) > APP_IMU_GAP_US) { /* a sample or a few missing */
-        inc(&a->imu_errors);
-        inc(&a->imu_gaps);
+    } else {
+        int64_t gap = fx_sub64(s.t_us, a->t_us, &a->time_sat);
+        if (gap > APP_IMU_GAP_US) { /* a sample or more missing */
+            fx_count(&a->imu_errors);
+            fx_count(&a->imu_gaps);
+        }
+        if (gap > APP_IMU_STALE_US) {
+            st |= MSI_ST_IMU_STALE;
+        }
     }
     a->imu_rejects = 0;
     a->t_us = s.t_us;
     stuck_check(a, &s);
     if (s.clamped) {
-        inc(&a->imu_errors);
+        fx_count(&a->imu_errors);
         a->clamped_seen = 1;
     }
     for (i = 0; i < 3; i++) {
@@ -375,13 +355,13 @@ int app_poll(app_t *a, const hal_t *h)
     in.theta_vv = a->theta_vv;
     svc_step(&a->m, &in, &a->out);
     msdv_step(&a->msdv, in.f, a->out.g); /* vertical: f along the model's g */
-    inc(&a->steps);
+    fx_count(&a->steps);
     if (a->steps <= INIT_STEPS) {
         st |= MSI_ST_INIT;
     }
     if (!a->cfg.camera) {
         st |= MSI_ST_CAM_NONE;
-    } else if (a->frames == 0 || sub_sat64(s.t_us, a->t_cam_us) > CAM_STALE_US) {
+    } else if (a->frames == 0 || fx_sub64(s.t_us, a->t_cam_us, &a->time_sat) > APP_CAM_STALE_US) {
         st |= MSI_ST_CAM_STALE;
     }
     if (a->vvp_no_edges) {

@@ -74,6 +74,7 @@ typedef struct {
     uint32_t imu_errors, cam_errors, tx_dropped, tx_sent;
     uint32_t imu_discarded, imu_resyncs, imu_gaps, imu_stuck_runs; /* in imu_errors */
     uint32_t frames_aborted, frames_bad_size, cam_resizes;         /* in cam_errors */
+    uint32_t time_sat;      /* time arithmetic saturated (stamps > 2^62 us apart) */
     const char *err; /* the loop's own reason for APP_ERR (NULL: see HAL) */
 } app_t;
 

@@ -99,6 +99,19 @@ static inline int64_t fx_add64(int64_t a, int64_t b, uint32_t *sat)
     return a + b;
 }
 
+static inline int64_t fx_sub64(int64_t a, int64_t b, uint32_t *sat)
+{
+    if (b < 0 && a > INT64_MAX + b) {
+        fx_count(sat);
+        return INT64_MAX;
+    }
+    if (b > 0 && a < INT64_MIN + b) {
+        fx_count(sat);
+        return INT64_MIN;
+    }
+    return a - b;
+}
+
 /* a * 2^n with saturation, n in 0..62. */
 static inline int64_t fx_shl64(int64_t a, unsigned n, uint32_t *sat)
 {

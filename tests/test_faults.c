@@ -224,6 +224,7 @@ static void run_checks(const char *name)
     CHECK(bad_gap == 0, "%s: %d counter gaps differ from the frames dropped", name, bad_gap);
     CHECK(bad_bus == 0, "%s: %ld frames on the bus bad (CRC, range, MSI > 85 %%)", name, bad_bus);
     CHECK(bad_hb == 0, "%s: %ld heartbeat fields wrong", name, bad_hb);
+    CHECK(app.time_sat == 0, "%s: time arithmetic saturated %u times", name, (unsigned)app.time_sat);
     CHECK(app.tx_dropped == (uint32_t)dropped && app.tx_sent == (uint32_t)(fh.natt - dropped),
           "%s: tx_dropped %u sent %u of %ld", name, app.tx_dropped, app.tx_sent, fh.natt);
 }
@@ -762,6 +763,7 @@ static void test_imu_garbage_stamps(void)
     CHECK(crc_bad == 0 && hb >= 2 && !up_back && up_prev == 0xFFFFFFu,
           "garbage stamps: %ld frames bad, %ld heartbeats, UPTIME never back, ends clamped (%u)",
           crc_bad, hb, (unsigned)up_prev);
+    CHECK(app.time_sat > 0, "garbage stamps: the saturations are counted (%u)", (unsigned)app.time_sat);
 }
 
 /* A live port whose IMU falls silent (HAL_NONE, the port's clock running):

@@ -39,6 +39,13 @@ static void test_shifts(void)
     CHECK(fx_sat32(12345, &sat) == 12345 && sat == 2, "no sat, no count");
     CHECK(fx_add64(INT64_MAX - 1, 5, &sat) == INT64_MAX && sat == 3, "add64 sat");
     CHECK(fx_add64(INT64_MIN + 1, -5, &sat) == INT64_MIN && sat == 4, "add64 sat low");
+    CHECK(fx_sub64(INT64_MAX - 1, -5, &sat) == INT64_MAX && sat == 5, "sub64 sat");
+    CHECK(fx_sub64(INT64_MIN + 1, 5, &sat) == INT64_MIN && sat == 6, "sub64 sat low");
+    CHECK(fx_sub64(0, INT64_MIN, &sat) == INT64_MAX && sat == 7, "sub64 of INT64_MIN");
+    CHECK(fx_sub64(-1, INT64_MIN, &sat) == INT64_MAX && sat == 7, "sub64 exact max, no count");
+    CHECK(fx_sub64(INT64_MIN, INT64_MIN, &sat) == 0 && fx_sub64(-7, 5, &sat) == -12 && sat == 7,
+          "sub64 exact");
+    sat = 4;
     CHECK(fx_shl64((int64_t)1 << 61, 2, &sat) == INT64_MAX && sat == 5, "shl64 sat");
     CHECK(fx_shl64(-((int64_t)1 << 61), 2, &sat) == INT64_MIN && sat == 5, "shl64 exact min, no count");
     CHECK(fx_shl64(-((int64_t)1 << 61) - 1, 2, &sat) == INT64_MIN && sat == 6, "shl64 sat low");

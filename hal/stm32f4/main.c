@@ -43,12 +43,6 @@ volatile uint32_t boot_reset_flags; /* RCC_CSR reset flags found at boot */
 volatile int boot_sensor_rc;      /* camera sensor: OV7670_OK or error */
 uint16_t boot_sensor_id;          /* PID << 8 | VER as read (0x7673) */
 
-static void inc(uint32_t *c)
-{
-    if (*c != UINT32_MAX) {
-        (*c)++;
-    }
-}
 
 static int poll_app(void *ctx) { return app_poll(&app, (const hal_t *)ctx); }
 
@@ -93,7 +87,7 @@ int main(void)
     }
     app.wdg_reset = boot.wdg_reset;
     if (boot_imu_rc != 0) {
-        inc(&app.imu_errors);
+        fx_count(&app.imu_errors);
         next_imu_try = port_now_us() + IMU_RETRY_US;
     }
     loop.poll = poll_app;
@@ -109,7 +103,7 @@ int main(void)
         app.cam_errors = app.cam_errors > UINT32_MAX - lost ? UINT32_MAX : app.cam_errors + lost;
         if (!port.imu_on && port_now_us() >= next_imu_try) {
             if (port_imu_start(&port) != 0) {
-                inc(&app.imu_errors);
+                fx_count(&app.imu_errors);
             }
             next_imu_try = port_now_us() + IMU_RETRY_US;
             iwdg_kick(IWDG);
