@@ -204,10 +204,9 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen)
     return 0;
 }
 
-/* A name candump_parse() reads back whole: 1..15 characters, none that
- * ends the name there (space) or the line ('\r', '\n'). */
-static int ifname_ok(const char *s, size_t len)
+int candump_ifname_ok(const char *s)
 {
+    size_t len = strlen(s);
     return len > 0 && len < CANDUMP_IFNAME_MAX && strpbrk(s, " \r\n") == NULL;
 }
 
@@ -216,11 +215,11 @@ int candump_format(char *buf, size_t n, uint64_t t_us, const char *ifname,
 {
     static const char hex[] = "0123456789ABCDEF";
     char frame[32];
-    size_t k = 0, len = strlen(ifname);
+    size_t k = 0;
     int i, w;
     uint32_t id = f->id;
 
-    if (f->dlc > 8 || !ifname_ok(ifname, len)) {
+    if (f->dlc > 8 || !candump_ifname_ok(ifname)) {
         if (n > 0) {
             buf[0] = '\0';
         }

@@ -55,6 +55,11 @@
 
 /* Interface names keep at most 15 characters (IFNAMSIZ 16 with the NUL). */
 #define CANDUMP_IFNAME_MAX 16
+/* 1 if candump_format() can write ifname so that candump_parse() reads it
+ * back whole: 1..15 characters, none that ends the name there (space) or
+ * the line ('\r', '\n'); else 0. */
+int candump_ifname_ok(const char *ifname);
+
 /* Room for any line candump_format() writes, with the NUL: 23 timestamp +
  * 1 + 15 name + 1 + 8 id + 1 + 16 data + 1 = 66. Parsed lines may be longer
  * only by padding spaces. */

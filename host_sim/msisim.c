@@ -16,6 +16,7 @@
 #include "../firmware/app.h"
 #include "../hal/linux/replay.h"
 #include "../model/vvp.h"
+#include "candump_parse.h"
 #include "engine.h"
 #include "imu_csv.h"
 #include "ref/vvp_ref.h"
@@ -71,22 +72,6 @@ static void usage(FILE *o)
         "\n"
         "Exit status: 0 ok, 1 write error, 2 usage error, 3 bad input.\n",
         o);
-}
-
-/* A name candump -L can carry: 1..15 printable ASCII characters, no space
- * (a CR or LF would split the log's line). */
-static int ifname_ok(const char *v)
-{
-    size_t n = strlen(v), i;
-    if (n == 0 || n > 15) {
-        return 0;
-    }
-    for (i = 0; i < n; i++) {
-        if ((unsigned char)v[i] <= ' ' || (unsigned char)v[i] > '~') {
-            return 0;
-        }
-    }
-    return 1;
 }
 
 static int usage_error(const char *fmt, const char *arg)
@@ -153,9 +138,9 @@ static int parse_args(int argc, char **argv, args_t *a)
         } else if (!strcmp(o, "--can")) {
             a->can = v;
         } else if (!strcmp(o, "--can-name")) {
-            if (!ifname_ok(v)) {
-                return usage_error("--can-name: '%s' is not an interface name "
-                                   "(1..15 printable characters, no space)", v);
+            if (!candump_ifname_ok(v)) {
+                return usage_error("--can-name: '%s' is not an interface name a candump log "
+                                   "can carry (1..15 characters, no space, CR or LF)", v);
             }
             a->can_name = v;
         } else if (!strcmp(o, "--can-base")) {

@@ -144,8 +144,8 @@ for e in fixed double; do
     bad_run 2 'gravity' $e 0 -- --imu "$tmp/ride.csv" --gravity up
     bad_run 2 'can-base' $e 0 -- --imu "$tmp/ride.csv" --can-base 0x800
     bad_run 2 'can-name' $e 0 -- --imu "$tmp/ride.csv" --can-name 'a b'
-    bad_run 2 'printable characters, no space' $e 0 -- --imu "$tmp/ride.csv" --can-name "$(printf 'can0\rx')"
-    bad_run 2 'printable characters, no space' $e 0 -- --imu "$tmp/ride.csv" --can-name "$(printf 'can\n0')"
+    bad_run 2 '1..15 characters, no space, CR or LF' $e 0 -- --imu "$tmp/ride.csv" --can-name "$(printf 'can0\rx')"
+    bad_run 2 '1..15 characters, no space, CR or LF' $e 0 -- --imu "$tmp/ride.csv" --can-name "$(printf 'can\n0')"
 done
 bad_run 2 'need --engine fixed' double 0 -- --imu "$tmp/ride.csv" --candump "$tmp/d.log"
 expect 2 'cannot both use standard output' -- $M --imu "$tmp/ride.csv" --out - --candump -

@@ -230,6 +230,10 @@ static void writer(void)
      * name with '\r' or '\n' was written, and the line did not parse back */
     CHECK(candump_format(line, sizeof line, 0, "can\r0", &f) == -1, "CR in name");
     CHECK(candump_format(line, sizeof line, 0, "can0\n", &f) == -1, "LF in name");
+    CHECK(candump_ifname_ok("vcan0") && candump_ifname_ok("abcdefghijklmno") &&
+              !candump_ifname_ok("") && !candump_ifname_ok("abcdefghijklmnop") &&
+              !candump_ifname_ok("a b") && !candump_ifname_ok("a\rb") && !candump_ifname_ok("ab\n"),
+          "candump_ifname_ok: the rule candump_format applies (1..15, no space, CR, LF)");
     {
         candump_rec_t r;
         CHECK(candump_format(line, sizeof line, 7, "can0-#()", &f) > 0 &&
