@@ -29,7 +29,6 @@ void msdv_init(msdv_t *m)
     m->a_w = 0;
     m->dose_hi = 0;
     m->dose_lo = 0;
-    m->steps = 0;
     m->sat = 0;
     m->started = 0;
 }
@@ -92,7 +91,6 @@ void msdv_accumulate(msdv_t *m, int32_t a_w)
         m->dose_hi += inc;
         m->dose_lo = lo & 0xFFFFFFu;
     }
-    fx_count(&m->steps);
 }
 
 int32_t msdv_step(msdv_t *m, const int32_t f[3], const int32_t g[3])

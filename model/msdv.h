@@ -54,7 +54,6 @@ typedef struct {
                                 dose = dose_hi / 2^18 x 0.01 m^2/s^3.
                                 Saturates at UINT64_MAX (counted) */
     uint32_t dose_lo;        /* the low 24 bits, [0, 2^24): the sum is exact */
-    uint32_t steps;          /* steps taken (saturates) */
     uint32_t sat;            /* saturation events (saturates) */
     uint8_t started;
 } msdv_t;
