@@ -10,7 +10,7 @@
 #   make fuzz     run each libFuzzer target for FUZZ_SECONDS (60) (docs/fuzzing.md)
 #
 # Everything builds from source with the Debian toolchain; nothing is
-# downloaded except Debian packages through apt-get (tests/deps.sh).
+# downloaded except Debian packages through apt-get (host_sim/scripts/deps.sh).
 
 CC       ?= gcc
 ARM_CC   ?= arm-none-eabi-gcc
@@ -19,9 +19,9 @@ B        := build/host
 CSTD     := -std=c99 -D_DEFAULT_SOURCE
 WARN     := -Wall -Wextra -Wpedantic -Werror
 CFLAGS   ?= -O2 -g
-HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Ihost_sim -Itests
+HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Itests
 
-# Debian packages the tests need (installed by tests/deps.sh when missing).
+# Debian packages the tests need (installed by host_sim/scripts/deps.sh when missing).
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
@@ -29,12 +29,10 @@ DEMO_DEPS := gcc make libc6-dev
 
 MODEL_SRC := $(wildcard model/*.c)
 MODEL_HDR := $(wildcard model/*.h)
-HOST_SRC  := host_sim/engine.c host_sim/ref/svc_ref.c host_sim/imu_csv.c \
-             host_sim/synthride.c host_sim/y4m.c host_sim/ref/vvp_ref.c host_sim/scene.c \
-             host_sim/errmsg.c host_sim/stats.c host_sim/ref/msdv_ref.c
-HOST_HDR  := $(wildcard host_sim/*.h host_sim/ref/*.h firmware/*.h hal/*.h hal/linux/*.h)
+HOST_SRC  := $(wildcard host_sim/io/*.c host_sim/ref/*.c host_sim/sim/*.c host_sim/stats/*.c)
+HOST_HDR  := $(wildcard host_sim/*/*.h firmware/*.h hal/*.h hal/linux/*.h)
 FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_socket.c \
-             host_sim/candump_parse.c
+             hal/candump_line.c
 LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
 DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h tests/fault_hal.h
 
@@ -61,25 +59,25 @@ SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
 
 all: $(TOOLS)
 
-$(B)/msisim: host_sim/msisim.c $(LIB_SRC) $(DEPS_H)
+$(B)/msisim: host_sim/tools/msisim.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/msisim.c $(LIB_SRC) -lm
+	$(HOSTCC) -o $@ host_sim/tools/msisim.c $(LIB_SRC) -lm
 
-$(B)/msimon: host_sim/msimon.c $(LIB_SRC) $(DEPS_H)
+$(B)/msimon: host_sim/tools/msimon.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/msimon.c $(LIB_SRC) -lm
+	$(HOSTCC) -o $@ host_sim/tools/msimon.c $(LIB_SRC) -lm
 
-$(B)/ridegen: host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
+$(B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c -lm
+	$(HOSTCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c -lm
 
-$(B)/msistudy: host_sim/msistudy.c host_sim/stats.c host_sim/stats.h
+$(B)/msistudy: host_sim/tools/msistudy.c host_sim/stats/stats.c host_sim/stats/stats.h
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/msistudy.c host_sim/stats.c -lm
+	$(HOSTCC) -o $@ host_sim/tools/msistudy.c host_sim/stats/stats.c -lm
 
-$(B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
+$(B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c -lm
+	$(HOSTCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c -lm
 
 $(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
@@ -88,7 +86,7 @@ $(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 # long runs: always -O2 (about a minute), whatever CFLAGS says
 $(B)/tests/long/%: tests/long/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) -O2 -g -Ihost_sim -Itests -o $@ $< $(LIB_SRC) -lm
+	$(CC) $(CSTD) $(WARN) -O2 -g -Itests -o $@ $< $(LIB_SRC) -lm
 
 # board drivers against fake register files (host)
 $(B)/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
@@ -149,36 +147,36 @@ flash: firmware-stm32f407-helmet
 
 build/asan/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Ihost_sim -Itests -o $@ $< $(LIB_SRC) -lm
+	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Itests -o $@ $< $(LIB_SRC) -lm
 
 build/asan/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
 	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Ihost_sim -Itests -o $@ $< \
+	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Itests -o $@ $< \
 	    $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,$(wildcard hal/stm32f4/*.c)) -lm
 
-ASANCC = $(CC) $(CSTD) $(WARN) $(SANITIZE) -Ihost_sim -Itests
-$(ASAN_B)/msisim: host_sim/msisim.c $(LIB_SRC) $(DEPS_H)
+ASANCC = $(CC) $(CSTD) $(WARN) $(SANITIZE) -Itests
+$(ASAN_B)/msisim: host_sim/tools/msisim.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/msisim.c $(LIB_SRC) -lm
-$(ASAN_B)/msimon: host_sim/msimon.c $(LIB_SRC) $(DEPS_H)
+	$(ASANCC) -o $@ host_sim/tools/msisim.c $(LIB_SRC) -lm
+$(ASAN_B)/msimon: host_sim/tools/msimon.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/msimon.c $(LIB_SRC) -lm
-$(ASAN_B)/ridegen: host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
+	$(ASANCC) -o $@ host_sim/tools/msimon.c $(LIB_SRC) -lm
+$(ASAN_B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/ridegen.c host_sim/scene.c host_sim/ref/svc_ref.c -lm
-$(ASAN_B)/msistudy: host_sim/msistudy.c host_sim/stats.c host_sim/stats.h
+	$(ASANCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c -lm
+$(ASAN_B)/msistudy: host_sim/tools/msistudy.c host_sim/stats/stats.c host_sim/stats/stats.h
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/msistudy.c host_sim/stats.c -lm
-$(ASAN_B)/synthride: host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
+	$(ASANCC) -o $@ host_sim/tools/msistudy.c host_sim/stats/stats.c -lm
+$(ASAN_B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/synthride_main.c host_sim/synthride.c host_sim/ref/svc_ref.c -lm
+	$(ASANCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c -lm
 
-$(B)/bench_model: tests/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
+$(B)/bench_model: host_sim/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) $(WARN) -O2 -o $@ $< $(LIB_SRC) -lm
 
 deps:
-	@tests/deps.sh $(TEST_DEPS)
+	@host_sim/scripts/deps.sh $(TEST_DEPS)
 
 test: deps
 	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS)
@@ -187,14 +185,14 @@ test: deps
 DEMO_DIR := build/demo
 DEMO_DEPS += gnuplot-nox
 demo:
-	@tests/deps.sh $(DEMO_DEPS)
+	@host_sim/scripts/deps.sh $(DEMO_DEPS)
 	@$(MAKE) --no-print-directory all
-	@tests/demo/demo.sh $(DEMO_DIR)
+	@host_sim/scripts/demo.sh $(DEMO_DIR)
 
 bench: deps all $(B)/bench_model $(B)/bench_vvp
 	@$(B)/bench_model
 	@$(B)/bench_vvp
-	@tests/bench/bench_msisim.sh
+	@host_sim/scripts/bench_msisim.sh
 
 clean:
 	rm -rf build

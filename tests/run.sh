@@ -9,8 +9,10 @@ pass=0; fail=0; broken=""
 log=$(mktemp); trap 'rm -f "$log"' EXIT
 for t in "$@"; do
     echo "== $t"
+    t0=$(date +%s)
     "$t" >"$log" 2>&1; rc=$?
     cat "$log"
+    echo "-- $t: $(( $(date +%s) - t0 )) s"
     line=$(grep -E '^[A-Za-z0-9_.-]+: [0-9]+ passed, [0-9]+ failed' "$log" | tail -n 1)
     if [ -z "$line" ]; then
         fail=$((fail + 1)); broken="$broken $t(rc=$rc)"

@@ -18,7 +18,7 @@ O=$tmp/uml
 
 # the sender
 if gcc -std=c99 -D_GNU_SOURCE -Wall -Wextra -Wpedantic -Werror -o "$S" \
-       tests/can_socket_send.c hal/linux/can_socket.c host_sim/errmsg.c 2>"$tmp/cc.err"; then ok
+       tests/can_socket_send.c hal/linux/can_socket.c host_sim/io/errmsg.c 2>"$tmp/cc.err"; then ok
 else bad "building tests/can_socket_send.c: $(head -c 600 "$tmp/cc.err")"; finish test_can_socket; exit; fi
 
 # inside the guest: results go to files in $UML_OUTDIR, checked below

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "candump_parse.h"
+#include "../host_sim/io/candump_parse.h"
 #include "harness.h"
 
 static int parse(const char *line, candump_rec_t *r, char *err, size_t n)

@@ -25,7 +25,7 @@
 #include "../hal/linux/replay.h"
 #include "fault_hal.h"
 #include "harness.h"
-#include "scene.h"
+#include "../host_sim/sim/scene.h"
 
 #define BASE 0x4D0u
 #define W 80

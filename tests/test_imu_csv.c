@@ -4,7 +4,7 @@
  * Usage: test_imu_csv [DATA_DIR]   (default "tests/data")
  */
 #include "harness.h"
-#include "imu_csv.h"
+#include "../host_sim/io/imu_csv.h"
 
 #include <errno.h>
 #include <stdlib.h>

@@ -4,7 +4,7 @@
  * w = 0, t_k = 0.01 k; the MSI after step k is stamped t_k + 0.01, which is
  * the output of the step that consumes sample k + 1.
  */
-#include "../host_sim/engine.h"
+#include "../host_sim/ref/engine.h"
 #include "harness.h"
 
 static const struct { double t, msi; } in1[] = {

@@ -8,8 +8,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "../host_sim/engine.h"
-#include "../host_sim/synthride.h"
+#include "../host_sim/ref/engine.h"
+#include "../host_sim/sim/synthride.h"
 #include "../model/orient.h"
 #include "harness.h"
 

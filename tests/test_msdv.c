@@ -14,11 +14,11 @@
 
 #include "../model/msdv.h"
 #include "../model/svc.h"
-#include "engine.h"
+#include "../host_sim/ref/engine.h"
 #include "harness.h"
-#include "ref/msdv_ref.h"
-#include "ref/svc_ref.h"
-#include "synthride.h"
+#include "../host_sim/ref/msdv_ref.h"
+#include "../host_sim/ref/svc_ref.h"
+#include "../host_sim/sim/synthride.h"
 
 #define PI 3.14159265358979323846
 #define FS 100.0

@@ -93,8 +93,8 @@ int main(int argc, char **argv)
     return fclose(e) != 0;
 }
 GEN
-if gcc -std=c99 -D_GNU_SOURCE -Wall -Wextra -Werror -O2 -Ifirmware -Ihost_sim -o "$tmp/gen" "$tmp/gen.c" \
-       firmware/can_msi.c host_sim/candump_parse.c host_sim/errmsg.c -lm 2>"$tmp/gcc"; then ok; else bad "generator: $(cat "$tmp/gcc")"; fi
+if gcc -std=c99 -D_GNU_SOURCE -Wall -Wextra -Werror -O2 -Ifirmware -Ihost_sim/io -o "$tmp/gen" "$tmp/gen.c" \
+       firmware/can_msi.c host_sim/io/candump_parse.c host_sim/io/errmsg.c hal/candump_line.c -lm 2>"$tmp/gcc"; then ok; else bad "generator: $(cat "$tmp/gcc")"; fi
 G=$tmp/gen
 N=50
 $G clean 0x4D0 $N "$tmp/exp.csv" >"$tmp/clean.log" || bad "generator failed"

@@ -10,8 +10,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "../host_sim/engine.h"
-#include "../host_sim/synthride.h"
+#include "../host_sim/ref/engine.h"
+#include "../host_sim/sim/synthride.h"
 #include "harness.h"
 
 #define PI 3.14159265358979323846

@@ -9,7 +9,7 @@
  * histogram of 1-degree bins (bin d = angles rounding to d), its peak.
  */
 #include "harness.h"
-#include "scene.h"
+#include "../host_sim/sim/scene.h"
 
 #include <stdlib.h>
 #include <string.h>

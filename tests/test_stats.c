@@ -7,7 +7,7 @@
  * Every statistic must match to 1e-6 relative with an absolute floor of
  * 1e-12; NaN expected values must be NaN.
  */
-#include "../host_sim/stats.h"
+#include "../host_sim/stats/stats.h"
 #include "harness.h"
 
 #include <stdlib.h>

@@ -14,7 +14,7 @@
 #include <string.h>
 
 #include "../host_sim/ref/vvp_ref.h"
-#include "../host_sim/scene.h"
+#include "../host_sim/sim/scene.h"
 #include "../model/vvp.h"
 #include "harness.h"
 

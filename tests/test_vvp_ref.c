@@ -8,7 +8,7 @@
  * garbage, so stride handling is exercised throughout.
  */
 #include "harness.h"
-#include "ref/vvp_ref.h"
+#include "../host_sim/ref/vvp_ref.h"
 
 #include <math.h>
 #include <stdint.h>

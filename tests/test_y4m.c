@@ -5,7 +5,7 @@
  * Usage: test_y4m   (writes its files to a fresh /tmp/y4mXXXXXX, removed)
  */
 #include "harness.h"
-#include "y4m.h"
+#include "../host_sim/io/y4m.h"
 
 #include <stdint.h>
 #include <stdlib.h>

@@ -1,7 +1,7 @@
 /* SocketCAN sender for the Linux port: see can_socket.h. */
 #include "can_socket.h"
 
-#include "../../host_sim/errmsg.h"
+#include "../../host_sim/io/errmsg.h"
 
 #include <errno.h>
 #include <fcntl.h>

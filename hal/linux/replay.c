@@ -6,8 +6,9 @@
 #include <math.h>
 #include <string.h>
 
-#include "../../host_sim/candump_parse.h"
-#include "../../host_sim/engine.h" /* fxc_from: SI -> Q, rounded, clamped */
+#include "../../host_sim/io/candump_parse.h"
+#include "../../host_sim/io/fxconv.h" /* fxc_from: SI -> Q, rounded, clamped */
+#include "../../model/fx.h"
 
 void hal_linux_init(hal_linux_t *p)
 {

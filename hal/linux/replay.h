@@ -9,8 +9,8 @@
 
 #include <stdio.h>
 
-#include "../../host_sim/imu_csv.h"
-#include "../../host_sim/y4m.h"
+#include "../../host_sim/io/imu_csv.h"
+#include "../../host_sim/io/y4m.h"
 #include "../../model/vvp.h"
 #include "../hal.h"
 #include "can_socket.h"

@@ -1,14 +1,10 @@
 /* Flash replay port; see replay_flash.h. */
 #include "replay_flash.h"
 
+#include "../candump_line.h"
+
 #include "semihost.h"
 #include "systick.h"
-
-#define EFF_FLAG 0x80000000u
-#define RTR_FLAG 0x40000000u
-#define ERR_FLAG 0x20000000u
-
-static const char hexd[] = "0123456789ABCDEF";
 
 void hal_qemu_init(hal_qemu_t *p)
 {
@@ -24,72 +20,6 @@ void hal_qemu_init(hal_qemu_t *p)
         p->ifname[i] = n[i];
     }
     p->ifname[i] = '\0';
-}
-
-/* Zero-padded decimal of v into exactly `digits` characters (v must fit,
- * as %010llu does for seconds below 10^10; more digits are kept). */
-static char *put_dec(char *o, uint64_t v, int digits)
-{
-    char b[24];
-    int n = 0;
-    do {
-        b[n++] = (char)('0' + (int)(v % 10u));
-        v /= 10u;
-    } while (v != 0);
-    while (n < digits) {
-        b[n++] = '0';
-    }
-    while (n > 0) {
-        *o++ = b[--n];
-    }
-    return o;
-}
-
-static char *put_hex(char *o, uint32_t v, int digits)
-{
-    int i;
-    for (i = digits - 1; i >= 0; i--) {
-        *o++ = hexd[(v >> (4 * i)) & 0xFu];
-    }
-    return o;
-}
-
-int hal_qemu_format(char *buf, uint64_t t_us, const char *ifname, const can_frame_t *f)
-{
-    char *o = buf;
-    uint32_t id = f->id;
-    int i;
-    *o++ = '(';
-    o = put_dec(o, t_us / 1000000u, 10);
-    *o++ = '.';
-    o = put_dec(o, t_us % 1000000u, 6);
-    *o++ = ')';
-    *o++ = ' ';
-    while (*ifname) {
-        *o++ = *ifname++;
-    }
-    *o++ = ' ';
-    if (id & ERR_FLAG) {
-        o = put_hex(o, id & (ERR_FLAG | 0x1FFFFFFFu), 8);
-    } else if (id & EFF_FLAG) {
-        o = put_hex(o, id & 0x1FFFFFFFu, 8);
-    } else {
-        o = put_hex(o, id & 0x7FFu, 3);
-    }
-    *o++ = '#';
-    if (id & RTR_FLAG) {
-        *o++ = 'R';
-        if (f->dlc > 0) {
-            *o++ = hexd[f->dlc & 0xFu];
-        }
-    } else {
-        for (i = 0; i < f->dlc && i < 8; i++) {
-            *o++ = hexd[f->data[i] >> 4];
-            *o++ = hexd[f->data[i] & 0x0Fu];
-        }
-    }
-    *o = '\0';
-    return (int)(o - buf);
 }
 
 static void vvp_close(hal_qemu_t *p)
@@ -155,13 +85,12 @@ static int cam_row(void *ctx, const uint8_t **row)
 static int can_send(void *ctx, const can_frame_t *f, int64_t t_us)
 {
     hal_qemu_t *p = ctx;
-    char line[96];
-    int n;
-    if (f->dlc > 8) {
+    char line[CANDUMP_LINE_MAX + 1];
+    int n = candump_line(line, sizeof line - 1u, (uint64_t)(t_us < 0 ? 0 : t_us), p->ifname, f);
+    if (n < 0) {
         p->err = "can: dlc > 8";
         return HAL_ERR;
     }
-    n = hal_qemu_format(line, (uint64_t)(t_us < 0 ? 0 : t_us), p->ifname, f);
     line[n] = '\n';
     line[n + 1] = '\0';
     sh_write_stdout(line, (unsigned)n + 1u);

@@ -1,9 +1,9 @@
 /*
  * Emulated-target replay port: a hal_t whose IMU samples and camera frames
- * come from const arrays in flash (a C file written by tests/qemu/gen_replay
- * with the conversions of hal/linux/replay.c), and whose can_send prints
- * each frame as a candump -L line over semihosting, in the format of
- * host_sim/candump_parse.c's candump_format().
+ * come from const arrays in flash (a C file written by
+ * host_sim/tools/gen_replay.c with the conversions of hal/linux/replay.c),
+ * and whose can_send prints each frame as a candump -L line over
+ * semihosting, written by hal/candump_line.c as on the host.
  */
 #ifndef HAL_QEMU_REPLAY_FLASH_H
 #define HAL_QEMU_REPLAY_FLASH_H
@@ -44,9 +44,4 @@ typedef struct {
 
 void hal_qemu_init(hal_qemu_t *p);
 void hal_qemu_bind(hal_qemu_t *p, hal_t *h);
-/* "(%010llu.%06llu) IFNAME ID#DATA" without newline into buf (>= 80
- * bytes); standard and extended ids, data frames (as candump_format).
- * Returns the length. */
-int hal_qemu_format(char *buf, uint64_t t_us, const char *ifname, const can_frame_t *f);
-
 #endif

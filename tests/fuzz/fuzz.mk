@@ -11,14 +11,14 @@ FUZZ_SECONDS ?= 60
 FUZZ_B       := build/fuzz
 FUZZ_CFLAGS  := -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -Werror -O2 -g \
                 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-                -fno-omit-frame-pointer -Ihost_sim -Itests/fuzz
+                -fno-omit-frame-pointer -Itests/fuzz
 FUZZ_NAMES   := fuzz_imu_csv fuzz_y4m fuzz_candump fuzz_can_decode fuzz_model fuzz_vvp fuzz_app
 FUZZ_TARGETS := $(addprefix $(FUZZ_B)/,$(FUZZ_NAMES))
 FUZZ_DEPS    := tests/fuzz/fuzz_util.h tests/fuzz/fuzz.mk
 
-FUZZ_SRC_fuzz_imu_csv    := host_sim/imu_csv.c host_sim/errmsg.c
-FUZZ_SRC_fuzz_y4m        := host_sim/y4m.c host_sim/errmsg.c
-FUZZ_SRC_fuzz_candump    := host_sim/candump_parse.c host_sim/errmsg.c
+FUZZ_SRC_fuzz_imu_csv    := host_sim/io/imu_csv.c host_sim/io/errmsg.c
+FUZZ_SRC_fuzz_y4m        := host_sim/io/y4m.c host_sim/io/errmsg.c
+FUZZ_SRC_fuzz_candump    := host_sim/io/candump_parse.c host_sim/io/errmsg.c hal/candump_line.c
 FUZZ_SRC_fuzz_can_decode := firmware/can_msi.c
 FUZZ_SRC_fuzz_model      := $(MODEL_SRC)
 FUZZ_SRC_fuzz_vvp        := $(MODEL_SRC)

@@ -13,7 +13,7 @@
  *     candump_format writes, candump_parse must read back to the same time,
  *     name and frame (the promise in candump_parse.h).
  */
-#include "candump_parse.h"
+#include "../../host_sim/io/candump_parse.h"
 #include "fuzz_util.h"
 
 #define MAXLINE 300

@@ -15,7 +15,7 @@
  */
 #include <math.h>
 
-#include "imu_csv.h"
+#include "../../host_sim/io/imu_csv.h"
 #include "fuzz_util.h"
 
 static const size_t errlens[4] = {2, 9, 64, 256};

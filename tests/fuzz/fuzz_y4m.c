@@ -15,7 +15,7 @@
  * stays -1, misuse calls fail without stopping the reader; messages are
  * non-empty and NUL-terminated in their buffers; no leak, no UB.
  */
-#include "y4m.h"
+#include "../../host_sim/io/y4m.h"
 #include "fuzz_util.h"
 
 static const size_t errlens[4] = {2, 12, 80, 256};

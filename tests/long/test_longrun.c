@@ -33,9 +33,9 @@
 #include <unistd.h>
 
 #include "../../firmware/app.h"
-#include "../../host_sim/engine.h"
-#include "../../host_sim/synthride.h"
-#include "harness.h"
+#include "../../host_sim/ref/engine.h"
+#include "../../host_sim/sim/synthride.h"
+#include "../harness.h"
 
 #define PI 3.14159265358979323846
 #define HOUR 360000L                  /* steps per hour at 100 Hz */

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "synthride.h"
+#include "../sim/synthride.h"
 
 static void usage(FILE *o)
 {

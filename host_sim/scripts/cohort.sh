@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The synthetic cohort of docs/results.md: 12 participants (6 per order
 # group), LAD and WAD rides from ridegen with varied seeds, then msistudy.
-#   tests/study/cohort.sh [OUTDIR] [MINUTES] [DRIVE_MINUTES]
+#   host_sim/scripts/cohort.sh [OUTDIR] [MINUTES] [DRIVE_MINUTES]
 # Defaults: build/cohort, 5 min rides (4 min slalom), 160x64 camera.
 set -eu
 cd "$(dirname "$0")/../.."

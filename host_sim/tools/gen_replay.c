@@ -15,9 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../host_sim/engine.h"
-#include "../../host_sim/imu_csv.h"
-#include "../../host_sim/y4m.h"
+#include "../ref/engine.h"
+#include "../io/imu_csv.h"
+#include "../io/y4m.h"
 #include "../../model/fx.h"
 
 #ifndef VVP_MAX_W

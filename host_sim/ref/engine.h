@@ -8,10 +8,11 @@
 
 #include <stdint.h>
 
-#include "../model/msdv.h"
-#include "../model/svc.h"
-#include "ref/msdv_ref.h"
-#include "ref/svc_ref.h"
+#include "../../model/msdv.h"
+#include "../../model/svc.h"
+#include "../io/fxconv.h" /* fxc_from, fxc_to */
+#include "msdv_ref.h"
+#include "svc_ref.h"
 
 typedef enum { ENGINE_FIXED = 0, ENGINE_DOUBLE = 1 } engine_kind_t;
 
@@ -50,9 +51,5 @@ void engine_step(engine_t *e, const double f[3], const double w[3],
 /* Saturation events: the model's and MSDV's plus input conversions (fixed
  * engine). */
 uint32_t engine_saturations(const engine_t *e);
-
-/* SI <-> Q conversions, rounded to nearest, clamped (and counted in *sat). */
-int32_t fxc_from(double v, int frac, uint32_t *sat);
-double fxc_to(int32_t v, int frac);
 
 #endif

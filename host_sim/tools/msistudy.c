@@ -30,7 +30,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "stats.h"
+#include "../stats/stats.h"
 
 #define MAXT 512
 #define MAXP (MAXT / 2)

@@ -213,42 +213,11 @@ int candump_ifname_ok(const char *s)
 int candump_format(char *buf, size_t n, uint64_t t_us, const char *ifname,
                    const can_frame_t *f)
 {
-    static const char hex[] = "0123456789ABCDEF";
-    char frame[32];
-    size_t k = 0;
-    int i, w;
-    uint32_t id = f->id;
-
-    if (f->dlc > 8 || !candump_ifname_ok(ifname)) {
+    if (!candump_ifname_ok(ifname)) {
         if (n > 0) {
             buf[0] = '\0';
         }
         return -1;
     }
-    if (id & CANDUMP_ERR_FLAG) {
-        k = (size_t)sprintf(frame, "%08X", (unsigned)(id & (CANDUMP_ERR_FLAG | CANDUMP_EFF_MASK)));
-    } else if (id & CANDUMP_EFF_FLAG) {
-        k = (size_t)sprintf(frame, "%08X", (unsigned)(id & CANDUMP_EFF_MASK));
-    } else {
-        k = (size_t)sprintf(frame, "%03X", (unsigned)(id & CANDUMP_SFF_MASK));
-    }
-    frame[k++] = '#';
-    if (id & CANDUMP_RTR_FLAG) {
-        frame[k++] = 'R';
-        if (f->dlc > 0) {
-            frame[k++] = hex[f->dlc];
-        }
-    } else {
-        for (i = 0; i < f->dlc; i++) {
-            frame[k++] = hex[f->data[i] >> 4];
-            frame[k++] = hex[f->data[i] & 0x0Fu];
-        }
-    }
-    frame[k] = '\0';
-    w = snprintf(buf, n, "(%010llu.%06llu) %s %s", (unsigned long long)(t_us / 1000000u),
-                 (unsigned long long)(t_us % 1000000u), ifname, frame);
-    if (w < 0 || (size_t)w >= n) {
-        return -1;
-    }
-    return w;
+    return candump_line(buf, n, t_us, ifname, f);
 }

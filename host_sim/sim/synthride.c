@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "ref/svc_ref.h"
+#include "../ref/svc_ref.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

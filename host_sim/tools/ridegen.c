@@ -51,10 +51,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "kinematics.h"
-#include "rng.h"
-#include "ref/svc_ref.h"
-#include "scene.h"
+#include "../sim/kinematics.h"
+#include "../sim/rng.h"
+#include "../ref/svc_ref.h"
+#include "../sim/scene.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

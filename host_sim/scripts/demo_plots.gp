@@ -1,5 +1,5 @@
 # make demo: plots of a LAD and a WAD ride (gnuplot, SVG).
-# Call: gnuplot -e "dir='build/demo'" tests/demo/plots.gp
+# Call: gnuplot -e "dir='build/demo'" host_sim/scripts/demo_plots.gp
 # Reads DIR/lad_msi.csv and DIR/wad_msi.csv (msisim --out), writes
 # DIR/msi.svg (MSI of both models over time, both conditions) and
 # DIR/theta.svg (theta_vv against theta_g, both conditions).

@@ -7,7 +7,7 @@
 
 #include <stdint.h>
 
-#include "ref/svc_ref.h"
+#include "../ref/svc_ref.h"
 #include "rng.h"
 
 /* The random part of a synthetic ride: 12 phases and amplitudes of the

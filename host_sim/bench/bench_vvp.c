@@ -7,8 +7,8 @@
 #include <stdio.h>
 #include <time.h>
 
-#include "../../host_sim/ref/vvp_ref.h"
-#include "../../host_sim/scene.h"
+#include "../ref/vvp_ref.h"
+#include "../sim/scene.h"
 #include "../../model/vvp.h"
 
 #define W 1000

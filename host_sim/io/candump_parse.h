@@ -43,15 +43,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../firmware/can_msi.h"
-
-/* Flags in can_frame_t.id, same values as CAN_EFF_FLAG, CAN_RTR_FLAG and
- * CAN_ERR_FLAG of linux/can.h. */
-#define CANDUMP_EFF_FLAG 0x80000000u /* extended (29-bit) identifier */
-#define CANDUMP_RTR_FLAG 0x40000000u /* remote transmission request */
-#define CANDUMP_ERR_FLAG 0x20000000u /* error frame (id holds error class) */
-#define CANDUMP_SFF_MASK 0x000007FFu
-#define CANDUMP_EFF_MASK 0x1FFFFFFFu
+#include "../../hal/candump_line.h" /* can_frame_t, CANDUMP_* flags, the line writer */
 
 /* Interface names keep at most 15 characters (IFNAMSIZ 16 with the NUL). */
 #define CANDUMP_IFNAME_MAX 16
@@ -59,11 +51,6 @@
  * back whole: 1..15 characters, none that ends the name there (space) or
  * the line ('\r', '\n'); else 0. */
 int candump_ifname_ok(const char *ifname);
-
-/* Room for any line candump_format() writes, with the NUL: 23 timestamp +
- * 1 + 15 name + 1 + 8 id + 1 + 16 data + 1 = 66. Parsed lines may be longer
- * only by padding spaces. */
-#define CANDUMP_LINE_MAX 80
 
 /* One parsed log line. */
 typedef struct {
@@ -104,8 +91,9 @@ int candump_parse(const char *line, candump_rec_t *r, char *err, size_t errlen);
  * Write f as a candump -L line into buf[n], without a newline:
  * "(%010llu.%06llu) IFNAME ID#DATA" with upper-case hex, 3 id digits or 8
  * when f->id has CANDUMP_EFF_FLAG or CANDUMP_ERR_FLAG, "R" or "R<dlc>" for
- * remote frames (can-utils' sprint_canframe()). Returns the length written
- * (< n), or -1 when buf is too small (buf then holds a truncated line),
+ * remote frames (can-utils' sprint_canframe()); hal/candump_line.c writes
+ * it. Returns the length written (< n), or -1 (buf set to "") when buf is
+ * too small,
  * f->dlc > 8, or ifname is empty, longer than 15 characters or contains a
  * space, '\r' or '\n'; candump_parse() reads every line this writes back
  * to the same t_us, ifname and frame.

@@ -13,14 +13,14 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "../firmware/app.h"
-#include "../hal/linux/replay.h"
-#include "../model/vvp.h"
-#include "candump_parse.h"
-#include "engine.h"
-#include "imu_csv.h"
-#include "ref/vvp_ref.h"
-#include "y4m.h"
+#include "../../firmware/app.h"
+#include "../../hal/linux/replay.h"
+#include "../../model/vvp.h"
+#include "../io/candump_parse.h"
+#include "../ref/engine.h"
+#include "../io/imu_csv.h"
+#include "../ref/vvp_ref.h"
+#include "../io/y4m.h"
 
 #define EXIT_WRITE 1
 #define EXIT_USAGE 2

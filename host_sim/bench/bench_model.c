@@ -7,8 +7,8 @@
 #include <stdio.h>
 #include <time.h>
 
-#include "../../host_sim/engine.h"
-#include "../../host_sim/synthride.h"
+#include "../ref/engine.h"
+#include "../sim/synthride.h"
 
 #define N 200000
 

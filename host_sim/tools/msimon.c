@@ -27,9 +27,9 @@
 #include <net/if.h>
 #include <sys/socket.h>
 
-#include "../firmware/can_msi.h"
-#include "../hal/linux/can_socket.h"
-#include "candump_parse.h"
+#include "../../firmware/can_msi.h"
+#include "../../hal/linux/can_socket.h"
+#include "../io/candump_parse.h"
 
 #define EXIT_PROBLEM 1
 #define EXIT_USAGE 2

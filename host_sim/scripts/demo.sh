@@ -16,7 +16,7 @@ for c in LAD WAD; do
     $B/msisim --imu "$D/${l}_imu.csv" --video "$D/${l}.y4m" --decimate 1 \
         --out "$D/${l}_msi.csv" --candump "$D/${l}_can.log" >"$D/${l}_summary.txt"
 done
-gnuplot -e "dir='$D'" tests/demo/plots.gp
+gnuplot -e "dir='$D'" host_sim/scripts/demo_plots.gp
 echo "demo: plots $D/msi.svg (MSI over time), $D/theta.svg (theta_vv against theta_g)"
 echo
 printf '  %-4s %12s %12s %12s %12s %10s %12s %12s\n' cond "SVC mean" "SVC max" "SVC-VV mean" "SVC-VV max" "r(vv,g)" "MSDV_z" "CAN frames"
