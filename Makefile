@@ -1,200 +1,264 @@
-# Helmet motion-sickness firmware: host tools, tests, benchmarks.
+# Helmet motion-sickness firmware: host tools, tests, board images.
 #
 #   make          build the host tools into build/host/
-#   make demo     replay the built-in synthetic ride through msisim
+#   make demo     replay the built-in synthetic rides through msisim
 #   make test     install missing Debian packages (as root), build, run all tests
-#   make bench    print ns per 100 Hz model step and per VVP frame (fixed, double)
+#   make bench    benchmarks: model step, VVP frame, msisim realtime factor
 #   make firmware BOARD=stm32f407-helmet|qemu-netduinoplus2   board images
 #   make budget   flash/RAM/stack/instruction budgets of the images
 #   make flash    write the helmet image with openocd (or st-flash)
 #   make fuzz     run each libFuzzer target for FUZZ_SECONDS (60) (docs/fuzzing.md)
+#   make print-flags FLAVOUR=arm-m4   the compiler and flags of a flavour
 #
 # Everything builds from source with the Debian toolchain; nothing is
 # downloaded except Debian packages through apt-get (host_sim/scripts/deps.sh).
+#
+# How the build is laid out (docs/architecture.md, "Build"): every source
+# is compiled once per flavour into build/<flavour>/obj/<path>.o, with a
+# dependency file beside it (-MMD -MP); the objects of each layer go into
+# one static library, build/<flavour>/lib/lib<layer>.a; a binary links its
+# own object and the libraries it names, so it takes only what it uses.
+# Flavours:
+#   host     gcc -O2: the tools (build/host/), unit tests (build/host/tests/)
+#   asan     gcc -O1 ASan+UBSan: the same tests and tools (build/asan/)
+#   fuzz     clang libFuzzer+ASan+UBSan: tests/fuzz targets (build/fuzz/)
+#   nofp     gcc -mgeneral-regs-only: model/ only, any floating point fails
+#   arm-m4   arm-none-eabi-gcc Cortex-M4 soft float: the board images
+#   arm-m0   arm-none-eabi-gcc Cortex-M0, freestanding: model/ only
 
 CC       ?= gcc
+FUZZ_CC  ?= clang
 ARM_CC   ?= arm-none-eabi-gcc
-ARM_NM   ?= arm-none-eabi-nm
-B        := build/host
-CSTD     := -std=c99 -D_DEFAULT_SOURCE
-WARN     := -Wall -Wextra -Wpedantic -Werror
+ARM_OBJCOPY ?= arm-none-eabi-objcopy
+ARM_SIZE ?= arm-none-eabi-size
 CFLAGS   ?= -O2 -g
-HOSTCC    = $(CC) $(CSTD) $(WARN) $(CFLAGS) -Itests
 
-# Debian packages the tests need (installed by host_sim/scripts/deps.sh when missing).
+CSTD     := -std=c99
+WARN     := -Wall -Wextra -Wpedantic -Werror
+SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+# the camera limits of the board (model/vvp.h VVP_MAX_W/H default to the
+# host's 1280 x 720)
+ARM_VVP  := -DVVP_MAX_W=160 -DVVP_MAX_H=120
+
+# ---- the one home of each flavour's compiler and flags ------------------
+CC_host      = $(CC)
+CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS)
+LDFLAGS_host =
+CC_asan      = $(CC)
+CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE)
+LDFLAGS_asan = $(SANITIZE)
+CC_fuzz      = $(FUZZ_CC)
+CFLAGS_fuzz  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O2 -g -fsanitize=fuzzer-no-link,address,undefined \
+               -fno-sanitize-recover=all -fno-omit-frame-pointer
+LDFLAGS_fuzz = -fsanitize=fuzzer,address,undefined
+CC_nofp      = $(CC)
+CFLAGS_nofp  = $(CSTD) $(WARN) -O2 -mgeneral-regs-only
+CC_arm-m4    = $(ARM_CC)
+CFLAGS_arm-m4 = $(CSTD) $(WARN) -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -g \
+                -ffunction-sections -fdata-sections $(ARM_VVP)
+LDFLAGS_arm-m4 = -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -nostartfiles --specs=nano.specs -Wl,--gc-sections
+CC_arm-m0    = $(ARM_CC)
+CFLAGS_arm-m0 = $(CSTD) $(WARN) -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 -ffreestanding
+FLAVOURS := host asan fuzz nofp arm-m4 arm-m0
+
+# ---- layers: one static library each ------------------------------------
+# (the direction they may include each other in: docs/architecture.md,
+# checked by tests/check_layers.sh)
+SRC_model     := $(wildcard model/*.c)
+SRC_firmware  := $(wildcard firmware/*.c)
+SRC_hal       := $(wildcard hal/*.c)
+SRC_hal_linux := $(wildcard hal/linux/*.c)
+SRC_hostio    := $(wildcard host_sim/io/*.c)
+SRC_sim       := $(wildcard host_sim/ref/*.c host_sim/sim/*.c host_sim/stats/*.c)
+# the board drivers, built for the host against fake register files
+# (tests/board); the board's startup, port and main only run on the board
+SRC_board_drivers := $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,\
+                     $(wildcard hal/stm32f4/*.c))
+SRC_qemu      := $(filter-out hal/qemu/main.c,$(wildcard hal/qemu/*.c))
+LAYERS   := model firmware hal hal_linux hostio sim board_drivers qemu
+# link order of all host layers (a library before those it uses)
+HOST_LIBS := sim hal_linux hostio firmware hal model
+
+obj  = $(patsubst %.c,build/$(1)/obj/%.o,$(2))
+lib  = $(foreach l,$(2),build/$(1)/lib/lib$(l).a)
+
+define FLAVOUR_RULES
+build/$(1)/obj/%.o: %.c
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $$(CFLAGS_$(1)) -MMD -MP -c -o $$@ $$<
+$(foreach l,$(LAYERS),
+build/$(1)/lib/lib$(l).a: $(call obj,$(1),$(SRC_$(l)))
+	@mkdir -p $$(@D)
+	@rm -f $$@
+	ar rcs $$@ $$^)
+endef
+$(foreach f,$(FLAVOURS),$(eval $(call FLAVOUR_RULES,$(f))))
+
+# BIN flavour, binary, main source, libraries
+define BIN
+$(2): $(call obj,$(1),$(3)) $(call lib,$(1),$(4))
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$^ -lm
+BINS_$(1) += $(2)
+endef
+
+# ---- host tools ---------------------------------------------------------
+TOOL_NAMES := msisim msimon msistudy ridegen synthride
+LIBS_msisim    := sim hal_linux hostio firmware hal model
+LIBS_msimon    := hal_linux hostio firmware hal model
+LIBS_msistudy  := sim hostio
+LIBS_ridegen   := sim hostio model
+LIBS_synthride := sim hostio model
+LIBS_gen_replay := sim hostio model
+$(foreach t,$(TOOL_NAMES) gen_replay,$(eval $(call BIN,host,build/host/$(t),host_sim/tools/$(t).c,$(LIBS_$(t)))))
+$(foreach t,$(TOOL_NAMES),$(eval $(call BIN,asan,build/asan/host/$(t),host_sim/tools/$(t).c,$(LIBS_$(t)))))
+TOOLS      := $(addprefix build/host/,$(TOOL_NAMES))
+ASAN_TOOLS := $(addprefix build/asan/host/,$(TOOL_NAMES))
+
+# ---- tests ---------------------------------------------------------------
+UNIT_SRC  := $(wildcard tests/test_*.c)
+BOARD_SRC := $(wildcard tests/board/test_*.c)
+$(foreach f,host asan,$(foreach s,$(UNIT_SRC),\
+    $(eval $(call BIN,$(f),build/$(f)/tests/$(basename $(notdir $(s))),$(s),$(HOST_LIBS)))))
+$(foreach f,host asan,$(foreach s,$(BOARD_SRC),\
+    $(eval $(call BIN,$(f),build/$(f)/tests/board/$(basename $(notdir $(s))),$(s),board_drivers))))
+$(eval $(call BIN,host,build/host/tests/long/test_longrun,tests/long/test_longrun.c,$(HOST_LIBS)))
+$(eval $(call BIN,host,build/host/tests/can_socket_send,tests/can_socket_send.c,hal_linux hostio hal))
+UNIT_TESTS := $(patsubst tests/%.c,build/host/tests/%,$(UNIT_SRC) $(BOARD_SRC))
+ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(UNIT_SRC) $(BOARD_SRC))
+LONG_TESTS := build/host/tests/long/test_longrun
+
+include tests/fuzz/fuzz.mk
+
+# benchmarks (make bench)
+$(eval $(call BIN,host,build/host/bench_model,host_sim/bench/bench_model.c,$(HOST_LIBS)))
+$(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LIBS)))
+
+# Debian packages the tests need (installed by host_sim/scripts/deps.sh
+# when missing), and the demo's
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
-DEMO_DEPS := gcc make libc6-dev
+DEMO_DEPS := gcc make libc6-dev ffmpeg gnuplot-nox
 
-MODEL_SRC := $(wildcard model/*.c)
-MODEL_HDR := $(wildcard model/*.h)
-HOST_SRC  := $(wildcard host_sim/io/*.c host_sim/ref/*.c host_sim/sim/*.c host_sim/stats/*.c)
-HOST_HDR  := $(wildcard host_sim/*/*.h firmware/*.h hal/*.h hal/linux/*.h)
-FW_SRC    := firmware/app.c firmware/can_msi.c hal/linux/replay.c hal/linux/can_socket.c \
-             hal/candump_line.c
-LIB_SRC   := $(MODEL_SRC) $(HOST_SRC) $(FW_SRC)
-DEPS_H    := $(MODEL_HDR) $(HOST_HDR) tests/harness.h tests/fault_hal.h
+# Test programs and scripts, run by tests/run.sh two at a time; the
+# longest first so that the two lanes finish together.
+SCRIPT_TESTS := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
+                tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_socket.sh \
+                tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
+                tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
+                tests/test_msistudy.sh tests/test_bad_input.sh
+TEST_JOBS ?= 2
 
-TOOLS     := $(B)/msisim $(B)/synthride $(B)/msimon $(B)/msistudy $(B)/ridegen
-UNIT_TESTS := $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/test_*.c)) \
-              $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/board/test_*.c))
-# the same unit tests built with AddressSanitizer + UndefinedBehaviorSanitizer
-ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/test_*.c)) \
-              $(patsubst tests/%.c,build/asan/tests/%,$(wildcard tests/board/test_*.c))
-# the host tools built with the same sanitizers: tests/test_asan_tools.sh runs
-# the CLI test scripts against them (TOOLS=build/asan/host)
-ASAN_B     := build/asan/host
-ASAN_TOOLS := $(ASAN_B)/msisim $(ASAN_B)/synthride $(ASAN_B)/msimon $(ASAN_B)/msistudy $(ASAN_B)/ridegen
-SANITIZE   := -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-# long runs (24 h ride, 7-day still head; tests/long), -O2, not under ASan
-LONG_TESTS := $(B)/tests/long/test_longrun
-SCRIPT_TESTS := tests/check_model.sh tests/test_cli.sh tests/test_video_cli.sh \
-                tests/test_can_cli.sh tests/test_msimon.sh tests/test_can_socket.sh \
-                tests/test_can_uml.sh tests/qemu/test_qemu_bitexact.sh tests/check_budget.sh \
-                tests/test_msistudy.sh tests/test_ridegen.sh tests/test_bad_input.sh \
-                tests/fuzz/run_fuzz.sh tests/test_valgrind.sh tests/test_asan_tools.sh
-
-.PHONY: all demo test bench deps clean fuzz
-
-all: $(TOOLS)
-
-$(B)/msisim: host_sim/tools/msisim.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/msisim.c $(LIB_SRC) -lm
-
-$(B)/msimon: host_sim/tools/msimon.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/msimon.c $(LIB_SRC) -lm
-
-$(B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c -lm
-
-$(B)/msistudy: host_sim/tools/msistudy.c host_sim/stats/stats.c host_sim/stats/stats.h
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/msistudy.c host_sim/stats/stats.c -lm
-
-$(B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c -lm
-
-$(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ $< $(LIB_SRC) -lm
-
-# long runs: always -O2 (about a minute), whatever CFLAGS says
-$(B)/tests/long/%: tests/long/%.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) -O2 -g -Itests -o $@ $< $(LIB_SRC) -lm
-
-# board drivers against fake register files (host)
-$(B)/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
-	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ $< $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,$(wildcard hal/stm32f4/*.c)) -lm
-
-# ---- board images -------------------------------------------------------
+# ---- board images ----------------------------------------------------------
 BOARDS := stm32f407-helmet qemu-netduinoplus2
 BOARD ?= stm32f407-helmet
-ARM_OBJCOPY ?= arm-none-eabi-objcopy
-ARM_SIZE ?= arm-none-eabi-size
-ARMFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft \
-            -O2 -g -ffunction-sections -fdata-sections -DVVP_MAX_W=160 -DVVP_MAX_H=120
-FW_DIR = build/$(BOARD)
+HELMET := build/stm32f407-helmet/firmware.elf
+QEMU_IMG := build/qemu-netduinoplus2/firmware.elf
+ARM_FW_LIBS := $(call lib,arm-m4,firmware hal model)
 
-.PHONY: firmware budget flash check-board
+$(HELMET): $(call obj,arm-m4,$(wildcard hal/stm32f4/*.c)) $(ARM_FW_LIBS) hal/stm32f4/stm32f407.ld
+	@mkdir -p $(@D)
+	$(CC_arm-m4) $(LDFLAGS_arm-m4) -T hal/stm32f4/stm32f407.ld -Wl,-Map=$(@D)/firmware.map \
+	    -o $@ $(filter %.o %.a,$^)
+	$(ARM_OBJCOPY) -O binary $@ $(@D)/firmware.bin
+	$(ARM_OBJCOPY) -O ihex $@ $(@D)/firmware.hex
+
+# what hal/qemu/build.sh links: the replay generator, the emulator port
+# and the firmware libraries, all up to date (it compiles hal/qemu/main.c
+# itself, with the ride's decimation)
+QEMU_PARTS := build/host/gen_replay $(call lib,arm-m4,qemu) $(ARM_FW_LIBS)
+.PHONY: qemu-parts
+qemu-parts: $(QEMU_PARTS)
+
+# The emulated target replays a built-in 3 s ride (synthetic IMU, 10 fps
+# video of the CC0 photograph in tests/data); hal/qemu/build.sh makes any
+# ride's image.
+QEMU_RIDE := build/qemu-netduinoplus2/ride
+$(QEMU_RIDE).csv: build/host/synthride
+	@mkdir -p $(@D)
+	build/host/synthride --minutes 0.05 --seed 9 -o $@
+$(QEMU_RIDE).y4m: tests/data/camera_320x240.png
+	@mkdir -p $(@D)
+	ffmpeg -loglevel error -y -loop 1 -i $< -t 3 -r 10 \
+	    -vf "scale=160:120,rotate='0.2*sin(2*PI*t)':fillcolor=gray" \
+	    -f yuv4mpegpipe -pix_fmt gray $@
+$(QEMU_IMG): $(QEMU_RIDE).csv $(QEMU_RIDE).y4m $(QEMU_PARTS) hal/qemu/main.c hal/qemu/build.sh
+	hal/qemu/build.sh $(QEMU_RIDE).csv $(QEMU_RIDE).y4m 2 $@
+	$(ARM_OBJCOPY) -O binary $@ $(@D)/firmware.bin
+	$(ARM_OBJCOPY) -O ihex $@ $(@D)/firmware.hex
+
+
+.PHONY: firmware firmware-stm32f407-helmet firmware-qemu-netduinoplus2 budget flash check-board
 check-board:
 	@case " $(BOARDS) " in *" $(BOARD) "*) ;; *) \
 	    echo "unknown BOARD '$(BOARD)'; boards: $(BOARDS)" >&2; exit 2;; esac
-
 firmware: check-board
 	@$(MAKE) --no-print-directory firmware-$(BOARD)
-
-firmware-stm32f407-helmet:
-	@mkdir -p build/stm32f407-helmet
-	$(ARM_CC) $(ARMFLAGS) -nostartfiles --specs=nano.specs -T hal/stm32f4/stm32f407.ld \
-	    -Wl,--gc-sections -Wl,-Map=build/stm32f407-helmet/firmware.map \
-	    -o build/stm32f407-helmet/firmware.elf hal/stm32f4/*.c firmware/app.c firmware/can_msi.c model/*.c
-	$(ARM_OBJCOPY) -O binary build/stm32f407-helmet/firmware.elf build/stm32f407-helmet/firmware.bin
-	$(ARM_OBJCOPY) -O ihex build/stm32f407-helmet/firmware.elf build/stm32f407-helmet/firmware.hex
-	@$(ARM_SIZE) build/stm32f407-helmet/firmware.elf
-
-# the emulated target replays a built-in 3 s ride (synthetic IMU, 10 fps
-# video of the CC0 photograph in tests/data)
-firmware-qemu-netduinoplus2: all
-	@mkdir -p build/qemu-netduinoplus2
-	@$(B)/synthride --minutes 0.05 --seed 9 -o build/qemu-netduinoplus2/ride.csv
-	@ffmpeg -loglevel error -y -loop 1 -i tests/data/camera_320x240.png -t 3 -r 10 \
-	    -vf "scale=160:120,rotate='0.2*sin(2*PI*t)':fillcolor=gray" \
-	    -f yuv4mpegpipe -pix_fmt gray build/qemu-netduinoplus2/ride.y4m
-	hal/qemu/build.sh build/qemu-netduinoplus2/ride.csv build/qemu-netduinoplus2/ride.y4m 2 \
-	    build/qemu-netduinoplus2/firmware.elf
-	$(ARM_OBJCOPY) -O binary build/qemu-netduinoplus2/firmware.elf build/qemu-netduinoplus2/firmware.bin
-	$(ARM_OBJCOPY) -O ihex build/qemu-netduinoplus2/firmware.elf build/qemu-netduinoplus2/firmware.hex
-	@$(ARM_SIZE) build/qemu-netduinoplus2/firmware.elf
-
-budget: deps all
-	@tests/check_budget.sh --figures
+firmware-stm32f407-helmet: $(HELMET)
+	@$(ARM_SIZE) $<
+firmware-qemu-netduinoplus2: $(QEMU_IMG)
+	@$(ARM_SIZE) $<
 
 # not run by the tests (no board here): docs/board.md
-flash: firmware-stm32f407-helmet
+flash: $(HELMET)
 	@if command -v openocd >/dev/null; then \
 	    openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
-	        -c "program build/stm32f407-helmet/firmware.elf verify reset exit"; \
+	        -c "program $(HELMET) verify reset exit"; \
 	elif command -v st-flash >/dev/null; then \
 	    st-flash --reset write build/stm32f407-helmet/firmware.bin 0x08000000; \
 	else echo "flash: install openocd or stlink-tools (apt-get install -y openocd)" >&2; exit 2; fi
 
-build/asan/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Itests -o $@ $< $(LIB_SRC) -lm
-
-build/asan/tests/board/%: tests/board/%.c $(wildcard hal/stm32f4/*.[ch]) tests/harness.h
-	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) $(SANITIZE) -Itests -o $@ $< \
-	    $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,$(wildcard hal/stm32f4/*.c)) -lm
-
-ASANCC = $(CC) $(CSTD) $(WARN) $(SANITIZE) -Itests
-$(ASAN_B)/msisim: host_sim/tools/msisim.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/msisim.c $(LIB_SRC) -lm
-$(ASAN_B)/msimon: host_sim/tools/msimon.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/msimon.c $(LIB_SRC) -lm
-$(ASAN_B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c $(DEPS_H)
-	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c -lm
-$(ASAN_B)/msistudy: host_sim/tools/msistudy.c host_sim/stats/stats.c host_sim/stats/stats.h
-	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/msistudy.c host_sim/stats/stats.c -lm
-$(ASAN_B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c $(DEPS_H)
-	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c -lm
-
-$(B)/bench_model: host_sim/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
-	@mkdir -p $(@D)
-	$(CC) $(CSTD) $(WARN) -O2 -o $@ $< $(LIB_SRC) -lm
+# ---- entry points --------------------------------------------------------
+.PHONY: all demo test test-build bench bench-build deps clean print-flags
+all: $(TOOLS)
 
 deps:
 	@host_sim/scripts/deps.sh $(TEST_DEPS)
 
-test: deps
-	@$(MAKE) --no-print-directory all $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS)
-	@tests/run.sh $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
+# everything the tests run, built in one pass (make -j)
+test-build: $(TOOLS) $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
+            build/host/tests/can_socket_send $(HELMET) $(QEMU_IMG) qemu-parts \
+            $(call lib,arm-m0,model) $(call lib,nofp,model)
+
+# deps first and alone, then the build with both cores, then the tests
+test:
+	@$(MAKE) --no-print-directory deps
+	@echo "test: building (make -j$(TEST_JOBS) test-build)"
+	@$(MAKE) --no-print-directory -j$(TEST_JOBS) test-build >build/test-build.log 2>&1 \
+	    || { tail -n 40 build/test-build.log; echo "test: build failed (build/test-build.log)"; exit 1; }
+	@tests/run.sh -j $(TEST_JOBS) $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
 
 DEMO_DIR := build/demo
-DEMO_DEPS += gnuplot-nox
 demo:
 	@host_sim/scripts/deps.sh $(DEMO_DEPS)
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory -j2 all
 	@host_sim/scripts/demo.sh $(DEMO_DIR)
 
-bench: deps all $(B)/bench_model $(B)/bench_vvp
-	@$(B)/bench_model
-	@$(B)/bench_vvp
+bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp
+bench:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory -j2 bench-build
+	@build/host/bench_model
+	@build/host/bench_vvp
 	@host_sim/scripts/bench_msisim.sh
+
+budget:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory -j2 all $(HELMET) $(QEMU_IMG) qemu-parts $(call lib,arm-m4,model)
+	@tests/check_budget.sh --figures
+
+# FLAVOUR's compiler and flags, for the scripts: "CC=...", "CFLAGS=...",
+# "LDFLAGS=..." lines
+print-flags:
+	@case " $(FLAVOURS) " in *" $(FLAVOUR) "*) ;; *) \
+	    echo "unknown FLAVOUR '$(FLAVOUR)'; flavours: $(FLAVOURS)" >&2; exit 2;; esac
+	@echo 'CC=$(CC_$(FLAVOUR))'
+	@echo 'CFLAGS=$(CFLAGS_$(FLAVOUR))'
+	@echo 'LDFLAGS=$(LDFLAGS_$(FLAVOUR))'
 
 clean:
 	rm -rf build
 
-include tests/fuzz/fuzz.mk
+# dependency files of every object built so far
+-include $(shell find build -name '*.d' -path '*/obj/*' 2>/dev/null)

@@ -3,23 +3,29 @@
 #   - on x86-64 with -mgeneral-regs-only (any floating point is an error),
 #   - for Cortex-M0 (arm-none-eabi-gcc -mcpu=cortex-m0 -mfloat-abi=soft)
 #     without referencing a soft-float helper (__aeabi_f*, __aeabi_d*, ...)
-#     or malloc/free/any stdio, checked with nm on the objects;
+#     or malloc/free/any stdio, checked with nm on the objects
+#     (the Makefile's nofp and arm-m0 flavours);
 # and its sources must include nothing but <stdint.h> and model headers.
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib.sh
 
+# the objects of the nofp and arm-m0 flavours (Makefile: one home for their
+# flags); make test has built them already, so this is a no-op there
+if make -s --no-print-directory build/nofp/lib/libmodel.a build/arm-m0/lib/libmodel.a >"$tmp/err" 2>&1; then ok
+else bad "model/ for -mgeneral-regs-only or cortex-m0: $(tail -n 20 "$tmp/err")"; fi
 for f in model/*.c; do
-    if gcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror -mgeneral-regs-only -Imodel -c "$f" -o "$tmp/x86_$(basename "$f").o" 2>"$tmp/err"; then ok; else bad "$f: -mgeneral-regs-only build: $(cat "$tmp/err")"; fi
-    if arm-none-eabi-gcc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -ffreestanding -Imodel -c "$f" -o "$tmp/m0_$(basename "$f").o" 2>"$tmp/err"; then ok; else bad "$f: cortex-m0 build: $(cat "$tmp/err")"; fi
+    o=$(basename "$f" .c).o
+    [ -f "build/nofp/obj/model/$o" ] && ok || bad "$f: no -mgeneral-regs-only object"
+    [ -f "build/arm-m0/obj/model/$o" ] && ok || bad "$f: no cortex-m0 object"
 done
-defined=$(arm-none-eabi-nm --defined-only "$tmp"/m0_*.o | awk 'NF==3 {print $3}' | sort -u)
-undef=$(arm-none-eabi-nm -u "$tmp"/m0_*.o | awk 'NF==2 {print $2}' | sort -u | comm -23 - <(printf '%s\n' $defined))
+defined=$(arm-none-eabi-nm --defined-only build/arm-m0/obj/model/*.o | awk 'NF==3 {print $3}' | sort -u)
+undef=$(arm-none-eabi-nm -u build/arm-m0/obj/model/*.o | awk 'NF==2 {print $2}' | sort -u | comm -23 - <(printf '%s\n' $defined))
 echo "check_model: symbols the Cortex-M0 model objects need: $(echo $undef)"
 forbidden=$(printf '%s\n' $undef | grep -E '^(__aeabi_[fd]|__aeabi_[ui]?[fd]2|__(add|sub|mul|div)[sdt]f3|__float|__fix|__extend|__trunc|malloc|calloc|realloc|free|printf|fprintf|puts|fopen|abort|exit|sqrt|atan|sin|cos)' || true)
 if [ -z "$forbidden" ]; then ok; else bad "forbidden symbols referenced by model/: $forbidden"; fi
 # the x86 objects must not reference libm or allocation either
-xundef=$(nm -u "$tmp"/x86_*.o | awk 'NF==2 {print $2}' | sort -u)
+xundef=$(nm -u build/nofp/obj/model/*.o | awk 'NF==2 {print $2}' | sort -u)
 if ! printf '%s\n' $xundef | grep -qE '^(malloc|calloc|realloc|free|sqrt|atan2?|sin|cos|pow|printf|fopen)$'; then ok; else bad "x86 model objects reference libc/libm: $(echo $xundef)"; fi
 # includes: only stdint.h and model headers; no float/double in the code
 incs=$(grep -hE '^\s*#\s*include' model/*.c model/*.h | grep -vE '#\s*include\s*(<stdint\.h>|"(fx|svc|orient|vvp|msdv)\.h")' || true)

@@ -4,25 +4,58 @@
 # own "name: N passed, N failed" line; a program that exits non-zero without
 # reporting a failure, or prints no such line (a crash), counts as one more
 # failure.
+#
+#   tests/run.sh [-j N] TEST...
+# With -j N (make test: 2, one per core) N tests run at a time, started in
+# the order given (make test lists the longest first); each test's output is
+# printed whole when it ends, with its time.
 set -u
+jobs=1
+if [ "${1:-}" = -j ]; then jobs=$2; shift 2; fi
 pass=0; fail=0; broken=""
-log=$(mktemp); trap 'rm -f "$log"' EXIT
-for t in "$@"; do
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+t_start=$(date +%s)
+
+run_one() { # INDEX TEST: output to $dir/INDEX.log, exit status to $dir/INDEX.rc
+    local t0; t0=$(date +%s)
+    "$2" >"$dir/$1.log" 2>&1
+    echo "$? $(( $(date +%s) - t0 ))" >"$dir/$1.rc"
+}
+
+report() { # INDEX TEST
+    local i=$1 t=$2 rc secs line p f
+    read -r rc secs <"$dir/$i.rc"
     echo "== $t"
-    t0=$(date +%s)
-    "$t" >"$log" 2>&1; rc=$?
-    cat "$log"
-    echo "-- $t: $(( $(date +%s) - t0 )) s"
-    line=$(grep -E '^[A-Za-z0-9_.-]+: [0-9]+ passed, [0-9]+ failed' "$log" | tail -n 1)
+    cat "$dir/$i.log"
+    echo "-- $t: $secs s"
+    line=$(grep -E '^[A-Za-z0-9_.-]+: [0-9]+ passed, [0-9]+ failed' "$dir/$i.log" | tail -n 1)
     if [ -z "$line" ]; then
         fail=$((fail + 1)); broken="$broken $t(rc=$rc)"
-        continue
+        return
     fi
     p=$(printf '%s' "$line" | sed -E 's/.*: ([0-9]+) passed.*/\1/')
     f=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) failed.*/\1/')
     pass=$((pass + p)); fail=$((fail + f))
     if [ "$rc" != 0 ] && [ "$f" = 0 ]; then fail=$((fail + 1)); broken="$broken $t(rc=$rc)"; fi
+}
+
+tests=("$@")
+declare -A done_=()
+n=${#tests[@]}; next=0; running=0; reported=0
+while [ "$reported" -lt "$n" ]; do
+    while [ "$running" -lt "$jobs" ] && [ "$next" -lt "$n" ]; do
+        run_one "$next" "${tests[$next]}" &
+        next=$((next + 1)); running=$((running + 1))
+    done
+    wait -n 2>/dev/null || true
+    for ((i = 0; i < next; i++)); do
+        if [ -z "${done_[$i]:-}" ] && [ -f "$dir/$i.rc" ]; then
+            done_[$i]=1; running=$((running - 1)); reported=$((reported + 1))
+            report "$i" "${tests[$i]}"
+        fi
+    done
 done
 [ -n "$broken" ] && echo "broken (crashed, or non-zero exit without a reported failure):$broken"
+echo "tests: $n programs in $(( $(date +%s) - t_start )) s, $jobs at a time"
 echo "total: $pass passed, $fail failed"
 [ "$fail" = 0 ]

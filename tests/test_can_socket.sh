@@ -16,9 +16,8 @@ N=${CAN_TEST_FRAMES:-100}
 S=$tmp/can_socket_send
 O=$tmp/uml
 
-# the sender
-if gcc -std=c99 -D_GNU_SOURCE -Wall -Wextra -Wpedantic -Werror -o "$S" \
-       tests/can_socket_send.c hal/linux/can_socket.c host_sim/io/errmsg.c 2>"$tmp/cc.err"; then ok
+# the sender (built by make with the host flavour)
+if make -s --no-print-directory build/host/tests/can_socket_send >"$tmp/cc.err" 2>&1 && cp build/host/tests/can_socket_send "$S"; then ok
 else bad "building tests/can_socket_send.c: $(head -c 600 "$tmp/cc.err")"; finish test_can_socket; exit; fi
 
 # inside the guest: results go to files in $UML_OUTDIR, checked below

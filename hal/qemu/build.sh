@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
 # Build the emulated-target image (qemu-system-arm -M netduinoplus2) for a
 # recorded ride: build.sh RIDE.csv RIDE.y4m|- K OUT.elf
-# The ride is converted on the host by host_sim/tools/gen_replay.c (the same Q
-# conversions as hal/linux) into const arrays linked into flash; K is the
-# visual-vertical decimation. Needs the host tools (make all).
+# The ride is converted on the host by host_sim/tools/gen_replay.c (the same
+# Q conversions as hal/linux) into const arrays linked into flash; K is the
+# visual-vertical decimation. The replay generator, the emulator port and
+# the firmware libraries come from the Makefile (make qemu-parts), and so do
+# the compiler and its flags (make print-flags FLAVOUR=arm-m4).
 set -eu
 [ $# = 4 ] || { echo "usage: $0 RIDE.csv RIDE.y4m|- K OUT.elf" >&2; exit 2; }
 ride=$1 video=$2 k=$3 out=$4
 dir=$(dirname "$out"); mkdir -p "$dir"
 cd "$(dirname "$0")/../.."
-gcc -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -Werror -O2 -o "$dir/gen_replay" \
-    host_sim/tools/gen_replay.c host_sim/ref/engine.c host_sim/ref/svc_ref.c host_sim/ref/msdv_ref.c \
-    host_sim/io/imu_csv.c host_sim/io/y4m.c host_sim/io/errmsg.c host_sim/io/fxconv.c model/*.c -lm
-"$dir/gen_replay" "$ride" "$video" "$dir/replay_data.c"
-arm-none-eabi-gcc -std=c99 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m4 -mthumb \
-    -mfloat-abi=soft -O2 -g -ffunction-sections -fdata-sections -DVVP_MAX_W=160 -DVVP_MAX_H=120 \
-    -DQEMU_VVP_K="$k" -Ihal/qemu -nostartfiles --specs=nano.specs -T hal/qemu/netduinoplus2.ld \
-    -Wl,--gc-sections -Wl,-Map="${out%.elf}.map" -o "$out" \
-    hal/qemu/startup.c hal/qemu/semihost.c hal/qemu/systick.c hal/qemu/replay_flash.c \
-    hal/qemu/main.c hal/candump_line.c firmware/app.c firmware/can_msi.c model/*.c "$dir/replay_data.c"
+make -s --no-print-directory qemu-parts
+eval "$(make -s --no-print-directory print-flags FLAVOUR=arm-m4 | sed 's/^\([A-Z]*\)=\(.*\)$/\1='"'"'\2'"'"'/')"
+L=build/arm-m4/lib
+build/host/gen_replay "$ride" "$video" "$dir/replay_data.c"
+# hal/qemu/main.c again with this K (the qemu-parts object has the default)
+# shellcheck disable=SC2086
+$CC $CFLAGS -DQEMU_VVP_K="$k" -c hal/qemu/main.c -o "$dir/main_k.o"
+# shellcheck disable=SC2086
+$CC $CFLAGS -Ihal/qemu -c "$dir/replay_data.c" -o "$dir/replay_data.o"
+# shellcheck disable=SC2086
+$CC $LDFLAGS -T hal/qemu/netduinoplus2.ld -Wl,-Map="${out%.elf}.map" -o "$out" \
+    -Wl,--whole-archive $L/libqemu.a -Wl,--no-whole-archive "$dir/main_k.o" "$dir/replay_data.o" \
+    $L/libfirmware.a $L/libhal.a $L/libmodel.a

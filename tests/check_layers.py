@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Include direction of the layers (docs/architecture.md, "Layers").
+
+Every #include "..." of every tracked .c/.h file is resolved against the
+including file's directory (the project uses no -I paths for its own
+headers) and must point at a layer the including layer may use:
+
+  model/             model                      (depends on nothing)
+  hal/*.{c,h}        hal                        (hal.h, candump_line)
+  firmware/          firmware, model, hal
+  hal/linux/         its own folder, hal, firmware headers, model, host_sim/io
+  hal/<board port>/  its own folder, hal, firmware headers, model
+  host_sim/io/       io, model, hal
+  host_sim/stats/    stats
+  host_sim/ref/      ref, io, model
+  host_sim/sim/      sim, ref, io, model
+  host_sim/tools/, host_sim/bench/   anything but tests/
+  tests/             anything
+
+Only tests/ may include a .c file. An include that names no file is an
+error too. Prints each violation and "check_layers: N passed, N failed".
+--selftest checks that made-up violations are caught.
+"""
+import os, re, subprocess, sys
+
+ALLOWED = {
+    'model': {'model'},
+    'hal': {'hal'},
+    'firmware': {'firmware', 'model', 'hal'},
+    'port:linux': {'hal', 'firmware', 'model', 'io'},
+    'port:stm32f4': {'hal', 'firmware', 'model'},
+    'port:qemu': {'hal', 'firmware', 'model'},
+    'io': {'io', 'model', 'hal'},
+    'stats': {'stats'},
+    'ref': {'ref', 'io', 'model'},
+    'sim': {'sim', 'ref', 'io', 'model'},
+    'tools': None,  # anything but tests
+    'tests': None,  # anything
+}
+INC = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
+
+
+def layer(path):
+    parts = path.split('/')
+    top = parts[0]
+    if top == 'model':
+        return 'model'
+    if top == 'firmware':
+        return 'firmware'
+    if top == 'hal':
+        return 'hal' if len(parts) == 2 else 'port:' + parts[1]
+    if top == 'host_sim' and len(parts) > 2:
+        return {'io': 'io', 'ref': 'ref', 'sim': 'sim', 'stats': 'stats',
+                'tools': 'tools', 'bench': 'tools'}.get(parts[1])
+    if top == 'tests':
+        return 'tests'
+    return None
+
+
+def check(src, target):
+    """None if src may include target (both repository paths), else why."""
+    ls, lt = layer(src), layer(target)
+    if ls is None:
+        return 'file outside every layer'
+    if lt is None:
+        return 'includes %s, which is in no layer' % target
+    if target.endswith('.c') and ls != 'tests':
+        return 'includes a .c file'
+    if ls == lt:
+        return None
+    allowed = ALLOWED[ls]
+    if allowed is None:
+        return None if (ls == 'tests' or lt != 'tests') else 'a tool includes tests/'
+    if lt.startswith('port:'):
+        return 'includes another port (%s)' % lt[5:]
+    if lt not in allowed:
+        return '%s may not include %s (%s)' % (ls, lt, target)
+    if ls.startswith('port:') and lt == 'firmware' and not target.endswith('.h'):
+        return 'a port may use only firmware/ headers'
+    return None
+
+
+def includes(files):
+    for f in files:
+        with open(f, errors='replace') as fp:
+            for n, line in enumerate(fp, 1):
+                m = INC.match(line)
+                if m:
+                    yield f, n, m.group(1)
+
+
+def main():
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
+    os.chdir(root)
+    passed = failed = 0
+    if sys.argv[1:] == ['--selftest']:
+        cases = [('model/svc.c', 'hal/hal.h', False), ('model/svc.c', 'model/fx.h', True),
+                 ('firmware/app.c', 'host_sim/io/y4m.h', False), ('firmware/app.c', 'hal/hal.h', True),
+                 ('hal/stm32f4/loop.c', 'hal/qemu/semihost.h', False),
+                 ('hal/stm32f4/main.c', 'firmware/app.h', True),
+                 ('hal/stm32f4/main.c', 'firmware/app.c', False),
+                 ('hal/linux/replay.c', 'host_sim/io/imu_csv.h', True),
+                 ('hal/linux/replay.c', 'host_sim/ref/engine.h', False),
+                 ('hal/qemu/main.c', 'host_sim/io/imu_csv.h', False),
+                 ('host_sim/io/candump_parse.h', 'firmware/can_msi.h', False),
+                 ('host_sim/io/candump_parse.h', 'hal/candump_line.h', True),
+                 ('host_sim/ref/engine.h', 'host_sim/sim/scene.h', False),
+                 ('host_sim/stats/stats.c', 'model/fx.h', False),
+                 ('host_sim/tools/msisim.c', 'tests/harness.h', False),
+                 ('host_sim/tools/msisim.c', 'hal/linux/replay.h', True),
+                 ('tests/test_app.c', 'firmware/can_msi.c', True)]
+        for s, t, ok in cases:
+            got = check(s, t) is None
+            if got == ok:
+                passed += 1
+            else:
+                failed += 1
+                print('FAIL: selftest %s -> %s: %s' % (s, t, 'allowed' if got else check(s, t)))
+        print('check_layers_selftest: %d passed, %d failed' % (passed, failed))
+        return 1 if failed else 0
+    files = subprocess.run(['git', 'ls-files', '*.c', '*.h'], capture_output=True,
+                           text=True, check=True).stdout.split()
+    for f, n, inc in includes(files):
+        target = os.path.normpath(os.path.join(os.path.dirname(f), inc))
+        if not os.path.exists(target):
+            if f == 'host_sim/tools/gen_replay.c' or inc == 'replay_data.c':
+                continue  # a string the generator writes, not an include of its own
+            why = 'names no file (%s)' % target
+        else:
+            why = check(f, target)
+        if why:
+            failed += 1
+            print('FAIL: %s:%d: #include "%s": %s' % (f, n, inc, why))
+        else:
+            passed += 1
+    print('check_layers: %d passed, %d failed' % (passed, failed))
+    return 1 if failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
