@@ -161,16 +161,6 @@ static inline int64_t fx_winc(int32_t e, uint32_t k)
     return (int64_t)e * (int64_t)k;
 }
 
-/* First-order lag step x += (u - x) * k on a wide state (forward Euler with
- * k = dt/tau in Q0.32). Returns u - x (the signal minus the state before the
- * step), which is also the high-pass output u - x. */
-static inline int32_t fx_lag(int64_t *x, int32_t u, uint32_t k, uint32_t *sat)
-{
-    int32_t e = fx_sub(u, fx_hi(*x, sat), sat);
-    *x = fx_add64(*x, fx_winc(e, k), sat);
-    return e;
-}
-
 /* round(n / d) for d > 0, halves away from zero; |n| < 2^62. */
 static inline int64_t fx_divr64(int64_t n, int64_t d)
 {

@@ -31,7 +31,6 @@
 #include "fx.h"
 
 #define MSDV_NSEC 4
-#define MSDV_RATE_HZ 100   /* one step per model step (SVC_RATE_HZ) */
 #define MSDV_DOSE_SHIFT 24 /* dose = sum a_w^2 (Q20.42) split at bit 24 */
 #define MSDV_VALUE_FRAC 12 /* MSDV_z output: Q20.12 m/s^1.5 (uint32) */
 

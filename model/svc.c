@@ -96,7 +96,6 @@ int svc_init(svc_t *m, const svc_params_t *p)
     c->hill_n = p->hill_n;
     c->gravity = p->gravity;
     m->sat = 0;
-    m->steps = 0;
     m->started = 0;
     return SVC_OK;
 }
@@ -147,7 +146,6 @@ int svc_start(svc_t *m, const int32_t f0[3], int32_t theta_vv)
         m->im[j].m2 = 0;
     }
     set_vv(m, theta_vv);
-    m->steps = 0;
     m->started = 1;
     return SVC_OK;
 }
@@ -309,9 +307,6 @@ int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out)
         }
     } else {
         orient_gyro_step(m->g, in->w, c->k_dt, sat);
-    }
-    if (m->steps != UINT32_MAX) {
-        m->steps++;
     }
     return SVC_OK;
 }

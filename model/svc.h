@@ -116,7 +116,6 @@ typedef struct {
     /* visual vertical cache: vv_s for the last theta_vv seen */
     int32_t vv_theta; /* Q9.22 deg */
     int32_t vv[2];    /* Q10.21 m/s^2: 9.81 (cos, sin) of vv_theta */
-    uint32_t steps;   /* steps taken since svc_start (saturates) */
     uint32_t sat;     /* saturation events since svc_init (saturates) */
     uint8_t started;
 } svc_t;

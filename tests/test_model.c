@@ -374,7 +374,7 @@ static void test_saturation_counted(void)
     svc_input_t in;
     svc_output_t o;
     int32_t f0[3] = {0, FX_G0, 0};
-    long k, bad = 0;
+    long k, bad = 0, ok = 0;
     int j;
     svc_params_default(&p);
     svc_init(&m, &p);
@@ -385,7 +385,7 @@ static void test_saturation_counted(void)
             in.w[j] = (k / 70) % 2 ? INT32_MIN : INT32_MAX; /* +-256 rad/s */
         }
         in.theta_vv = (int32_t)(((k % 360) - 180) * (1 << FX_DEG_FRAC));
-        svc_step(&m, &in, &o);
+        ok += svc_step(&m, &in, &o) == SVC_OK;
         for (j = 0; j < 2; j++) {
             if (o.msi[j] < 0 || o.msi[j] > p.P) bad++;
         }
@@ -398,7 +398,7 @@ static void test_saturation_counted(void)
            svc_saturations(&m));
     CHECK(bad == 0, "%ld outputs out of range at the limits", bad);
     CHECK(svc_saturations(&m) > 0, "saturation at the limits must be counted");
-    CHECK(m.steps == 200000, "steps counted");
+    CHECK(ok == 200000, "every step at the limits returned SVC_OK (%ld)", ok);
 }
 
 int main(void)

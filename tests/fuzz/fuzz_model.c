@@ -162,7 +162,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                   "|g|^2 = %g (m/s^2)^2", (double)g2 / 4398046511104.0);
         th = svc_theta_g(&o1);
         FZ_ASSERT(th >= -((int32_t)180 << 22) && th <= ((int32_t)180 << 22), "theta_g %d", th);
-        FZ_ASSERT(m1.steps == k + 1, "steps %u", m1.steps);
     }
     return 0;
 }

@@ -337,8 +337,7 @@ static void check_run(const char *name, const mem_t *m, const run_t *r, long n)
     int k;
     CHECK(r->rc == APP_END && r->steps == n, "%s: %ld steps, rc %d", name, r->steps, r->rc);
     CHECK(r->nh == (int)(n / HOUR) && r->h[r->nh - 1].n == HOUR, "%s: %d hours", name, r->nh);
-    CHECK(app.steps == (uint32_t)n && app.m.steps == (uint32_t)n, "%s: step counters %u %u",
-          name, app.steps, app.m.steps);
+    CHECK(app.steps == (uint32_t)n, "%s: step counter %u", name, app.steps);
     CHECK(svc_saturations(&app.m) == 0, "%s: %u saturations", name, svc_saturations(&app.m));
     CHECK(app.imu_errors == 0 && app.clamped_seen == 0, "%s: imu_errors %u", name,
           app.imu_errors);
@@ -517,8 +516,7 @@ static void test_still7d(void)
 }
 
 /* Noise-free still head: if one step leaves the whole model state bitwise
- * unchanged (but for the step counter, which no computation reads), every
- * later step does the same: MSI is then exactly 0 forever. */
+ * unchanged, every later step does the same: MSI is then exactly 0 forever. */
 static void test_still_fixed_point(void)
 {
     svc_params_t p;
@@ -540,7 +538,6 @@ static void test_still_fixed_point(void)
         memcpy(&prev, &m, sizeof m);
         svc_step(&m, &in, &o);
         if (o.msi[0] != 0 || o.msi[1] != 0) nonzero++;
-        prev.steps = m.steps;
         if (memcmp(&prev, &m, sizeof m) == 0) fixed_at = k;
     }
     printf("  noise-free still head: model state a bitwise fixed point after %ld steps; "
@@ -584,15 +581,14 @@ static void test_counters(void)
     int i;
     long n;
 
-    /* the 32-bit step counters (app_t.steps, svc_t.steps) reach UINT32_MAX
-     * after 497 days at 100 Hz: they stop there, the model keeps stepping
+    /* the 32-bit step counter (app_t.steps) reaches UINT32_MAX
+     * after 497 days at 100 Hz: it stops there, the model keeps stepping
      * and INIT (steps <= 1000) does not come back */
     start_still(&mem, 200, 0);
     poll_n(&mem, 2);
-    app.steps = app.m.steps = UINT32_MAX - 5;
+    app.steps = UINT32_MAX - 5;
     poll_n(&mem, 20);
-    CHECK(app.steps == UINT32_MAX && app.m.steps == UINT32_MAX, "step counters saturate: %u %u",
-          app.steps, app.m.steps);
+    CHECK(app.steps == UINT32_MAX, "step counter saturates: %u", app.steps);
     CHECK((app.status & MSI_ST_INIT) == 0 && app.out.g[1] > FX_G0 - (FX_G0 >> 10),
           "loop after saturation: status %02X, g_y %d", app.status, app.out.g[1]);
 
