@@ -1,6 +1,5 @@
 #include "loop.h"
 
-#include "../../firmware/app.h" /* APP_ERR */
 #include "iwdg.h"
 
 void board_watchdog_boot(iwdg_regs_t *iwdg, rcc_regs_t *rcc, board_boot_t *b)
@@ -19,7 +18,7 @@ int board_loop_once(board_loop_t *l)
     if (l->iterations != UINT32_MAX) {
         l->iterations++;
     }
-    if (rc == APP_ERR && l->app_errors != UINT32_MAX) {
+    if (rc < 0 && l->app_errors != UINT32_MAX) { /* an error code (APP_ERR) */
         l->app_errors++;
     }
     return rc;

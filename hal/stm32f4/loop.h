@@ -34,15 +34,17 @@ typedef struct {
 void board_watchdog_boot(iwdg_regs_t *iwdg, rcc_regs_t *rcc, board_boot_t *b);
 
 typedef struct {
-    int (*poll)(void *ctx); /* the firmware loop: app_poll(&app, &h) */
+    int (*poll)(void *ctx); /* the firmware loop: app_poll(&app, &h); a
+                             * negative return is an error (APP_ERR) */
     void *ctx;
     iwdg_regs_t *iwdg;
     uint32_t iterations;    /* saturating */
-    uint32_t app_errors;    /* APP_ERR returns, saturating */
+    uint32_t app_errors;    /* negative poll returns, saturating */
 } board_loop_t;
 
-/* One iteration: poll once, kick the watchdog (KR = 0xAAAA), count APP_ERR.
- * Returns the poll's APP_* code. */
+/* One iteration: poll once, kick the watchdog (KR = 0xAAAA), count a
+ * negative return (the firmware's APP_ERR; this file does not include the
+ * firmware). Returns the poll's code. */
 int board_loop_once(board_loop_t *l);
 
 #endif

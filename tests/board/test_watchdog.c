@@ -154,6 +154,33 @@ static void test_kick_every_iteration(void)
     nscript = 0;
 }
 
+/* loop.c counts negative returns without including the firmware: APP_ERR
+ * must be the firmware's only negative code, any other negative value
+ * counts too, the non-negative ones (APP_END included) do not, and the
+ * count stops at UINT32_MAX. */
+static void test_error_rule(void)
+{
+    board_loop_t l;
+    static const int seq[4] = {APP_END, -7, APP_ERR, APP_IDLE};
+    int i;
+    CHECK(APP_ERR < 0 && APP_STEPPED >= 0 && APP_IDLE >= 0 && APP_END >= 0 && APP_DISCARDED >= 0,
+          "APP_ERR is the firmware's only negative code");
+    hw_reset(32000);
+    memcpy(script, seq, sizeof seq);
+    nscript = 4;
+    polls = 0;
+    poll_ms = 0;
+    memset(&l, 0, sizeof l);
+    l.poll = fake_poll;
+    l.iwdg = &hw.iwdg;
+    for (i = 0; i < 4; i++) board_loop_once(&l);
+    CHECK(l.app_errors == 2, "-7 and APP_ERR counted, APP_END and APP_IDLE not (%u)", l.app_errors);
+    l.app_errors = UINT32_MAX - 1;
+    for (i = 0; i < 4; i++) board_loop_once(&l);
+    CHECK(l.app_errors == UINT32_MAX, "app_errors saturates (%u)", l.app_errors);
+    nscript = 0;
+}
+
 static void test_hang(void)
 {
     static const uint32_t lsi[3] = {17000, 32000, 47000};
@@ -247,6 +274,7 @@ int main(void)
 {
     test_config();
     test_kick_every_iteration();
+    test_error_rule();
     test_hang();
     test_bus_off_recovery();
     return th_done("test_watchdog");
