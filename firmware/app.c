@@ -74,6 +74,38 @@ int app_init(app_t *a, const app_config_t *c)
     return 0;
 }
 
+void app_note_watchdog_reset(app_t *a)
+{
+    a->wdg_reset = 1;
+}
+
+void app_note_camera_errors(app_t *a, uint32_t n)
+{
+    a->cam_errors = a->cam_errors > UINT32_MAX - n ? UINT32_MAX : a->cam_errors + n;
+}
+
+void app_note_imu_error(app_t *a)
+{
+    fx_count(&a->imu_errors);
+}
+
+void app_get_stats(const app_t *a, app_stats_t *s)
+{
+    s->steps = a->steps;
+    s->frames = a->frames;
+    s->frames_no_edges = a->frames_no_edges;
+    s->imu_errors = a->imu_errors;
+    s->cam_errors = a->cam_errors;
+    s->tx_sent = a->tx_sent;
+    s->tx_dropped = a->tx_dropped;
+    s->wdg_reset = a->wdg_reset;
+}
+
+const char *app_error(const app_t *a)
+{
+    return a->err;
+}
+
 /* Read and drop the rows of a frame the VVP cannot take: 0, or -1 on HAL_ERR. */
 static int camera_skip(const hal_t *h, uint32_t rows)
 {

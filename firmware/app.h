@@ -67,7 +67,7 @@ typedef struct {
     uint8_t imu_stuck;      /* the stuck run reached APP_IMU_STUCK_N */
     uint16_t imu_same;      /* samples bit-identical to the previous one, in a row */
     int32_t imu_last[6];    /* f, w of the previous accepted sample */
-    uint8_t wdg_reset;      /* set by a board main after a watchdog reset
+    uint8_t wdg_reset;      /* app_note_watchdog_reset() was called
                              * (HEARTBEAT WDG_RESET); 0 on the host */
     /* counters (saturating) */
     uint32_t steps, frames, frames_no_edges;
@@ -96,5 +96,42 @@ int app_init(app_t *a, const app_config_t *c);
 /* Consume at most one IMU sample (and the camera frames due before it),
  * step the models, send the CAN frames that are due. */
 int app_poll(app_t *a, const hal_t *h);
+
+/* ---- Faults a port detects itself (call after app_init, which clears
+ * them). The ports report through these, never through app_t's fields. */
+
+/* The part started after a watchdog reset: every HEARTBEAT from now on
+ * carries WDG_RESET, until the next app_init. */
+void app_note_watchdog_reset(app_t *a);
+
+/* n camera frames the port lost before the loop saw them (DMA overrun,
+ * sync lost): added to cam_errors (HEARTBEAT CAM_ERRORS), saturating at
+ * UINT32_MAX. */
+void app_note_camera_errors(app_t *a, uint32_t n);
+
+/* One IMU fault the port saw without a sample (e.g. the sensor's start-up
+ * failed): one more imu_error (HEARTBEAT IMU_ERRORS), saturating. */
+void app_note_imu_error(app_t *a);
+
+/* ---- Read-only view for the ports' logs and the host tools. */
+
+/* The loop's counters since app_init; each saturates at UINT32_MAX. */
+typedef struct {
+    uint32_t steps;           /* model steps (one per accepted 10 ms IMU sample) */
+    uint32_t frames;          /* camera frames run through the VVP */
+    uint32_t frames_no_edges; /* of those, frames without usable edges */
+    uint32_t imu_errors;      /* IMU faults, the port's included (HEARTBEAT) */
+    uint32_t cam_errors;      /* camera faults, the port's included (HEARTBEAT) */
+    uint32_t tx_sent;         /* CAN frames the HAL accepted */
+    uint32_t tx_dropped;      /* CAN frames dropped: full queue, bus-off, error */
+    uint8_t wdg_reset;        /* 1: app_note_watchdog_reset() was called */
+} app_stats_t;
+
+/* Copy the counters into *s. */
+void app_get_stats(const app_t *a, app_stats_t *s);
+
+/* The loop's own reason for its last APP_ERR (a constant string), or NULL
+ * when the HAL failed: then h->last_error(h->ctx) has the reason. */
+const char *app_error(const app_t *a);
 
 #endif

@@ -3,7 +3,9 @@
  * against a fake HAL: CRC check value, scaling and clamping, counters, the
  * 100 ms / 1 s schedule and frame order, status flags (INIT, IMU_STALE,
  * CAM_NONE / CAM_STALE / CAM_NO_EDGES), a full TX queue and bus-off being
- * dropped and counted without stalling the loop, and the camera ZOH.
+ * dropped and counted without stalling the loop, the camera ZOH, and the
+ * API for the faults a port detects (app_note_*) and its read-only view
+ * (app_get_stats, app_error).
  */
 #include <string.h>
 
@@ -258,11 +260,95 @@ static void test_camera(void)
           "blank frames: flagged %d, theta held", noedge_seen);
 }
 
+/* HEARTBEAT frames among the sent ones: how many, and how many carry
+ * exactly these port-reported values. */
+static int hb_with(const fake_t *f, int wdg, int imu_errors, int cam_errors, int *n_hb)
+{
+    int i, n = 0;
+    *n_hb = 0;
+    for (i = 0; i < f->nsent; i++) {
+        msi_can_decoded_t d;
+        if (msi_can_decode(&f->sent[i], 0x4D0, &d) != MSI_CAN_HEARTBEAT) continue;
+        (*n_hb)++;
+        n += d.crc_ok && d.wdg_reset == wdg && d.imu_errors == imu_errors &&
+             d.cam_errors == cam_errors;
+    }
+    return n;
+}
+
+/* The faults a port reports reach the HEARTBEAT, app_init clears them, the
+ * counts saturate at UINT32_MAX; app_get_stats and app_error read back. */
+static void test_port_faults(void)
+{
+    static fake_t f;
+    app_config_t c;
+    app_stats_t st;
+    hal_t h;
+    int n_hb, n;
+
+    memset(&f, 0, sizeof f);
+    f.n_imu = 300; /* 3 s: HEARTBEAT at 0, 1, 2 s */
+    f.gap_at = 1000000;
+    app_config_default(&c);
+    CHECK(app_init(&app, &c) == 0 && app_error(&app) == NULL, "init: no error");
+    app_get_stats(&app, &st);
+    CHECK(st.steps == 0 && st.frames == 0 && st.imu_errors == 0 && st.cam_errors == 0 &&
+          st.tx_sent == 0 && st.tx_dropped == 0 && st.wdg_reset == 0, "counters 0 after app_init");
+    app_note_watchdog_reset(&app);
+    app_note_camera_errors(&app, 3);
+    app_note_camera_errors(&app, 0);
+    app_note_imu_error(&app);
+    bind(&f, &h);
+    while (app_poll(&app, &h) == APP_STEPPED) {
+    }
+    n = hb_with(&f, 1, 1, 3, &n_hb);
+    CHECK(n_hb == 3 && n == 3, "WDG_RESET, IMU_ERRORS 1, CAM_ERRORS 3 in every HEARTBEAT (%d of %d)",
+          n, n_hb);
+    app_get_stats(&app, &st);
+    CHECK(st.steps == 300 && st.frames == 0 && st.imu_errors == 1 && st.cam_errors == 3 &&
+              st.wdg_reset == 1 && st.tx_sent == (uint32_t)f.nsent && st.tx_dropped == 0,
+          "stats: %u steps, %u imu, %u cam, wdg %u, %u sent of %d", st.steps, st.imu_errors,
+          st.cam_errors, st.wdg_reset, st.tx_sent, f.nsent);
+
+    /* saturation at UINT32_MAX */
+    app_note_camera_errors(&app, UINT32_MAX - 5);
+    app_get_stats(&app, &st);
+    CHECK(st.cam_errors == UINT32_MAX - 2, "3 + (2^32 - 6) camera errors: %u", st.cam_errors);
+    app_note_camera_errors(&app, 2);
+    app_get_stats(&app, &st);
+    CHECK(st.cam_errors == UINT32_MAX, "reaches UINT32_MAX exactly: %u", st.cam_errors);
+    app_note_camera_errors(&app, 1);
+    app_note_camera_errors(&app, UINT32_MAX);
+    app_get_stats(&app, &st);
+    CHECK(st.cam_errors == UINT32_MAX, "camera errors stay at UINT32_MAX: %u", st.cam_errors);
+    app.imu_errors = UINT32_MAX - 1;
+    app_note_imu_error(&app);
+    app_note_imu_error(&app);
+    app_get_stats(&app, &st);
+    CHECK(st.imu_errors == UINT32_MAX, "IMU errors stay at UINT32_MAX: %u", st.imu_errors);
+
+    /* a run without the notes (app_init cleared them): none in the HEARTBEAT */
+    memset(&f, 0, sizeof f);
+    f.n_imu = 300;
+    f.gap_at = 1000000;
+    run(&f, 0);
+    n = hb_with(&f, 0, 0, 0, &n_hb);
+    CHECK(n_hb == 3 && n == 3, "no WDG_RESET, no port errors without the notes (%d of %d)", n,
+          n_hb);
+
+    /* app_error: the loop's own reason */
+    c.can_base = 0x7FD;
+    CHECK(app_init(&app, &c) == -1 && app_error(&app) != NULL &&
+              strstr(app_error(&app), "CAN base") != NULL,
+          "app_error after a refused configuration: %s", app_error(&app) ? app_error(&app) : "NULL");
+}
+
 int main(void)
 {
     test_encoder();
     test_schedule();
     test_drops_and_stale();
     test_camera();
+    test_port_faults();
     return th_done("test_app");
 }

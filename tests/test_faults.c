@@ -238,7 +238,9 @@ static void run(const char *name, int camera, uint8_t wdg)
     app_config_default(&c);
     c.camera = (uint8_t)camera;
     CHECK(app_init(&app, &c) == 0, "%s: init", name);
-    app.wdg_reset = wdg;
+    if (wdg) {
+        app_note_watchdog_reset(&app); /* as the board's main after a watchdog reset */
+    }
     fh.camera = camera;
     fh.cam_w = W;
     fh.cam_h = H;

@@ -65,6 +65,7 @@ static uint32_t stack_used(void)
 int main(void)
 {
     app_config_t c;
+    app_stats_t st;
     hal_t h;
     uint64_t t0, t1, steps_ticks_noframe = 0, total;
     uint32_t steps_noframe = 0;
@@ -76,7 +77,7 @@ int main(void)
     c.vvp_k = QEMU_VVP_K;
     if (app_init(&app, &c) != 0) {
         sh_write0("qemu: app_init: ");
-        sh_write0(app.err ? app.err : "?");
+        sh_write0(app_error(&app) ? app_error(&app) : "?");
         sh_write0("\n");
         sh_exit_failure();
     }
@@ -85,8 +86,11 @@ int main(void)
 
     t0 = systick_ticks();
     for (;;) {
-        uint32_t frames = app.frames;
-        uint64_t a = systick_ticks(), b;
+        uint32_t frames;
+        uint64_t a, b;
+        app_get_stats(&app, &st);
+        frames = st.frames;
+        a = systick_ticks();
         rc = app_poll(&app, &h);
         b = systick_ticks();
         if (rc == APP_END) {
@@ -94,33 +98,35 @@ int main(void)
         }
         if (rc == APP_ERR) {
             sh_write0("qemu: APP_ERR: ");
-            sh_write0(app.err ? app.err : h.last_error(h.ctx));
+            sh_write0(app_error(&app) ? app_error(&app) : h.last_error(h.ctx));
             sh_write0("\n");
             sh_exit_failure();
         }
-        if (rc == APP_STEPPED && app.frames == frames) {
+        app_get_stats(&app, &st);
+        if (rc == APP_STEPPED && st.frames == frames) {
             steps_ticks_noframe += b - a;
             steps_noframe++;
         }
     }
     t1 = systick_ticks();
     total = systick_to_instr(t1 - t0);
+    app_get_stats(&app, &st);
 
-    put_line_u64("qemu: steps ", app.steps, "");
-    put_line_u64(" frames ", app.frames, "");
+    put_line_u64("qemu: steps ", st.steps, "");
+    put_line_u64(" frames ", st.frames, "");
     put_line_u64(" can_frames ", port.can_frames, "");
-    put_line_u64(" tx_dropped ", app.tx_dropped, "\n");
+    put_line_u64(" tx_dropped ", st.tx_dropped, "\n");
     put_line_u64("qemu: ", total, " instructions in the loop (all app_poll calls)\n");
-    if (app.steps > 0) {
-        put_line_u64("qemu: ", total / app.steps,
+    if (st.steps > 0) {
+        put_line_u64("qemu: ", total / st.steps,
                      " instructions per 100 Hz step (incl. VVP frames)\n");
     }
     if (steps_noframe > 0) {
         put_line_u64("qemu: ", systick_to_instr(steps_ticks_noframe) / steps_noframe,
                      " instructions per 100 Hz step without a frame (models + CAN)\n");
     }
-    if (app.frames > 0) {
-        put_line_u64("qemu: ", systick_to_instr(port.vvp_ticks) / app.frames,
+    if (st.frames > 0) {
+        put_line_u64("qemu: ", systick_to_instr(port.vvp_ticks) / st.frames,
                      " instructions per VVP frame (vvp_init/begin/rows/end)\n");
     }
     put_line_u64("qemu: calibration: 200000-instruction loop read as ", calib_instr(),

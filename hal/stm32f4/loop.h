@@ -10,9 +10,9 @@
  * fault handler spinning in Default_Handler, a wait that never ends) stops
  * the kicks and the IWDG resets the part within 188 ms. At the next boot
  * RCC_CSR.IWDGRSTF tells it was the watchdog: board_watchdog_boot reports it
- * (main.c sets app.wdg_reset, sent as WDG_RESET in every HEARTBEAT of that
- * run) and clears the flags (RMVF) so the following reset reports only its
- * own cause.
+ * (main.c calls app_note_watchdog_reset: WDG_RESET in every HEARTBEAT of
+ * that run) and clears the flags (RMVF) so the following reset reports only
+ * its own cause.
  */
 #ifndef HAL_STM32F4_LOOP_H
 #define HAL_STM32F4_LOOP_H

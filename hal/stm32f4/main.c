@@ -6,18 +6,20 @@
  * Failures never stop the loop (only the watchdog resets the part):
  *   clock_init failed  - runs on HSI 16 MHz, CAN left off (its bit timing
  *                        needs APB1 = 42 MHz), everything else as usual;
- *   IMU init failed    - retried every second, each failure counted in
- *                        app.imu_errors (no sample, so no step and no CAN);
+ *   IMU init failed    - retried every second, each failure counted as an
+ *                        IMU error (app_note_imu_error; no sample, so no
+ *                        step and no CAN);
  *   CAN init failed    - every frame dropped (HAL_CAN_BUS_OFF, tx_dropped);
  *   camera init failed - no frames: MSI_ST_CAM_STALE;
  *   APP_ERR            - counted (app_errors) and polled again: the only
  *                        case is a first sample with |f| < 1 m/s^2 (the
  *                        next sample retries the start).
- * Camera frames the port lost (cam_lost) are added to app.cam_errors, next to
- * the frames the loop discarded itself, for the HEARTBEAT frame.
+ * Camera frames the port lost (cam_lost) are added to the loop's camera
+ * errors (app_note_camera_errors), next to the frames the loop discarded
+ * itself, for the HEARTBEAT frame.
  * Watchdog (loop.h): reset cause read and cleared at boot, IWDG 100 ms, kicked
  * after every app_poll (board_loop_once); after a watchdog reset every
- * HEARTBEAT carries WDG_RESET (app.wdg_reset).
+ * HEARTBEAT carries WDG_RESET (app_note_watchdog_reset).
  */
 #include <stdint.h>
 
@@ -85,9 +87,11 @@ int main(void)
         for (;;) { /* configuration refused: constant, cannot recover */
         }
     }
-    app.wdg_reset = boot.wdg_reset;
+    if (boot.wdg_reset) {
+        app_note_watchdog_reset(&app);
+    }
     if (boot_imu_rc != 0) {
-        fx_count(&app.imu_errors);
+        app_note_imu_error(&app);
         next_imu_try = port_now_us() + IMU_RETRY_US;
     }
     loop.poll = poll_app;
@@ -100,10 +104,10 @@ int main(void)
         uint32_t lost = port.cam_lost - cam_lost_seen;
         app_errors = loop.app_errors;
         cam_lost_seen = port.cam_lost;
-        app.cam_errors = app.cam_errors > UINT32_MAX - lost ? UINT32_MAX : app.cam_errors + lost;
+        app_note_camera_errors(&app, lost);
         if (!port.imu_on && port_now_us() >= next_imu_try) {
             if (port_imu_start(&port) != 0) {
-                fx_count(&app.imu_errors);
+                app_note_imu_error(&app);
             }
             next_imu_try = port_now_us() + IMU_RETRY_US;
             iwdg_kick(IWDG);

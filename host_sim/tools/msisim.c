@@ -458,7 +458,7 @@ static int sim_open(sim_t *m, const args_t *a)
         c.vvp_border = (uint8_t)a->border;
         c.can_base = (uint16_t)a->can_base;
         if (app_init(&m->app, &c) != 0) {
-            fprintf(stderr, "msisim: %s\n", m->app.err);
+            fprintf(stderr, "msisim: %s\n", app_error(&m->app));
             return EXIT_USAGE;
         }
         hal_linux_init(&m->hal);
@@ -675,8 +675,10 @@ int main(int argc, char **argv)
                   ? stderr : stdout;
     {
         double dur = t_prev - t0, rate = n > 1 ? (double)(n - 1) / dur : 0;
+        app_stats_t st;
         uint32_t sat = sim.fixed ? svc_saturations(&sim.app.m) + msdv_saturations(&sim.app.msdv) +
                                        (uint32_t)sim.hal.clamped : 0;
+        app_get_stats(&sim.app, &st); /* read only with the fixed engine */
         fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d\n",
                 n, dur, rate, sim.fixed ? "fixed" : "double",
                 a.eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a.eo.hill_n);
@@ -686,8 +688,8 @@ int main(int argc, char **argv)
         fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", last_msdv);
         if (a.video) {
             const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
-            long used = sim.fixed ? (long)sim.app.frames : sim.vid.used;
-            long noe = sim.fixed ? (long)sim.app.frames_no_edges : sim.vid.no_edges;
+            long used = sim.fixed ? (long)st.frames : sim.vid.used;
+            long noe = sim.fixed ? (long)st.frames_no_edges : sim.vid.no_edges;
             int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
             double last = y4m_frame_time(v, used > 0 ? used - 1 : 0, a.video_t0);
             fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps used, --decimate %d, "
@@ -700,8 +702,8 @@ int main(int argc, char **argv)
         }
         if (sim.fixed && (a.candump || a.can)) {
             fprintf(summary, "  CAN: %u frames sent%s%s, %u dropped, base 0x%03X\n",
-                    sim.app.tx_sent, a.candump ? " to " : "", a.candump ? a.candump : "",
-                    sim.app.tx_dropped, (unsigned)a.can_base);
+                    st.tx_sent, a.candump ? " to " : "", a.candump ? a.candump : "",
+                    st.tx_dropped, (unsigned)a.can_base);
         }
         if (n > 1 && (rate < 95.0 || rate > 105.0)) {
             fprintf(stderr, "msisim: warning: %s is sampled at %.2f Hz; the model takes "
