@@ -199,11 +199,162 @@ int32_t svc_theta_g(const svc_output_t *out)
     return fx_ang_to_deg(fx_atan2(out->g[1], out->g[0]));
 }
 
-int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out)
+/* The step's signals at t_k that both internal models read. */
+typedef struct {
+    int32_t g[3];    /* Q10.21 m/s^2: gravity (up), head frame */
+    int32_t vs[3];   /* Q10.21 m/s^2: sensed vertical v_s (LP output) */
+    int32_t ya[3];   /* Q8.23 rad/s: SCC adaptation high-pass output */
+    int32_t ws[3];   /* Q8.23 rad/s: sensed rate w_s (SCC output) */
+    int32_t as[3];   /* Q10.21 m/s^2: sensed acceleration a_s = f_s - v_s */
+    int32_t a[3];    /* Q10.21 m/s^2: acceleration a = f - g */
+    int32_t wsdt[3]; /* Q2.30 rad: w_s dt, LP's rotation over the step */
+} svc_sense_t;
+
+/* Gravity and the vestibular outputs at t_k, from x_k and u_k. */
+static inline void sense(svc_t *m, const svc_input_t *in, svc_sense_t *s)
 {
     const svc_coef_t *c = &m->c;
     uint32_t *sat = &m->sat;
-    int32_t g[3], vs[3], ya[3], ws[3], as[3], a[3], wsdt[3];
+    int i;
+    if (c->gravity == SVC_GRAVITY_CF) {
+        orient_gravity(m->q, s->g);
+    } else {
+        for (i = 0; i < 3; i++) {
+            s->g[i] = fx_hi(m->g[i], sat);
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        s->vs[i] = fx_hi(m->v_s[i], sat);
+        s->ya[i] = fx_sub(in->w[i], fx_hi(m->x_a[i], sat), sat); /* HP tau_a */
+        s->ws[i] = fx_sub(s->ya[i], fx_hi(m->x_d[i], sat), sat); /* HP tau_d */
+        s->as[i] = fx_sub(in->f[i], s->vs[i], sat);              /* a_s = f_s - v_s */
+        s->a[i] = fx_sub(in->f[i], s->g[i], sat);                /* a = f - g */
+    }
+    orient_step_angle(s->ws, c->k_dt, s->wsdt, sat);
+}
+
+/* One internal model's signals at t_k (Q formats of its wide states). */
+typedef struct {
+    int32_t vhs[3]; /* Q10.21 m/s^2: v_hat_s */
+    int32_t gh[3];  /* Q10.21 m/s^2: g_hat */
+    int32_t xhd[3]; /* Q8.23 rad/s: SCC-bar high-pass state */
+} svc_im_sig_t;
+
+/* Read model im's signals and return |v_s - v_hat_s| (Q10.21 m/s^2). */
+static inline uint32_t im_read(const svc_im_t *im, const svc_sense_t *s, svc_im_sig_t *x,
+                               uint32_t *sat)
+{
+    uint64_t dv2 = 0;
+    int i;
+    for (i = 0; i < 3; i++) {
+        int32_t dv;
+        x->vhs[i] = fx_hi(im->v_hat_s[i], sat);
+        x->gh[i] = fx_hi(im->g_hat[i], sat);
+        x->xhd[i] = fx_hi(im->x_hd[i], sat);
+        dv = fx_sub(s->vs[i], x->vhs[i], sat);
+        dv2 += (uint64_t)((int64_t)dv * dv); /* Q.42, < 3 * 2^62 */
+    }
+    return fx_isqrt64(dv2);
+}
+
+/* The internal model's rate w_hat_s (Q8.23 rad/s) and specific force f_hat
+ * (Q10.21 m/s^2), its feedback loops solved exactly. */
+static inline void im_estimate(const svc_coef_t *c, const svc_input_t *in, const svc_sense_t *s,
+                               const svc_im_sig_t *x, int32_t whs[3], int32_t fh[3], uint32_t *sat)
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        /* w_hat = (K_w w + K_wc (w_s + x_hd)) / (1 + K_wc) and
+         * w_hat_s = w_hat - x_hd: the SCC-bar loop solved exactly. */
+        int32_t wh = fx_add(fx_mul(c->c_w1, in->w[i], FX_GAIN_FRAC, sat),
+                            fx_mul(c->c_w2, fx_add(s->ws[i], x->xhd[i], sat),
+                                   FX_GAIN_FRAC, sat),
+                            sat);
+        /* a_hat = (K_a a + K_ac (a_s - g_hat + v_hat_s)) / (1 + K_ac),
+         * f_hat = g_hat + a_hat: the OTO-bar/LP-bar loop solved. */
+        int32_t ah = fx_add(
+            fx_mul(c->c_a1, s->a[i], FX_GAIN_FRAC, sat),
+            fx_mul(c->c_a2, fx_add(fx_sub(s->as[i], x->gh[i], sat), x->vhs[i], sat),
+                   FX_GAIN_FRAC, sat),
+            sat);
+        whs[i] = fx_sub(wh, x->xhd[i], sat);
+        fh[i] = fx_add(x->gh[i], ah, sat);
+    }
+}
+
+/* Advance model j's SCC-bar and g_hat states to x_{k+1}. */
+static inline void im_advance(const svc_t *m, int j, svc_im_t *im, const svc_sense_t *s,
+                              const svc_im_sig_t *x, const int32_t whs[3], uint32_t *sat)
+{
+    const svc_coef_t *c = &m->c;
+    int i;
+    for (i = 0; i < 3; i++) {
+        int64_t inc;
+        im->x_hd[i] = fx_add64(im->x_hd[i], fx_winc(whs[i], c->k_d), sat);
+        /* dg_hat/dt = K_vvc (vv_s - T g_hat) + K_vc (v_s - v_hat_s),
+         * T = diag(1, 1, 0), vv_s = (vv_x, vv_y, 0). */
+        inc = fx_winc(fx_sub(s->vs[i], x->vhs[i], sat), c->k_vc[j]);
+        if (i < 2) {
+            inc = fx_add64(inc, fx_winc(fx_sub(m->vv[i], x->gh[i], sat), c->k_vvc[j]), sat);
+        }
+        im->g_hat[i] = fx_add64(im->g_hat[i], inc, sat);
+    }
+}
+
+/* Internal model j: its outputs at t_k (conflict, MSI), then its step. */
+static inline void im_step(svc_t *m, int j, const svc_input_t *in, const svc_sense_t *s,
+                           svc_output_t *out)
+{
+    const svc_coef_t *c = &m->c;
+    uint32_t *sat = &m->sat;
+    svc_im_t *im = &m->im[j];
+    svc_im_sig_t x;
+    int32_t whs[3], whsdt[3], fh[3];
+    int32_t h, m1, m2;
+    uint32_t dvn = im_read(im, s, &x, sat);
+
+    out->dv_norm[j] = fx_sat32((int64_t)dvn, sat);
+    h = hill(dvn, c->b, c->hill_n);
+    m1 = fx_hi(im->m1, sat);
+    m2 = fx_hi(im->m2, sat);
+    out->msi[j] = fx_mul(c->P, m2, FX_UNIT_FRAC, sat);
+
+    im_estimate(c, in, s, &x, whs, fh, sat);
+    orient_step_angle(whs, c->k_dt, whsdt, sat);
+
+    /* State updates, all from x_k. */
+    im_advance(m, j, im, s, &x, whs, sat);
+    lp_step(im->v_hat_s, fh, x.vhs, whsdt, c->k_tau, sat);
+    /* MSI = P / (tau_I s + 1)^2 h: two cascaded lags. */
+    im->m1 = clamp_unit(fx_add64(im->m1, fx_winc(h - m1, c->k_I), sat));
+    im->m2 = clamp_unit(fx_add64(im->m2, fx_winc(m1 - m2, c->k_I), sat));
+}
+
+/* Advance the shared vestibular states (SCC, LP) and the gravity estimator
+ * to x_{k+1}; sets SVC_FLAG_NO_TILT when the CF skipped its tilt step. */
+static inline void shared_advance(svc_t *m, const svc_input_t *in, const svc_sense_t *s,
+                                  svc_output_t *out)
+{
+    const svc_coef_t *c = &m->c;
+    uint32_t *sat = &m->sat;
+    int i;
+    for (i = 0; i < 3; i++) {
+        m->x_a[i] = fx_add64(m->x_a[i], fx_winc(s->ya[i], c->k_a), sat);
+        m->x_d[i] = fx_add64(m->x_d[i], fx_winc(s->ws[i], c->k_d), sat);
+    }
+    lp_step(m->v_s, in->f, s->vs, s->wsdt, c->k_tau, sat);
+    if (c->gravity == SVC_GRAVITY_CF) {
+        if (orient_cf_step(m->q, in->w, in->f, c->k_dt, c->cf_alpha, sat)) {
+            out->flags |= SVC_FLAG_NO_TILT;
+        }
+    } else {
+        orient_gyro_step(m->g, in->w, c->k_dt, sat);
+    }
+}
+
+int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out)
+{
+    svc_sense_t s;
     int i, j;
 
     if (!m->started) {
@@ -212,101 +363,14 @@ int svc_step(svc_t *m, const svc_input_t *in, svc_output_t *out)
     if (in->theta_vv != m->vv_theta) {
         set_vv(m, in->theta_vv);
     }
-
-    /* Gravity and vestibular outputs at t_k. */
-    if (c->gravity == SVC_GRAVITY_CF) {
-        orient_gravity(m->q, g);
-    } else {
-        for (i = 0; i < 3; i++) {
-            g[i] = fx_hi(m->g[i], sat);
-        }
-    }
+    sense(m, in, &s);
     for (i = 0; i < 3; i++) {
-        vs[i] = fx_hi(m->v_s[i], sat);
-        ya[i] = fx_sub(in->w[i], fx_hi(m->x_a[i], sat), sat); /* HP tau_a */
-        ws[i] = fx_sub(ya[i], fx_hi(m->x_d[i], sat), sat);    /* HP tau_d */
-        as[i] = fx_sub(in->f[i], vs[i], sat);                 /* a_s = f_s - v_s */
-        a[i] = fx_sub(in->f[i], g[i], sat);                   /* a = f - g */
-        out->g[i] = g[i];
+        out->g[i] = s.g[i];
     }
     out->flags = 0;
-    orient_step_angle(ws, c->k_dt, wsdt, sat);
-
     for (j = 0; j < SVC_NMODELS; j++) {
-        svc_im_t *im = &m->im[j];
-        int32_t vhs[3], gh[3], xhd[3], whs[3], whsdt[3], fh[3];
-        int32_t h, m1, m2;
-        uint64_t dv2 = 0;
-        uint32_t dvn;
-
-        for (i = 0; i < 3; i++) {
-            int32_t dv;
-            vhs[i] = fx_hi(im->v_hat_s[i], sat);
-            gh[i] = fx_hi(im->g_hat[i], sat);
-            xhd[i] = fx_hi(im->x_hd[i], sat);
-            dv = fx_sub(vs[i], vhs[i], sat);
-            dv2 += (uint64_t)((int64_t)dv * dv); /* Q.42, < 3 * 2^62 */
-        }
-        dvn = fx_isqrt64(dv2);
-        out->dv_norm[j] = fx_sat32((int64_t)dvn, sat);
-        h = hill(dvn, c->b, c->hill_n);
-        m1 = fx_hi(im->m1, sat);
-        m2 = fx_hi(im->m2, sat);
-        out->msi[j] = fx_mul(c->P, m2, FX_UNIT_FRAC, sat);
-
-        for (i = 0; i < 3; i++) {
-            /* w_hat = (K_w w + K_wc (w_s + x_hd)) / (1 + K_wc) and
-             * w_hat_s = w_hat - x_hd: the SCC-bar loop solved exactly. */
-            int32_t wh = fx_add(fx_mul(c->c_w1, in->w[i], FX_GAIN_FRAC, sat),
-                                fx_mul(c->c_w2, fx_add(ws[i], xhd[i], sat),
-                                       FX_GAIN_FRAC, sat),
-                                sat);
-            /* a_hat = (K_a a + K_ac (a_s - g_hat + v_hat_s)) / (1 + K_ac),
-             * f_hat = g_hat + a_hat: the OTO-bar/LP-bar loop solved. */
-            int32_t ah = fx_add(
-                fx_mul(c->c_a1, a[i], FX_GAIN_FRAC, sat),
-                fx_mul(c->c_a2, fx_add(fx_sub(as[i], gh[i], sat), vhs[i], sat),
-                       FX_GAIN_FRAC, sat),
-                sat);
-            whs[i] = fx_sub(wh, xhd[i], sat);
-            fh[i] = fx_add(gh[i], ah, sat);
-        }
-        orient_step_angle(whs, c->k_dt, whsdt, sat);
-
-        /* State updates, all from x_k. */
-        for (i = 0; i < 3; i++) {
-            int64_t inc;
-            im->x_hd[i] = fx_add64(im->x_hd[i], fx_winc(whs[i], c->k_d), sat);
-            /* dg_hat/dt = K_vvc (vv_s - T g_hat) + K_vc (v_s - v_hat_s),
-             * T = diag(1, 1, 0), vv_s = (vv_x, vv_y, 0). */
-            inc = fx_winc(fx_sub(vs[i], vhs[i], sat), c->k_vc[j]);
-            if (i < 2) {
-                inc = fx_add64(inc,
-                               fx_winc(fx_sub(m->vv[i], gh[i], sat), c->k_vvc[j]),
-                               sat);
-            }
-            im->g_hat[i] = fx_add64(im->g_hat[i], inc, sat);
-        }
-        lp_step(im->v_hat_s, fh, vhs, whsdt, c->k_tau, sat);
-        /* MSI = P / (tau_I s + 1)^2 h: two cascaded lags. */
-        im->m1 = clamp_unit(fx_add64(im->m1, fx_winc(h - m1, c->k_I), sat));
-        im->m2 = clamp_unit(fx_add64(im->m2, fx_winc(m1 - m2, c->k_I), sat));
+        im_step(m, j, in, &s, out);
     }
-
-    /* Shared vestibular updates. */
-    for (i = 0; i < 3; i++) {
-        m->x_a[i] = fx_add64(m->x_a[i], fx_winc(ya[i], c->k_a), sat);
-        m->x_d[i] = fx_add64(m->x_d[i], fx_winc(ws[i], c->k_d), sat);
-    }
-    lp_step(m->v_s, in->f, vs, wsdt, c->k_tau, sat);
-
-    /* Gravity estimator update. */
-    if (c->gravity == SVC_GRAVITY_CF) {
-        if (orient_cf_step(m->q, in->w, in->f, c->k_dt, c->cf_alpha, sat)) {
-            out->flags |= SVC_FLAG_NO_TILT;
-        }
-    } else {
-        orient_gyro_step(m->g, in->w, c->k_dt, sat);
-    }
+    shared_advance(m, in, &s, out);
     return SVC_OK;
 }
