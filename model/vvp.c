@@ -297,12 +297,83 @@ int vvp_row(vvp_t *v, const uint8_t *row)
     return VVP_OK;
 }
 
+/* The three heaviest bins by normalised magnitude (M - min M)/(max M -
+ * min M), summed per bin: the common factor 1/(max - min) cancels in step 7,
+ * the offset is sum(M) - n min M, exactly. Returns their total weight (0:
+ * no edges). */
+static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
+{
+    uint64_t mmin, w;
+    int j, i;
+    if (v->m2max <= v->m2min) {
+        return 0;
+    }
+    mmin = mag(v, v->m2min);
+    for (j = 0; j < VVP_NB; j++) {
+        w = v->sum[j] - (uint64_t)v->cnt[j] * mmin;
+        /* three heaviest; equal weights: the smaller angle first
+         * (bins are scanned by increasing angle; an equal weight never
+         * displaces an earlier bin) */
+        for (i = 0; i < 3; i++) {
+            if (idx[i] < 0 || w > top[i]) {
+                int t;
+                for (t = 2; t > i; t--) {
+                    top[t] = top[t - 1];
+                    idx[t] = idx[t - 1];
+                }
+                top[i] = w;
+                idx[i] = j;
+                break;
+            }
+        }
+    }
+    return top[0] + top[1] + top[2];
+}
+
+/* theta_raw = sum(d w) / sum(w) of the top bins, Q9.22 deg, rounded; fills
+ * out's bins and their Q2.30 weights. top[0] > 0 (the heaviest bin). */
+static inline int32_t weighted_angle(uint64_t top[3], const int idx[3], vvp_result_t *out)
+{
+    uint64_t den, num = 0;
+    int i;
+    /* Reduce the weights below 2^30 by a common shift (ratios kept to
+     * 2^-30). */
+    while (top[0] >= ((uint64_t)1 << 30)) {
+        for (i = 0; i < 3; i++) {
+            top[i] >>= 1;
+        }
+    }
+    den = top[0] + top[1] + top[2]; /* > 0: top[0] was > 0 and stays so */
+    for (i = 0; i < 3; i++) {
+        out->bin[i] = (uint8_t)(VVP_BIN_LO + idx[i]);
+        num += (uint64_t)(VVP_BIN_LO + idx[i]) * top[i];
+        out->weight[i] = (int32_t)(((top[i] << 30) + den / 2) / den);
+    }
+    return (int32_t)(((num << FX_DEG_FRAC) + den / 2) / den);
+}
+
+/* Two-rate smoothing of theta (Q9.22 deg, both positive): 0.7 raw + 0.3
+ * prev within 4 deg of prev, else 0.2 raw + 0.8 prev; round half up. */
+static inline int32_t smooth(int32_t prev, int32_t raw)
+{
+    int32_t d = raw - prev;
+    int64_t t;
+    if (d < 0) {
+        d = -d;
+    }
+    if (d <= ((int32_t)4 << FX_DEG_FRAC)) {
+        t = 7 * (int64_t)raw + 3 * (int64_t)prev;
+    } else {
+        t = 2 * (int64_t)raw + 8 * (int64_t)prev;
+    }
+    return (int32_t)((t + 5) / 10);
+}
+
 /* Weighted mean of the top-3 bins and the two-rate smoothing. */
 int vvp_frame_end(vvp_t *v, vvp_result_t *out)
 {
-    uint64_t mmin, w, top[3] = {0, 0, 0}, den, num;
-    int idx[3] = {-1, -1, -1}, j, i;
-    int32_t raw;
+    uint64_t top[3] = {0, 0, 0};
+    int idx[3] = {-1, -1, -1}, i;
 
     if (!v->in_frame || v->in_rows != v->c.height) {
         v->in_frame = 0;
@@ -319,33 +390,7 @@ int vvp_frame_end(vvp_t *v, vvp_result_t *out)
     }
     out->flags = 0;
 
-    /* Normalised magnitude (M - min M)/(max M - min M), summed per bin:
-     * the common factor 1/(max - min) cancels in step 7, the offset is
-     * sum(M) - n min M, exactly. */
-    den = 0;
-    if (v->m2max > v->m2min) {
-        mmin = mag(v, v->m2min);
-        for (j = 0; j < VVP_NB; j++) {
-            w = v->sum[j] - (uint64_t)v->cnt[j] * mmin;
-            /* three heaviest; equal weights: the smaller angle first
-             * (bins are scanned by increasing angle; an equal weight never
-             * displaces an earlier bin) */
-            for (i = 0; i < 3; i++) {
-                if (idx[i] < 0 || w > top[i]) {
-                    int t;
-                    for (t = 2; t > i; t--) {
-                        top[t] = top[t - 1];
-                        idx[t] = idx[t - 1];
-                    }
-                    top[i] = w;
-                    idx[i] = j;
-                    break;
-                }
-            }
-        }
-        den = top[0] + top[1] + top[2];
-    }
-    if (den == 0) {
+    if (top3_bins(v, top, idx) == 0) {
         out->flags |= VVP_FLAG_NO_EDGES;
         out->theta = out->theta_raw = v->theta;
         for (i = 0; i < 3; i++) {
@@ -354,35 +399,8 @@ int vvp_frame_end(vvp_t *v, vvp_result_t *out)
         }
         return VVP_OK;
     }
-    /* Reduce the weights below 2^30 by a common shift (ratios kept to
-     * 2^-30), then theta_raw = sum(d w) / sum(w) in Q9.22, rounded. */
-    while (top[0] >= ((uint64_t)1 << 30)) {
-        for (i = 0; i < 3; i++) {
-            top[i] >>= 1;
-        }
-    }
-    den = top[0] + top[1] + top[2]; /* > 0: top[0] was > 0 and stays so */
-    num = 0;
-    for (i = 0; i < 3; i++) {
-        out->bin[i] = (uint8_t)(VVP_BIN_LO + idx[i]);
-        num += (uint64_t)(VVP_BIN_LO + idx[i]) * top[i];
-        out->weight[i] = (int32_t)(((top[i] << 30) + den / 2) / den);
-    }
-    raw = (int32_t)(((num << FX_DEG_FRAC) + den / 2) / den);
-    out->theta_raw = raw;
-    {
-        int32_t prev = v->theta, d = raw - prev;
-        int64_t t;
-        if (d < 0) {
-            d = -d;
-        }
-        if (d <= ((int32_t)4 << FX_DEG_FRAC)) {
-            t = 7 * (int64_t)raw + 3 * (int64_t)prev;
-        } else {
-            t = 2 * (int64_t)raw + 8 * (int64_t)prev;
-        }
-        v->theta = (int32_t)((t + 5) / 10); /* both positive: round half up */
-    }
+    out->theta_raw = weighted_angle(top, idx, out);
+    v->theta = smooth(v->theta, out->theta_raw);
     out->theta = v->theta;
     return VVP_OK;
 }
