@@ -315,85 +315,83 @@ static void stuck_check(app_t *a, const hal_imu_sample_t *s)
     }
 }
 
-int app_poll(app_t *a, const hal_t *h)
+/* A sample stamped at or before the last one: discarded (APP_DISCARDED) up
+ * to APP_IMU_RESYNC_N in a row, then taken as a new time base (0). */
+static inline int time_order(app_t *a, const hal_imu_sample_t *s)
 {
-    hal_imu_sample_t s;
-    svc_input_t in;
-    int rc = h->imu_read(h->ctx, &s), i;
-    uint8_t st = 0;
+    int64_t expected;
+    if (!a->started || s->t_us > a->t_us) {
+        return 0;
+    }
+    if (a->imu_rejects < APP_IMU_RESYNC_N) { /* duplicate or out of order */
+        a->imu_rejects++;
+        fx_count(&a->imu_discarded);
+        fx_count(&a->imu_errors);
+        return APP_DISCARDED;
+    }
+    /* still going back: the clock jumped. New time base, as if this
+     * sample came one period after each rejected one (a gap, so
+     * IMU_STALE below and CAN frames due at once). */
+    expected = fx_add64(a->t_us, (int64_t)(a->imu_rejects + 1) * IMU_PERIOD_US, &a->time_sat);
+    time_shift(a, fx_sub64(s->t_us, expected, &a->time_sat));
+    fx_count(&a->imu_resyncs);
+    return 0;
+}
 
-    if (rc == HAL_NONE) {
-        if (h->now_us) {
-            imu_silent(a, h, h->now_us(h->ctx));
-        }
-        return APP_IDLE;
-    }
-    if (rc == HAL_END) {
-        return APP_END;
-    }
-    if (rc != HAL_OK) {
-        return APP_ERR;
-    }
-    if (a->started && s.t_us <= a->t_us) { /* duplicate or out of order */
-        if (a->imu_rejects < APP_IMU_RESYNC_N) {
-            a->imu_rejects++;
-            fx_count(&a->imu_discarded);
-            fx_count(&a->imu_errors);
-            return APP_DISCARDED;
-        }
-        /* still going back: the clock jumped. New time base, as if this
-         * sample came one period after each rejected one (a gap, so
-         * IMU_STALE below and CAN frames due at once). */
-        int64_t expected = fx_add64(a->t_us, (int64_t)(a->imu_rejects + 1) * IMU_PERIOD_US,
-                                    &a->time_sat);
-        time_shift(a, fx_sub64(s.t_us, expected, &a->time_sat));
-        fx_count(&a->imu_resyncs);
-    }
-    if (a->cfg.camera && camera_until(a, h, s.t_us) != 0) {
-        return APP_ERR;
-    }
+/* First sample: start the models and the schedules (APP_ERR if |f| is too
+ * small). Later ones: count a gap, and add MSI_ST_IMU_STALE to *st for a
+ * long one. 0 or APP_ERR. */
+static inline int start_or_gap(app_t *a, const hal_imu_sample_t *s, uint8_t *st)
+{
+    int64_t gap;
     if (!a->started) {
-        if (svc_start(&a->m, s.f, a->theta_vv) != SVC_OK) {
+        if (svc_start(&a->m, s->f, a->theta_vv) != SVC_OK) {
             a->err = "first IMU sample has |f| < 1 m/s^2: no initial gravity direction";
             return APP_ERR;
         }
         a->started = 1;
-        a->next_can_us = s.t_us;
+        a->next_can_us = s->t_us;
         if (!a->idle_started) { /* else uptime and heartbeats go on from then */
-            a->t_start_us = s.t_us;
-            a->next_hb_us = s.t_us;
+            a->t_start_us = s->t_us;
+            a->next_hb_us = s->t_us;
         }
-    } else {
-        int64_t gap = fx_sub64(s.t_us, a->t_us, &a->time_sat);
-        if (gap > APP_IMU_GAP_US) { /* a sample or more missing */
-            fx_count(&a->imu_errors);
-            fx_count(&a->imu_gaps);
-        }
-        if (gap > APP_IMU_STALE_US) {
-            st |= MSI_ST_IMU_STALE;
-        }
+        return 0;
     }
-    a->imu_rejects = 0;
-    a->t_us = s.t_us;
-    stuck_check(a, &s);
-    if (s.clamped) {
+    gap = fx_sub64(s->t_us, a->t_us, &a->time_sat);
+    if (gap > APP_IMU_GAP_US) { /* a sample or more missing */
         fx_count(&a->imu_errors);
-        a->clamped_seen = 1;
+        fx_count(&a->imu_gaps);
     }
+    if (gap > APP_IMU_STALE_US) {
+        *st |= MSI_ST_IMU_STALE;
+    }
+    return 0;
+}
+
+/* One step of both models and the MSDV on the accepted sample s. */
+static inline void models_step(app_t *a, const hal_imu_sample_t *s)
+{
+    svc_input_t in;
+    int i;
     for (i = 0; i < 3; i++) {
-        in.f[i] = s.f[i];
-        in.w[i] = s.w[i];
+        in.f[i] = s->f[i];
+        in.w[i] = s->w[i];
     }
     in.theta_vv = a->theta_vv;
     svc_step(&a->m, &in, &a->out);
     msdv_step(&a->msdv, in.f, a->out.g); /* vertical: f along the model's g */
     fx_count(&a->steps);
+}
+
+/* The MSI_ST_* flags of the step at sample time t (see the top of the file). */
+static inline uint8_t step_status(app_t *a, int64_t t, uint8_t st)
+{
     if (a->steps <= INIT_STEPS) {
         st |= MSI_ST_INIT;
     }
     if (!a->cfg.camera) {
         st |= MSI_ST_CAM_NONE;
-    } else if (a->frames == 0 || fx_sub64(s.t_us, a->t_cam_us, &a->time_sat) > APP_CAM_STALE_US) {
+    } else if (a->frames == 0 || fx_sub64(t, a->t_cam_us, &a->time_sat) > APP_CAM_STALE_US) {
         st |= MSI_ST_CAM_STALE;
     }
     if (a->vvp_no_edges) {
@@ -408,8 +406,46 @@ int app_poll(app_t *a, const hal_t *h)
     if (a->imu_stuck) {
         st |= MSI_ST_IMU_STUCK;
     }
-    a->status = st;
-    a->st_latched |= (uint8_t)(st & (MSI_ST_IMU_STALE | MSI_ST_NO_TILT));
+    return st;
+}
+
+int app_poll(app_t *a, const hal_t *h)
+{
+    hal_imu_sample_t s;
+    int rc = h->imu_read(h->ctx, &s);
+    uint8_t st = 0;
+
+    if (rc == HAL_NONE) {
+        if (h->now_us) {
+            imu_silent(a, h, h->now_us(h->ctx));
+        }
+        return APP_IDLE;
+    }
+    if (rc == HAL_END) {
+        return APP_END;
+    }
+    if (rc != HAL_OK) {
+        return APP_ERR;
+    }
+    if (time_order(a, &s) == APP_DISCARDED) {
+        return APP_DISCARDED;
+    }
+    if (a->cfg.camera && camera_until(a, h, s.t_us) != 0) {
+        return APP_ERR;
+    }
+    if (start_or_gap(a, &s, &st) != 0) {
+        return APP_ERR;
+    }
+    a->imu_rejects = 0;
+    a->t_us = s.t_us;
+    stuck_check(a, &s);
+    if (s.clamped) {
+        fx_count(&a->imu_errors);
+        a->clamped_seen = 1;
+    }
+    models_step(a, &s);
+    a->status = step_status(a, s.t_us, st);
+    a->st_latched |= (uint8_t)(a->status & (MSI_ST_IMU_STALE | MSI_ST_NO_TILT));
     can_schedule(a, h, a->t_us);
     return APP_STEPPED;
 }
