@@ -48,22 +48,18 @@ uint16_t boot_sensor_id;          /* PID << 8 | VER as read (0x7673) */
 
 static int poll_app(void *ctx) { return app_poll(&app, (const hal_t *)ctx); }
 
-int main(void)
+/* Clocks, pins, watchdog (reset cause into *boot), then the drivers: IMU,
+ * CAN, camera sensor and DCMI; each result in its boot_*_rc. */
+static void boot_hardware(board_boot_t *boot)
 {
     gpio_regs_t *const gpio[5] = {GPIOA, GPIOB, GPIOC, GPIOD, GPIOE};
-    app_config_t c;
-    hal_t h;
-    int64_t next_imu_try = 0;
-    board_boot_t boot;
-    board_loop_t loop;
-    uint32_t cam_lost_seen = 0;
 
     boot_clock_rc = clock_init(RCC, FLASH_R);
     (void)port_time_init(boot_clock_rc == CLOCK_OK ? CLOCK_HCLK_HZ : HSI_HZ);
     board_pins_init(RCC, gpio);
-    board_watchdog_boot(IWDG, RCC, &boot);
-    boot_iwdg_rc = boot.iwdg_rc;
-    boot_reset_flags = boot.csr;
+    board_watchdog_boot(IWDG, RCC, boot);
+    boot_iwdg_rc = boot->iwdg_rc;
+    boot_reset_flags = boot->csr;
 
     port_init(&port);
     boot_imu_rc = port_imu_start(&port);
@@ -78,8 +74,13 @@ int main(void)
     iwdg_kick(IWDG);
     /* ---- end camera sensor ---- */
     boot_cam_rc = port_cam_start(&port);
-    port_bind(&port, &h);
+}
 
+/* The firmware loop, camera on, vvp_k 2, told about the boot's faults (a
+ * watchdog reset, a failed IMU start). Never returns if app_init refuses. */
+static void start_app(const board_boot_t *boot)
+{
+    app_config_t c;
     app_config_default(&c);
     c.camera = 1;
     c.vvp_k = 2;
@@ -87,11 +88,54 @@ int main(void)
         for (;;) { /* configuration refused: constant, cannot recover */
         }
     }
-    if (boot.wdg_reset) {
+    if (boot->wdg_reset) {
         app_note_watchdog_reset(&app);
     }
     if (boot_imu_rc != 0) {
         app_note_imu_error(&app);
+    }
+}
+
+/* Hand the loop the port's faults since the last call: camera frames lost
+ * (cam_lost since *cam_lost_seen); retry a failed IMU start once a second
+ * (*next_imu_try, port clock in us), each failure one IMU error. */
+static void port_faults(uint32_t *cam_lost_seen, int64_t *next_imu_try)
+{
+    uint32_t lost = port.cam_lost - *cam_lost_seen; /* modulo 2^32 */
+    *cam_lost_seen = port.cam_lost;
+    app_note_camera_errors(&app, lost);
+    if (!port.imu_on && port_now_us() >= *next_imu_try) {
+        if (port_imu_start(&port) != 0) {
+            app_note_imu_error(&app);
+        }
+        *next_imu_try = port_now_us() + IMU_RETRY_US;
+        iwdg_kick(IWDG);
+    }
+}
+
+/* Sleep until an interrupt, unless a sample came in meanwhile (WFI wakes
+ * on a pending interrupt even with PRIMASK set). */
+static void idle_wait(void)
+{
+    __asm__ volatile("cpsid i" ::: "memory");
+    if (!port_imu_pending(&port)) {
+        __asm__ volatile("wfi");
+    }
+    __asm__ volatile("cpsie i" ::: "memory");
+}
+
+int main(void)
+{
+    hal_t h;
+    int64_t next_imu_try = 0;
+    board_boot_t boot;
+    board_loop_t loop;
+    uint32_t cam_lost_seen = 0;
+
+    boot_hardware(&boot);
+    port_bind(&port, &h);
+    start_app(&boot);
+    if (boot_imu_rc != 0) {
         next_imu_try = port_now_us() + IMU_RETRY_US;
     }
     loop.poll = poll_app;
@@ -101,25 +145,10 @@ int main(void)
 
     for (;;) {
         int rc = board_loop_once(&loop); /* app_poll, then the watchdog kick */
-        uint32_t lost = port.cam_lost - cam_lost_seen;
         app_errors = loop.app_errors;
-        cam_lost_seen = port.cam_lost;
-        app_note_camera_errors(&app, lost);
-        if (!port.imu_on && port_now_us() >= next_imu_try) {
-            if (port_imu_start(&port) != 0) {
-                app_note_imu_error(&app);
-            }
-            next_imu_try = port_now_us() + IMU_RETRY_US;
-            iwdg_kick(IWDG);
-        }
+        port_faults(&cam_lost_seen, &next_imu_try);
         if (rc == APP_IDLE) {
-            /* Sleep unless a sample came in meanwhile (WFI wakes on a
-             * pending interrupt even with PRIMASK set). */
-            __asm__ volatile("cpsid i" ::: "memory");
-            if (!port_imu_pending(&port)) {
-                __asm__ volatile("wfi");
-            }
-            __asm__ volatile("cpsie i" ::: "memory");
+            idle_wait();
         }
     }
 }
