@@ -10,9 +10,9 @@
  * fault handler spinning in Default_Handler, a wait that never ends) stops
  * the kicks and the IWDG resets the part within 188 ms. At the next boot
  * RCC_CSR.IWDGRSTF tells it was the watchdog: board_watchdog_boot reports it
- * (main.c sets app.wdg_reset, sent as WDG_RESET in every HEARTBEAT of that
- * run) and clears the flags (RMVF) so the following reset reports only its
- * own cause.
+ * (main.c calls app_note_watchdog_reset: WDG_RESET in every HEARTBEAT of
+ * that run) and clears the flags (RMVF) so the following reset reports only
+ * its own cause.
  */
 #ifndef HAL_STM32F4_LOOP_H
 #define HAL_STM32F4_LOOP_H
@@ -34,15 +34,17 @@ typedef struct {
 void board_watchdog_boot(iwdg_regs_t *iwdg, rcc_regs_t *rcc, board_boot_t *b);
 
 typedef struct {
-    int (*poll)(void *ctx); /* the firmware loop: app_poll(&app, &h) */
+    int (*poll)(void *ctx); /* the firmware loop: app_poll(&app, &h); a
+                             * negative return is an error (APP_ERR) */
     void *ctx;
     iwdg_regs_t *iwdg;
     uint32_t iterations;    /* saturating */
-    uint32_t app_errors;    /* APP_ERR returns, saturating */
+    uint32_t app_errors;    /* negative poll returns, saturating */
 } board_loop_t;
 
-/* One iteration: poll once, kick the watchdog (KR = 0xAAAA), count APP_ERR.
- * Returns the poll's APP_* code. */
+/* One iteration: poll once, kick the watchdog (KR = 0xAAAA), count a
+ * negative return (the firmware's APP_ERR; this file does not include the
+ * firmware). Returns the poll's code. */
 int board_loop_once(board_loop_t *l);
 
 #endif
