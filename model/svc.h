@@ -13,7 +13,7 @@
  * algebraic in it); then the state advances to x_{k+1} = x_k + dt F(x_k, u_k).
  * All derivatives of a step come from the same x_k and u_k.
  *
- * Frame and units (docs/model.md, ../INTERFACES.md section 1): head frame
+ * Frame and units (docs/model.md, docs/interfaces.md section 1): head frame
  * x right, y up, z backward; f is specific force (upright at rest reads
  * (0, +9.81, 0)); angles in the x-y plane from +x toward +y, upright = 90.
  *

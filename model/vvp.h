@@ -9,7 +9,7 @@
  * sums being accumulated and the last three decimated rows, 8 bytes per
  * decimated column; never a frame copy.
  *
- * Angle convention (INTERFACES.md section 1): degrees in the head's x-y
+ * Angle convention (docs/interfaces.md section 1): degrees in the head's x-y
  * plane from +x toward +y, upright 90; image columns along +x, image rows
  * along -y. A head rolled to its right sees theta above 90 (like theta_g).
  *

@@ -5,7 +5,7 @@
  * Clean streams: a 100 Hz IMU (gravity on head +y plus a few hundred LSB of
  * deterministic noise, so it is never "stuck" by accident) and 30 fps
  * camera frames (frame k stamped k * 100000 / 3 us) showing an image the
- * test renders (host_sim/scene.h); every CAN transmit attempt is recorded
+ * test renders (host_sim/sim/scene.h); every CAN transmit attempt is recorded
  * with its time and the code returned, so a test can decode the bus as a
  * receiver sees it (only HAL_OK frames are on the bus).
  *

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The bad-input table (INTERFACES.md sections 2-4, docs/msisim.md "Exit
+# The bad-input table (docs/interfaces.md sections 2-4, docs/msisim.md "Exit
 # status" and "Output files"): every bad-input case of msisim, for both
 # engines, checked for its exit status, its message on stderr (file and
 # line or frame where INTERFACES requires it) and the output-file rule:
@@ -69,7 +69,7 @@ head -n 1501 "$tmp/ride.csv" >"$tmp/mid.csv"; echo "15.00,0.1,9.8,0.2,x,0,0" >>"
 tail -n +1503 "$tmp/ride.csv" >>"$tmp/mid.csv"
 
 for e in fixed double; do
-    # IMU CSV (INTERFACES.md 2): FILE:LINE, exit 3
+    # IMU CSV (docs/interfaces.md 2): FILE:LINE, exit 3
     bad_run 3 'fields_short.csv:3: expected 7 fields, got 6' $e 1 -- --imu "$tmp/fields_short.csv"
     bad_run 3 'fields_long.csv:3: expected 7 fields, got 8' $e 1 -- --imu "$tmp/fields_long.csv"
     bad_run 3 'nonnum.csv:3: field 4 \(az\) is not a number: "zero"' $e 1 -- --imu "$tmp/nonnum.csv"
@@ -99,7 +99,7 @@ for e in fixed double; do
     bad_run 2 'axis-remap: head axis y missing' $e 0 -- --imu "$tmp/ride.csv" --axis-remap x=y
 done
 
-# Y4M (INTERFACES.md 3): frame number named, exit 3, both engines
+# Y4M (docs/interfaces.md 3): frame number named, exit 3, both engines
 $B/synthride --minutes 0.05 --seed 2 -o "$tmp/imu.csv"
 ffmpeg -loglevel error -f lavfi -i testsrc=size=64x48:rate=30 -t 2 -f yuv4mpegpipe -pix_fmt gray "$tmp/v.y4m" && ok || bad "ffmpeg"
 head -c $(( $(stat -c %s "$tmp/v.y4m") - 1000 )) "$tmp/v.y4m" >"$tmp/trunc.y4m"       # inside frame 59

@@ -1,5 +1,5 @@
 /*
- * Tests of the synthetic head-camera scenes (host_sim/scene.c): determinism,
+ * Tests of the synthetic head-camera scenes (host_sim/sim/scene.c): determinism,
  * the roll sign convention (world verticals at theta_g, text lines at
  * theta_g - 90), coverage of the corners at strong rolls, panning, and
  * argument checks.

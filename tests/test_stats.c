@@ -1,5 +1,5 @@
 /*
- * Tests of host_sim/stats.c against tests/stats/vectors.txt (written by
+ * Tests of host_sim/stats/stats.c against tests/stats/vectors.txt (written by
  * tests/stats/make_vectors.py with scipy; the test itself needs no python).
  *
  *     test_stats [VECTORS]     default tests/stats/vectors.txt

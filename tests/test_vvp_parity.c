@@ -1,5 +1,5 @@
 /*
- * The visual-vertical predictor on rendered scenes (host_sim/scene.c):
+ * The visual-vertical predictor on rendered scenes (host_sim/sim/scene.c):
  *   - accuracy: a head rolled so that gravity points at theta_g = 40..140
  *     deg sees a room (columns, door and window frames, whiteboards, some
  *     horizontal clutter, noise); theta_vv before smoothing must be within

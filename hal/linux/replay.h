@@ -1,5 +1,5 @@
 /*
- * hal/linux: the host port. Replays an IMU recording (CSV, INTERFACES.md
+ * hal/linux: the host port. Replays an IMU recording (CSV, docs/interfaces.md
  * section 2) and optionally a camera recording (YUV4MPEG2, section 3), and
  * sends CAN frames to a candump -L log and/or a SocketCAN interface.
  * Used by msisim; the firmware loop (firmware/app.c) sees only the hal_t.

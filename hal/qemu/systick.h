@@ -3,7 +3,7 @@
  * the maximum reload, wraps counted in SysTick_Handler. Under
  * qemu -icount shift=0 on netduinoplus2 it runs at 168 MHz of virtual time
  * (1 ns per instruction), so instructions = ticks * 1000 / 168
- * (shared/TESTING.md). Without -icount the figure follows host time.
+ * (docs/performance.md, "Instructions"). Without -icount the figure follows host time.
  */
 #ifndef HAL_QEMU_SYSTICK_H
 #define HAL_QEMU_SYSTICK_H

@@ -1,6 +1,6 @@
 /*
  * make bench: ns per frame of the visual-vertical predictor on a rendered
- * 1000x400 room (host_sim/scene.c), integer (model/vvp.c, streamed row by
+ * 1000x400 room (host_sim/sim/scene.c), integer (model/vvp.c, streamed row by
  * row) and double reference, at k = 1, 2, 4, 8; and ns per decimated pixel.
  * Prints figures; asserts nothing.
  */

@@ -1,5 +1,5 @@
 /*
- * IMU recording importer (host only): reads the CSV of INTERFACES.md
+ * IMU recording importer (host only): reads the CSV of docs/interfaces.md
  * section 2 and returns samples in SI units in the head frame
  * (x right, y up, z backward; an upright head at rest reads f = (0, +9.81, 0)).
  *

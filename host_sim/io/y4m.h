@@ -1,6 +1,6 @@
 /*
  * YUV4MPEG2 video reader (host only): streams the luma plane of a .y4m file
- * or pipe, row by row, into a caller buffer (INTERFACES.md section 3).
+ * or pipe, row by row, into a caller buffer (docs/interfaces.md section 3).
  *
  * Stream layout:
  *

@@ -1,7 +1,7 @@
 /*
  * Synthetic head-camera scenes (host only): 8-bit luma frames of an indoor
  * room, or of a tablet page of text, as seen by a head rolled so that world
- * up appears in the image along theta_g (INTERFACES.md section 1). They feed
+ * up appears in the image along theta_g (docs/interfaces.md section 1). They feed
  * the visual-vertical tests (docs/vvp.md).
  *
  * Geometry. Image coordinates (x right, y up) relative to the image centre,

@@ -5,7 +5,7 @@
  * loop's own counters) runs on an in-memory HAL that makes the IMU samples
  * on the fly and decodes every CAN frame it is given (msi_can_decode):
  *
- *   1. a 24-hour ride: the synthetic slalom ride (host_sim/synthride.h,
+ *   1. a 24-hour ride: the synthetic slalom ride (host_sim/sim/synthride.h,
  *      realistic noise and bias) driven for 24 h without a stop;
  *   2. a 7-day still head: f = (0, 9.81, 0), w = 0 plus a constant bias and
  *      white noise in the Q formats (the synthetic ride's magnitudes),
