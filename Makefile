@@ -141,13 +141,19 @@ TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg 
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
 DEMO_DEPS := gcc make libc6-dev ffmpeg gnuplot-nox
 
-# Test programs and scripts, run by tests/run.sh two at a time; the
-# longest first so that the two lanes finish together.
+# Test programs and scripts, run by tests/run.sh two at a time. The slow
+# ones (about 30 s or more each here) start first so that the two lanes
+# finish together; the order of the rest does not matter.
 SCRIPT_TESTS := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
                 tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_socket.sh \
                 tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
                 tests/test_msistudy.sh tests/test_bad_input.sh
+SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh $(LONG_TESTS) \
+                build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
+                tests/test_bad_input.sh build/asan/tests/test_model
+ALL_TESTS    := $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
+TEST_ORDER   := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(ALL_TESTS))
 TEST_JOBS ?= 2
 
 # ---- board images ----------------------------------------------------------
@@ -227,7 +233,7 @@ test:
 	@echo "test: building (make -j$(TEST_JOBS) test-build)"
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) test-build >build/test-build.log 2>&1 \
 	    || { tail -n 40 build/test-build.log; echo "test: build failed (build/test-build.log)"; exit 1; }
-	@tests/run.sh -j $(TEST_JOBS) $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
+	@tests/run.sh -j $(TEST_JOBS) $(TEST_ORDER)
 
 DEMO_DIR := build/demo
 demo:
