@@ -11,7 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "../../firmware/app.h"
 #include "../../hal/linux/replay.h"
@@ -19,6 +18,7 @@
 #include "../io/candump_parse.h"
 #include "../ref/engine.h"
 #include "../io/imu_csv.h"
+#include "../io/outfile.h"
 #include "../ref/vvp_ref.h"
 #include "../io/y4m.h"
 
@@ -222,101 +222,6 @@ static int parse_args(int argc, char **argv, args_t *a)
     }
     return 0;
 }
-
-/* Output goes to OUT.partial and is renamed to OUT only once the run has
- * succeeded and every output is complete, so a failed run never leaves a
- * file that looks finished. The rule (docs/msisim.md, "Output files"): on
- * any failure OUT.partial is removed and OUT is left exactly as it was (an
- * earlier run's file stays, untouched, and stderr says so). */
-typedef struct {
-    FILE *fp;
-    char tmp[4096];
-    const char *path; /* NULL: standard output */
-    int closed;       /* complete in tmp, waiting for out_commit */
-} out_t;
-
-static int out_open(out_t *o, const char *path)
-{
-    memset(o, 0, sizeof *o);
-    if (!path || !strcmp(path, "-")) {
-        o->fp = stdout;
-        return 0;
-    }
-    if (snprintf(o->tmp, sizeof o->tmp, "%s.partial", path) >= (int)sizeof o->tmp) {
-        fprintf(stderr, "msisim: %s: path too long\n", path);
-        return -1;
-    }
-    o->path = path;
-    {
-        struct stat st; /* caught now, not by the rename after the whole run */
-        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-            fprintf(stderr, "msisim: %s: is a directory\n", path);
-            return -1;
-        }
-    }
-    if (!(o->fp = fopen(o->tmp, "w"))) {
-        fprintf(stderr, "msisim: %s: %s\n", o->tmp, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-/* Drop an unfinished (or not yet committed) output; say what happened to
- * OUT. */
-static void out_abort(out_t *o)
-{
-    if (o->path && (o->fp || o->closed)) {
-        FILE *old;
-        if (o->fp) {
-            fclose(o->fp);
-        }
-        remove(o->tmp);
-        if ((old = fopen(o->path, "r")) != NULL) {
-            fclose(old);
-            fprintf(stderr, "msisim: %s not written; the file there is from an earlier run, "
-                    "left unchanged\n", o->path);
-        } else {
-            fprintf(stderr, "msisim: %s not written\n", o->path);
-        }
-    }
-    o->fp = NULL;
-    o->closed = 0;
-}
-
-/* Flush and close (a file output stays in OUT.partial): 0 or -1. */
-static int out_close(out_t *o)
-{
-    int bad = fflush(o->fp) != 0 || ferror(o->fp);
-    if (!bad && o->path) {
-        bad = fclose(o->fp) != 0;
-        o->fp = NULL;
-        o->closed = !bad;
-    }
-    if (bad) {
-        fprintf(stderr, "msisim: %s: write error: %s\n", o->path ? o->tmp : "<stdout>",
-                strerror(errno));
-        return -1;
-    }
-    if (!o->path) {
-        o->fp = NULL;
-    }
-    return 0;
-}
-
-/* Rename a closed OUT.partial to OUT: 0 or -1. */
-static int out_commit(out_t *o)
-{
-    if (!o->closed) {
-        return 0;
-    }
-    if (rename(o->tmp, o->path) != 0) {
-        fprintf(stderr, "msisim: %s: %s\n", o->path, strerror(errno));
-        return -1;
-    }
-    o->closed = 0;
-    return 0;
-}
-
 
 /* The head camera for --engine double (the fixed engine runs the firmware
  * loop, firmware/app.c, with the same zero-order hold): frames are read
@@ -604,7 +509,7 @@ int main(int argc, char **argv)
 {
     args_t a;
     row_t y;
-    out_t out = {0}, dump = {0};
+    outfile_t out = {0}, dump = {0}; /* OUT.partial until the run succeeded */
     char err[512];
     double t0 = 0, t_prev = 0, max_msi[2] = {0, 0}, last_msi[2] = {0, 0};
     double dt_max = 0, last_msdv = 0;
@@ -618,8 +523,9 @@ int main(int argc, char **argv)
     if ((rc = sim_open(&sim, &a)) != 0) {
         return rc;
     }
-    if ((a.out && out_open(&out, a.out) != 0) || (a.candump && out_open(&dump, a.candump) != 0)) {
-        out_abort(&out);
+    if ((a.out && outfile_open(&out, "msisim", a.out) != 0) ||
+        (a.candump && outfile_open(&dump, "msisim", a.candump) != 0)) {
+        outfile_abort(&out);
         sim_close(&sim);
         return EXIT_WRITE;
     }
@@ -658,16 +564,16 @@ int main(int argc, char **argv)
         } else {
             fprintf(stderr, "msisim: %s: no samples after the header\n", a.imu);
         }
-        out_abort(&out);
-        out_abort(&dump);
+        outfile_abort(&out);
+        outfile_abort(&dump);
         sim_close(&sim);
         return EXIT_INPUT;
     }
     /* both complete before either is renamed: a failure leaves neither */
-    if ((out.fp && out_close(&out) != 0) | (dump.fp && out_close(&dump) != 0) ||
-        out_commit(&out) != 0 || out_commit(&dump) != 0) {
-        out_abort(&out);
-        out_abort(&dump);
+    if ((outfile_finish(&out) != 0) | (outfile_finish(&dump) != 0) ||
+        outfile_commit(&out) != 0 || outfile_commit(&dump) != 0) {
+        outfile_abort(&out);
+        outfile_abort(&dump);
         sim_close(&sim);
         return EXIT_WRITE;
     }

@@ -51,6 +51,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../io/outfile.h"
 #include "../sim/kinematics.h"
 #include "../sim/rng.h"
 #include "../ref/svc_ref.h"
@@ -295,45 +296,15 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     kin_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
 }
 
-/* FILE.partial outputs, removed at exit unless committed. */
-static char part_path[2][4096];
-static int part_open[2];
+/* The IMU CSV and the video, under FILE.partial until both are complete. */
+static outfile_t imu_out, video_out;
 
-static void part_cleanup(void)
+/* Drop both outputs (an earlier FILE stays as it was): exit status 3. */
+static int write_failed(void)
 {
-    int i;
-    for (i = 0; i < 2; i++) {
-        if (part_open[i]) {
-            remove(part_path[i]);
-        }
-    }
-}
-
-/* fopen(path.partial, mode) as output i; NULL (errno set) on failure. */
-static FILE *part_fopen(int i, const char *path, const char *mode)
-{
-    FILE *f;
-    if (snprintf(part_path[i], sizeof part_path[i], "%s.partial", path) >=
-        (int)sizeof part_path[i]) {
-        errno = ENAMETOOLONG;
-        return NULL;
-    }
-    f = fopen(part_path[i], mode);
-    part_open[i] = f != NULL;
-    return f;
-}
-
-static int part_commit(int i, const char *path)
-{
-    if (!part_open[i]) {
-        return 0;
-    }
-    if (rename(part_path[i], path) != 0) {
-        fprintf(stderr, "ridegen: %s: %s\n", path, strerror(errno));
-        return -1;
-    }
-    part_open[i] = 0;
-    return 0;
+    outfile_abort(&imu_out);
+    outfile_abort(&video_out);
+    return 3;
 }
 
 static int usage(const char *msg)
@@ -444,14 +415,15 @@ int main(int argc, char **argv)
     if (no_video) {
         video_path = NULL;
     }
+    if (!strcmp(imu_path, "-") && video_path && !strcmp(video_path, "-")) {
+        return usage("--imu - and --video - cannot both use standard output");
+    }
     ride_init(&r, cond, minutes * 60.0, drive_min * 60.0, seed);
 
-    atexit(part_cleanup);
-    fi = part_fopen(0, imu_path, "w");
-    if (!fi) {
-        fprintf(stderr, "ridegen: %s: %s\n", imu_path, strerror(errno));
+    if (outfile_open(&imu_out, "ridegen", imu_path) != 0) {
         return 3;
     }
+    fi = imu_out.fp;
     n = (long)floor(r.total_s / IMU_DT + 0.5);
     fprintf(fi, "t,ax,ay,az,wx,wy,wz\n");
     for (k = 0; k < n; k++) {
@@ -470,9 +442,8 @@ int main(int argc, char **argv)
         fprintf(fi, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, f[0], f[1],
                 f[2], w[0], w[1], w[2]);
     }
-    if (ferror(fi) | fclose(fi)) {
-        fprintf(stderr, "ridegen: %s: write error\n", imu_path);
-        return 3;
+    if (outfile_finish(&imu_out) != 0) {
+        return write_failed();
     }
     {
         double tend = n > 0 ? (n - 1) * IMU_DT : 0;
@@ -488,6 +459,7 @@ int main(int argc, char **argv)
     if (max_v > V_MAX + 1e-9 || max_a > A_MAX + 1e-9) {
         fprintf(stderr, "ridegen: limit violated: speed %.3f m/s, |a| %.3f m/s^2\n",
                 max_v, max_a);
+        outfile_abort(&imu_out);
         return 1;
     }
 
@@ -495,16 +467,15 @@ int main(int argc, char **argv)
         scene_opts_t so;
         size_t npix = (size_t)width * (size_t)height;
         int room_rows = (int)floor(WAD_ROOM_FRAC * height + 0.5);
-        fv = strcmp(video_path, "-") ? part_fopen(1, video_path, "wb") : stdout;
-        if (!fv) {
-            fprintf(stderr, "ridegen: %s: %s\n", video_path, strerror(errno));
-            return 3;
+        if (outfile_open(&video_out, "ridegen", video_path) != 0) {
+            return write_failed();
         }
+        fv = video_out.fp;
         img = malloc(npix);
         room = malloc(npix);
         if (!img || !room) {
             fprintf(stderr, "ridegen: out of memory\n");
-            return 3;
+            return write_failed();
         }
         fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", width, height,
                 fps);
@@ -520,7 +491,7 @@ int main(int argc, char **argv)
             so.shift = -WALL_D * pan;
             if (scene_render(&so, cond == WAD ? room : img, (size_t)width)) {
                 fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
-                return 3;
+                return write_failed();
             }
             if (cond == WAD) {
                 so.kind = SCENE_TABLET;
@@ -528,25 +499,24 @@ int main(int argc, char **argv)
                 so.shift = 0;
                 if (scene_render(&so, img, (size_t)width)) {
                     fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
-                    return 3;
+                    return write_failed();
                 }
                 memcpy(img, room, (size_t)room_rows * (size_t)width);
             }
             if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
-                fprintf(stderr, "ridegen: %s: write error at frame %ld\n",
-                        video_path, k);
-                return 3;
+                fprintf(stderr, "ridegen: %s: write error at frame %ld: %s\n",
+                        video_path, k, strerror(errno));
+                return write_failed();
             }
         }
-        if (ferror(fv) | (fv != stdout ? fclose(fv) : fflush(fv))) {
-            fprintf(stderr, "ridegen: %s: write error\n", video_path);
-            return 3;
+        if (outfile_finish(&video_out) != 0) {
+            return write_failed();
         }
         free(img);
         free(room);
     }
-    if (part_commit(0, imu_path) != 0 || (video_path && part_commit(1, video_path) != 0)) {
-        return 3;
+    if (outfile_commit(&imu_out) != 0 || outfile_commit(&video_out) != 0) {
+        return write_failed();
     }
     fprintf(stderr,
             "ridegen: %s %.2f min (drive %.2f min), max speed %.3f m/s, "

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../io/outfile.h"
 #include "../sim/synthride.h"
 
 static void usage(FILE *o)
@@ -42,8 +43,7 @@ int main(int argc, char **argv)
     synthride_t s;
     double minutes = 25, drive = 20, v, f[3], w[3];
     const char *out = NULL;
-    static char part[4096];
-    FILE *fp = stdout;
+    static outfile_t of; /* FILE.partial, or standard output */
     long k, n;
     int i;
 
@@ -86,31 +86,20 @@ int main(int argc, char **argv)
         }
     }
     o.drive_s = drive * 60.0;
-    if (out) {
-        if (snprintf(part, sizeof part, "%s.partial", out) >= (int)sizeof part) {
-            fprintf(stderr, "synthride: %s: path too long\n", out);
-            return 3;
-        }
-        if (!(fp = fopen(part, "w"))) {
-            fprintf(stderr, "synthride: %s: %s\n", part, strerror(errno));
-            return 3;
-        }
+    if (outfile_open(&of, "synthride", out) != 0) {
+        return 3;
     }
     synthride_init(&s, &o);
     n = (long)(minutes * 6000.0 + 0.5);
-    fputs("t,ax,ay,az,wx,wy,wz\n", fp);
+    fputs("t,ax,ay,az,wx,wy,wz\n", of.fp);
     for (k = 0; k < n; k++) {
         double t = 0.01 * (double)k;
         synthride_sample(&s, t, f, w);
-        fprintf(fp, "%.2f,%.7f,%.7f,%.7f,%.8f,%.8f,%.8f\n", t, f[0], f[1], f[2],
+        fprintf(of.fp, "%.2f,%.7f,%.7f,%.7f,%.8f,%.8f,%.8f\n", t, f[0], f[1], f[2],
                 w[0], w[1], w[2]);
     }
-    if (fflush(fp) != 0 || ferror(fp) || (out && (fclose(fp) != 0 || rename(part, out) != 0))) {
-        fprintf(stderr, "synthride: %s: write error: %s\n", out ? out : "<stdout>",
-                strerror(errno));
-        if (out) {
-            remove(part);
-        }
+    if (outfile_commit(&of) != 0) {
+        outfile_abort(&of);
         return 3;
     }
     return 0;
