@@ -67,17 +67,17 @@ $(B)/msimon: host_sim/tools/msimon.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ host_sim/tools/msimon.c $(LIB_SRC) -lm
 
-$(B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
+$(B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
+	$(HOSTCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
 
 $(B)/msistudy: host_sim/tools/msistudy.c host_sim/stats/stats.c host_sim/stats/stats.h
 	@mkdir -p $(@D)
 	$(HOSTCC) -o $@ host_sim/tools/msistudy.c host_sim/stats/stats.c -lm
 
-$(B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
+$(B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(HOSTCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
+	$(HOSTCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
 
 $(B)/tests/%: tests/%.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
@@ -161,15 +161,15 @@ $(ASAN_B)/msisim: host_sim/tools/msisim.c $(LIB_SRC) $(DEPS_H)
 $(ASAN_B)/msimon: host_sim/tools/msimon.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)
 	$(ASANCC) -o $@ host_sim/tools/msimon.c $(LIB_SRC) -lm
-$(ASAN_B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
+$(ASAN_B)/ridegen: host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
+	$(ASANCC) -o $@ host_sim/tools/ridegen.c host_sim/sim/scene.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
 $(ASAN_B)/msistudy: host_sim/tools/msistudy.c host_sim/stats/stats.c host_sim/stats/stats.h
 	@mkdir -p $(@D)
 	$(ASANCC) -o $@ host_sim/tools/msistudy.c host_sim/stats/stats.c -lm
-$(ASAN_B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
+$(ASAN_B)/synthride: host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c $(DEPS_H)
 	@mkdir -p $(@D)
-	$(ASANCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
+	$(ASANCC) -o $@ host_sim/tools/synthride.c host_sim/sim/synthride.c host_sim/sim/head.c host_sim/ref/svc_ref.c host_sim/io/outfile.c -lm
 
 $(B)/bench_model: host_sim/bench/bench_model.c $(LIB_SRC) $(DEPS_H)
 	@mkdir -p $(@D)

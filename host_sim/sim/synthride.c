@@ -1,11 +1,7 @@
-#include "kinematics.h"
-#include "rng.h"
 #include "synthride.h"
 
 #include <math.h>
 #include <string.h>
-
-#include "../ref/svc_ref.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -22,7 +18,7 @@ void synthride_init(synthride_t *s, const synthride_opts_t *o)
 {
     memset(s, 0, sizeof *s);
     s->o = *o;
-    kin_random_init(&s->rnd, o->seed, 0x1234567ULL, o->noise);
+    head_random_init(&s->rnd, o->seed, 0x1234567ULL, o->noise);
 }
 
 /* Vehicle speed (m/s) and yaw rate (rad/s): 10 s ramp up, slalom of
@@ -80,67 +76,31 @@ static double heading(synthride_t *s, double t)
     return h;
 }
 
-static void qaxis(double ang, int axis, double q[4])
-{
-    q[0] = cos(ang / 2);
-    q[1] = q[2] = q[3] = 0;
-    q[1 + axis] = sin(ang / 2);
-}
-
-/* Head angles relative to the vehicle: roll (about z), pitch (about x), yaw
- * (about y), in rad. Lean into the lateral acceleration, nod with the
- * longitudinal one, plus own movements. */
-static void head_angles(const synthride_t *s, double t, double *roll,
-                        double *pitch, double *yaw)
-{
-    const double *a = s->rnd.amp, *p = s->rnd.ph;
-    double alat = speed(s, t) * yaw_rate(s, t); /* m/s^2, + = left turn */
-    double along = (speed(s, t + 0.05) - speed(s, t - 0.05)) / 0.1;
-    double glance = sin(2 * PI * t / 37.0 + p[9]);
-    glance = glance * glance * glance * glance * glance; /* rare, large */
-    *roll = -4.0 * DEG * alat + 3 * DEG * a[0] * sin(2 * PI * 0.31 * t + p[0]) +
-            1.5 * DEG * a[1] * sin(2 * PI * 0.83 * t + p[1]) +
-            0.5 * DEG * a[2] * sin(2 * PI * 1.7 * t + p[2]) +
-            12 * DEG * sin(2 * PI * t / 53.0 + p[10]) * glance;
-    *pitch = 3.0 * DEG * along + 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
-             1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
-             0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]);
-    *yaw = 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
-           2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
-           35 * DEG * glance;
-}
+/* The passenger: leans into the lateral acceleration (4 deg per m/s^2),
+ * nods with the longitudinal one (3 deg per m/s^2), plus own movements and
+ * large glances (12 deg roll, 35 deg yaw). */
+static const head_params_t passenger = {
+    -4.0, 3.0, {3, 1.5, 0.5}, 12, 35, 1.0, 0.0,
+};
 
 void synthride_attitude(synthride_t *s, double t, double q[4])
 {
-    double r, pi, y, qv[4], qy[4], qp[4], qr[4];
-    head_angles(s, t, &r, &pi, &y);
-    qaxis(heading(s, t), 1, qv);
-    qaxis(y, 1, qy);
-    qaxis(pi, 0, qp);
-    qaxis(r, 2, qr);
-    svc_ref_qmul(qv, qy, q);
-    svc_ref_qmul(q, qp, q);
-    svc_ref_qmul(q, qr, q);
+    double roll, pitch, yaw;
+    double alat = speed(s, t) * yaw_rate(s, t); /* m/s^2, + = left turn */
+    double along = (speed(s, t + 0.05) - speed(s, t - 0.05)) / 0.1;
+    head_angles(&passenger, &s->rnd, t, alat, along, &roll, &pitch, &yaw);
+    head_attitude(heading(s, t), roll, pitch, yaw, q);
+}
+
+static void attitude_at(void *ctx, double t, double q[4])
+{
+    synthride_attitude(ctx, t, q);
 }
 
 void synthride_sample(synthride_t *s, double t, double f[3], double w[3])
 {
     const double h = 1e-4;
-    double q[4], q0[4], q1[4], acc[3], psi, v;
-    synthride_attitude(s, t, q);
-    synthride_attitude(s, t - h / 2, q0);
-    synthride_attitude(s, t + h / 2, q1);
-    kin_body_rate(q, q0, q1, h, w);
-    /* world acceleration of the vehicle: forward (-sin psi, 0, -cos psi) */
-    psi = heading(s, t);
-    v = speed(s, t);
-    {
-        double vdot = (speed(s, t + h) - speed(s, t - h)) / (2 * h);
-        double r = yaw_rate(s, t);
-        acc[0] = -vdot * sin(psi) - v * r * cos(psi);
-        acc[1] = 0;
-        acc[2] = -vdot * cos(psi) + v * r * sin(psi);
-    }
-    kin_specific_force(q, acc, f);
-    kin_imu_errors(&s->rnd, s->o.noise, f, w);
+    double psi = heading(s, t), v = speed(s, t);
+    double vdot = (speed(s, t + h) - speed(s, t - h)) / (2 * h);
+    head_imu_sample(attitude_at, s, t, psi, vdot, v * yaw_rate(s, t), &s->rnd, s->o.noise, f, w);
 }

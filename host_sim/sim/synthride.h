@@ -16,7 +16,7 @@
 
 #include <stdint.h>
 
-#include "kinematics.h"
+#include "head.h"
 
 typedef struct {
     uint64_t seed;     /* any value; same seed, same ride */
@@ -26,7 +26,7 @@ typedef struct {
 
 typedef struct {
     synthride_opts_t o;
-    kin_random_t rnd;  /* head-motion phases and amplitudes, IMU biases, noise stream */
+    head_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
     long hc_n;         /* heading cache: grid index and heading (rad) */
     double hc_psi, hc_psi_prev; /* at hc_n and hc_n - 1 */
 } synthride_t;

@@ -25,7 +25,7 @@
  * longitudinal acceleration (2 deg per m/s^2, 0.2 s lag), seeded smooth
  * random roll/pitch/yaw (sum of sinusoids) and occasional glances (yaw);
  * WAD adds a constant pitch down of 35 deg (looking at the tablet), smaller
- * glances. IMU at 100 Hz: w = body rate of the head attitude, f = R^T (a +
+ * glances (the head model and IMU shared with synthride: sim/head.h). IMU at 100 Hz: w = body rate of the head attitude, f = R^T (a +
  * g_up), white noise (0.03 m/s^2, 0.004 rad/s) and a seeded constant bias.
  *
  * Video (frame i at t = i / fps). LAD: SCENE_ROOM at the true theta_g =
@@ -52,8 +52,7 @@
 #include <string.h>
 
 #include "../io/outfile.h"
-#include "../sim/kinematics.h"
-#include "../sim/rng.h"
+#include "../sim/head.h"
 #include "../ref/svc_ref.h"
 #include "../sim/scene.h"
 
@@ -78,7 +77,8 @@ static const int loop_sign[8] = {-1, +1, -1, +1, +1, -1, +1, -1};
 typedef struct {
     int cond;
     double total_s, drive_s, V;
-    kin_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
+    head_params_t head;
+    head_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
 } ride_t;
 
 
@@ -205,73 +205,44 @@ static void chair(const ride_t *r, double t, double *psi, double *yr,
     *alat = v * v * k;
 }
 
-static void qaxis(double ang, int axis, double q[4])
+/* The rider: rolls away from the turn (passive response, 3 deg per m/s^2),
+ * pitches with the longitudinal acceleration (2 deg per m/s^2), both 0.2 s
+ * late; glances of 6 deg roll and 30 deg yaw (0.3 of that under WAD, which
+ * also looks 35 deg down at the tablet). */
+static head_params_t rider(int cond)
 {
-    q[0] = cos(ang / 2);
-    q[1] = q[2] = q[3] = 0;
-    q[1 + axis] = sin(ang / 2);
-}
-
-/* head angles relative to the chair (rad): roll about z, pitch about x, yaw about y */
-static void head_angles(const ride_t *r, double t, double *roll, double *pitch,
-                        double *yaw)
-{
-    const double *a = r->rnd.amp, *p = r->rnd.ph, lag = 0.2;
-    double psi, yr, alat, along, glance, gscale = r->cond == WAD ? 0.3 : 1.0;
-    chair(r, t - lag, &psi, &yr, &alat);
-    along = accel_long(r, t - lag);
-    glance = sin(2 * PI * t / 37.0 + p[9]);
-    glance = glance * glance * glance * glance * glance; /* rare, large */
-    *roll = -3.0 * DEG * alat + 2.5 * DEG * a[0] * sin(2 * PI * 0.31 * t + p[0]) +
-            1.2 * DEG * a[1] * sin(2 * PI * 0.83 * t + p[1]) +
-            0.4 * DEG * a[2] * sin(2 * PI * 1.7 * t + p[2]) +
-            6 * DEG * gscale * sin(2 * PI * t / 53.0 + p[10]) * glance;
-    *pitch = 2.0 * DEG * along + 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
-             1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
-             0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]) +
-             (r->cond == WAD ? WAD_PITCH : 0.0);
-    *yaw = 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
-           2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
-           30 * DEG * gscale * glance;
+    head_params_t p = {-3.0, 2.0, {2.5, 1.2, 0.4}, 6, 30, 1.0, 0.0};
+    if (cond == WAD) {
+        p.glance_scale = 0.3;
+        p.pitch_offset = WAD_PITCH;
+    }
+    return p;
 }
 
 /* head attitude (head -> world, world y up); *pan = chair heading + head yaw */
 static void attitude(const ride_t *r, double t, double q[4], double *pan)
 {
-    double ro, pi, ya, psi, yr, alat, qv[4], qy[4], qp[4], qr[4];
-    head_angles(r, t, &ro, &pi, &ya);
+    const double lag = 0.2;
+    double ro, pi, ya, psi, yr, alat;
+    chair(r, t - lag, &psi, &yr, &alat);
+    head_angles(&r->head, &r->rnd, t, alat, accel_long(r, t - lag), &ro, &pi, &ya);
     chair(r, t, &psi, &yr, &alat);
-    qaxis(psi, 1, qv);
-    qaxis(ya, 1, qy);
-    qaxis(pi, 0, qp);
-    qaxis(ro, 2, qr);
-    svc_ref_qmul(qv, qy, q);
-    svc_ref_qmul(q, qp, q);
-    svc_ref_qmul(q, qr, q);
+    head_attitude(psi, ro, pi, ya, q);
     if (pan) {
         *pan = psi + ya;
     }
 }
 
+static void attitude_at(void *ctx, double t, double q[4])
+{
+    attitude(ctx, t, q, NULL);
+}
+
 static void imu_sample(ride_t *r, double t, double f[3], double w[3])
 {
-    const double h = 1e-4;
-    double q[4], q0[4], q1[4], acc[3];
-    double psi, alat, along, k;
-    attitude(r, t, q, NULL);
-    attitude(r, t - h / 2, q0, NULL);
-    attitude(r, t + h / 2, q1, NULL);
-    kin_body_rate(q, q0, q1, h, w);
-    /* chair acceleration in the world: forward (-sin psi, 0, -cos psi),
-     * left (-cos psi, 0, sin psi) */
+    double psi, k, sp = speed(r, t);
     path_at(arclen(r, t), &k, &psi);
-    along = accel_long(r, t);
-    alat = speed(r, t) * speed(r, t) * k;
-    acc[0] = -along * sin(psi) - alat * cos(psi);
-    acc[1] = 0;
-    acc[2] = -along * cos(psi) + alat * sin(psi);
-    kin_specific_force(q, acc, f);
-    kin_imu_errors(&r->rnd, 1.0, f, w);
+    head_imu_sample(attitude_at, r, t, psi, accel_long(r, t), sp * sp * k, &r->rnd, 1.0, f, w);
 }
 
 static double true_theta_g(const ride_t *r, double t, double *pan)
@@ -293,7 +264,8 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     if (r->V > V_MAX) {
         r->V = V_MAX;
     }
-    kin_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
+    r->head = rider(cond);
+    head_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
 }
 
 /* The IMU CSV and the video, under FILE.partial until both are complete. */
