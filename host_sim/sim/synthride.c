@@ -8,11 +8,9 @@
 
 void synthride_opts_default(synthride_opts_t *o)
 {
-    o->seed = 1;
-    o->drive_s = 1200.0;
-    o->noise = 1.0;
+    static const synthride_opts_t d = {1, 1200.0, 1.0}; /* seed 1, 20 min driving, noise 1 */
+    *o = d;
 }
-
 
 void synthride_init(synthride_t *s, const synthride_opts_t *o)
 {
