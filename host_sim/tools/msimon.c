@@ -30,9 +30,10 @@
 #include "../../firmware/can_msi.h"
 #include "../../hal/linux/can_socket.h"
 #include "../io/candump_parse.h"
+#include "../io/cli.h"
 
 #define EXIT_PROBLEM 1
-#define EXIT_USAGE 2
+#define EXIT_USAGE CLI_EXIT_USAGE
 #define EXIT_INPUT 3
 
 /* DBC ranges, as checked by msi_can_decode() (can_msi.c keeps its own). */
@@ -107,13 +108,8 @@ static void usage(FILE *o)
         o);
 }
 
-static int usage_error(const char *fmt, const char *arg)
-{
-    fputs("msimon: ", stderr);
-    fprintf(stderr, fmt, arg);
-    fputs("\n(try msimon --help)\n", stderr);
-    return EXIT_USAGE;
-}
+/* "msimon: MESSAGE" and the --help hint on stderr; returns EXIT_USAGE. */
+#define usage_error(...) cli_usage_error("msimon", __VA_ARGS__)
 
 /* ---- formatting ---------------------------------------------------------- */
 
@@ -702,7 +698,7 @@ static int parse_args(int argc, char **argv, mon_t *m, const char **path, const 
                 }
             } else {
                 if (*iface != NULL) {
-                    return usage_error("%s", "--iface given twice");
+                    return usage_error("--iface given twice");
                 }
                 *iface = v;
             }
@@ -726,7 +722,7 @@ static int parse_args(int argc, char **argv, mon_t *m, const char **path, const 
         }
     }
     if (*path != NULL && *iface != NULL) {
-        return usage_error("%s", "give either --iface or a FILE, not both");
+        return usage_error("give either --iface or a FILE, not both");
     }
     return 0;
 }

@@ -16,6 +16,7 @@
 #include "../../hal/linux/replay.h"
 #include "../../model/vvp.h"
 #include "../io/candump_parse.h"
+#include "../io/cli.h"
 #include "../ref/engine.h"
 #include "../io/imu_csv.h"
 #include "../io/outfile.h"
@@ -23,7 +24,7 @@
 #include "../io/y4m.h"
 
 #define EXIT_WRITE 1
-#define EXIT_USAGE 2
+#define EXIT_USAGE CLI_EXIT_USAGE
 #define EXIT_INPUT 3
 
 static void usage(FILE *o)
@@ -74,13 +75,8 @@ static void usage(FILE *o)
         o);
 }
 
-static int usage_error(const char *fmt, const char *arg)
-{
-    fputs("msisim: ", stderr);
-    fprintf(stderr, fmt, arg);
-    fputs("\n(try msisim --help)\n", stderr);
-    return EXIT_USAGE;
-}
+/* "msisim: MESSAGE" and the --help hint on stderr; returns EXIT_USAGE. */
+#define usage_error(...) cli_usage_error("msisim", __VA_ARGS__)
 
 static int parse_double(const char *s, double *v)
 {
@@ -205,20 +201,19 @@ static int parse_args(int argc, char **argv, args_t *a)
                 return usage_error("unknown option '%s'", o);
             }
             if (imu_csv_opt(&a->io, o + 2, v, err, sizeof err) != 0) {
-                fprintf(stderr, "msisim: %s: %s\n(try msisim --help)\n", o, err);
-                return EXIT_USAGE;
+                return usage_error("%s: %s", o, err);
             }
         }
     }
     if (!a->imu) {
-        return usage_error("%s", "--imu FILE is required");
+        return usage_error("--imu FILE is required");
     }
     if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {
-        return usage_error("%s", "--candump and --can send the firmware's frames: they need "
+        return usage_error("--candump and --can send the firmware's frames: they need "
                                  "--engine fixed");
     }
     if (a->candump && a->out && !strcmp(a->candump, "-") && !strcmp(a->out, "-")) {
-        return usage_error("%s", "--out - and --candump - cannot both use standard output");
+        return usage_error("--out - and --candump - cannot both use standard output");
     }
     return 0;
 }
@@ -505,17 +500,125 @@ static void sim_close(sim_t *m)
     }
 }
 
+/* What the summary reports about a run. */
+typedef struct {
+    double t0, t_prev, max_msi[2], last_msi[2], dt_max, last_msdv;
+    long n, gaps, no_tilt;
+} run_t;
+
+/* Open --out and --candump as OUT.partial, hand the log to the HAL and
+ * write the CSV header: 0, or -1 with the message printed. */
+static int open_outputs(const args_t *a, outfile_t *out, outfile_t *dump)
+{
+    if ((a->out && outfile_open(out, "msisim", a->out) != 0) ||
+        (a->candump && outfile_open(dump, "msisim", a->candump) != 0)) {
+        outfile_abort(out);
+        return -1;
+    }
+    if (dump->fp) {
+        hal_linux_set_candump(&sim.hal, dump->fp, a->can ? a->can : a->can_name);
+    }
+    if (out->fp) {
+        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status,msdv_z\n",
+              out->fp);
+    }
+    return 0;
+}
+
+/* Step the simulation to the end of the recording, one CSV row per sample
+ * (when out is open), and collect the summary's figures: 0 at the end, -1
+ * on an input error (message in err). */
+static int run(outfile_t *out, run_t *s, char *err, size_t errlen)
+{
+    row_t y;
+    int rc, j;
+    memset(s, 0, sizeof *s);
+    while ((rc = sim_next(&sim, &y, err, errlen)) == 1) {
+        if (s->n == 0) {
+            s->t0 = y.t;
+        } else {
+            double dt = y.t - s->t_prev;
+            if (dt > s->dt_max) s->dt_max = dt;
+            if (dt > 0.015) s->gaps++;
+        }
+        s->t_prev = y.t;
+        for (j = 0; j < 2; j++) {
+            if (y.msi[j] > s->max_msi[j]) s->max_msi[j] = y.msi[j];
+            s->last_msi[j] = y.msi[j];
+        }
+        s->last_msdv = y.msdv;
+        if (y.flags & SVC_FLAG_NO_TILT) s->no_tilt++;
+        if (out->fp) {
+            fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f\n",
+                    y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
+                    y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv);
+        }
+        s->n++;
+    }
+    return rc < 0 ? -1 : 0;
+}
+
+/* The summary (stdout, or stderr when an output is on stdout) and the
+ * warnings (stderr). */
+static void print_summary(const args_t *a, const run_t *s)
+{
+    FILE *summary = (a->out && !strcmp(a->out, "-")) || (a->candump && !strcmp(a->candump, "-"))
+                        ? stderr : stdout;
+    double dur = s->t_prev - s->t0, rate = s->n > 1 ? (double)(s->n - 1) / dur : 0;
+    uint32_t sat = sim.fixed ? svc_saturations(&sim.app.m) + msdv_saturations(&sim.app.msdv) +
+                                   (uint32_t)sim.hal.clamped : 0;
+    fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d\n",
+            s->n, dur, rate, sim.fixed ? "fixed" : "double",
+            a->eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a->eo.hill_n);
+    fprintf(summary, "  model     MSI final   MSI max\n");
+    fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", s->last_msi[0], s->max_msi[0]);
+    fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", s->last_msi[1], s->max_msi[1]);
+    fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", s->last_msdv);
+    if (a->video) {
+        const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
+        long used = sim.fixed ? (long)sim.app.frames : sim.vid.used;
+        long noe = sim.fixed ? (long)sim.app.frames_no_edges : sim.vid.no_edges;
+        int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
+        double last = y4m_frame_time(v, used > 0 ? used - 1 : 0, a->video_t0);
+        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps used, --decimate %d, "
+                "%ld without usable edges\n", used, v->width, v->height,
+                (double)v->fps_num / v->fps_den, a->decimate, noe);
+        if (eof && last < s->t_prev - 0.5) {
+            fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
+                    "recording (%.3f s); theta_vv held its last value\n", last, s->t_prev);
+        }
+    }
+    if (sim.fixed && (a->candump || a->can)) {
+        fprintf(summary, "  CAN: %u frames sent%s%s, %u dropped, base 0x%03X\n",
+                sim.app.tx_sent, a->candump ? " to " : "", a->candump ? a->candump : "",
+                sim.app.tx_dropped, (unsigned)a->can_base);
+    }
+    if (s->n > 1 && (rate < 95.0 || rate > 105.0)) {
+        fprintf(stderr, "msisim: warning: %s is sampled at %.2f Hz; the model takes "
+                "one 10 ms step per sample, so its time axis is scaled by %.3f\n",
+                a->imu, rate, 100.0 / rate);
+    }
+    if (s->gaps) {
+        fprintf(stderr, "msisim: warning: %ld gaps longer than 15 ms between samples "
+                "(largest %.3f s); each still counts as one 10 ms step\n", s->gaps, s->dt_max);
+    }
+    if (s->no_tilt) {
+        fprintf(stderr, "msisim: warning: %ld samples with |f| < 1 m/s^2: gravity "
+                "tilt correction skipped there\n", s->no_tilt);
+    }
+    if (sat) {
+        fprintf(stderr, "msisim: warning: %u fixed-point saturation events "
+                "(inputs beyond the Q formats of docs/model.md)\n", sat);
+    }
+}
+
 int main(int argc, char **argv)
 {
     args_t a;
-    row_t y;
+    run_t s;
     outfile_t out = {0}, dump = {0}; /* OUT.partial until the run succeeded */
     char err[512];
-    double t0 = 0, t_prev = 0, max_msi[2] = {0, 0}, last_msi[2] = {0, 0};
-    double dt_max = 0, last_msdv = 0;
-    long n = 0, gaps = 0, no_tilt = 0;
-    int rc, j;
-    FILE *summary;
+    int rc;
 
     if ((rc = parse_args(argc, argv, &a)) != 0) {
         return rc;
@@ -523,43 +626,12 @@ int main(int argc, char **argv)
     if ((rc = sim_open(&sim, &a)) != 0) {
         return rc;
     }
-    if ((a.out && outfile_open(&out, "msisim", a.out) != 0) ||
-        (a.candump && outfile_open(&dump, "msisim", a.candump) != 0)) {
-        outfile_abort(&out);
+    if (open_outputs(&a, &out, &dump) != 0) {
         sim_close(&sim);
         return EXIT_WRITE;
     }
-    if (dump.fp) {
-        hal_linux_set_candump(&sim.hal, dump.fp, a.can ? a.can : a.can_name);
-    }
-    if (out.fp) {
-        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status,msdv_z\n",
-              out.fp);
-    }
-    while ((rc = sim_next(&sim, &y, err, sizeof err)) == 1) {
-        if (n == 0) {
-            t0 = y.t;
-        } else {
-            double dt = y.t - t_prev;
-            if (dt > dt_max) dt_max = dt;
-            if (dt > 0.015) gaps++;
-        }
-        t_prev = y.t;
-        for (j = 0; j < 2; j++) {
-            if (y.msi[j] > max_msi[j]) max_msi[j] = y.msi[j];
-            last_msi[j] = y.msi[j];
-        }
-        last_msdv = y.msdv;
-        if (y.flags & SVC_FLAG_NO_TILT) no_tilt++;
-        if (out.fp) {
-            fprintf(out.fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f\n",
-                    y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
-                    y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv);
-        }
-        n++;
-    }
-    if (rc < 0 || n == 0) {
-        if (rc < 0) {
+    if ((rc = run(&out, &s, err, sizeof err)) != 0 || s.n == 0) {
+        if (rc != 0) {
             fprintf(stderr, "msisim: %s\n", err);
         } else {
             fprintf(stderr, "msisim: %s: no samples after the header\n", a.imu);
@@ -577,56 +649,7 @@ int main(int argc, char **argv)
         sim_close(&sim);
         return EXIT_WRITE;
     }
-    summary = (a.out && !strcmp(a.out, "-")) || (a.candump && !strcmp(a.candump, "-"))
-                  ? stderr : stdout;
-    {
-        double dur = t_prev - t0, rate = n > 1 ? (double)(n - 1) / dur : 0;
-        uint32_t sat = sim.fixed ? svc_saturations(&sim.app.m) + msdv_saturations(&sim.app.msdv) +
-                                       (uint32_t)sim.hal.clamped : 0;
-        fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d\n",
-                n, dur, rate, sim.fixed ? "fixed" : "double",
-                a.eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a.eo.hill_n);
-        fprintf(summary, "  model     MSI final   MSI max\n");
-        fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", last_msi[0], max_msi[0]);
-        fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", last_msi[1], max_msi[1]);
-        fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", last_msdv);
-        if (a.video) {
-            const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
-            long used = sim.fixed ? (long)sim.app.frames : sim.vid.used;
-            long noe = sim.fixed ? (long)sim.app.frames_no_edges : sim.vid.no_edges;
-            int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
-            double last = y4m_frame_time(v, used > 0 ? used - 1 : 0, a.video_t0);
-            fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps used, --decimate %d, "
-                    "%ld without usable edges\n", used, v->width, v->height,
-                    (double)v->fps_num / v->fps_den, a.decimate, noe);
-            if (eof && last < t_prev - 0.5) {
-                fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
-                        "recording (%.3f s); theta_vv held its last value\n", last, t_prev);
-            }
-        }
-        if (sim.fixed && (a.candump || a.can)) {
-            fprintf(summary, "  CAN: %u frames sent%s%s, %u dropped, base 0x%03X\n",
-                    sim.app.tx_sent, a.candump ? " to " : "", a.candump ? a.candump : "",
-                    sim.app.tx_dropped, (unsigned)a.can_base);
-        }
-        if (n > 1 && (rate < 95.0 || rate > 105.0)) {
-            fprintf(stderr, "msisim: warning: %s is sampled at %.2f Hz; the model takes "
-                    "one 10 ms step per sample, so its time axis is scaled by %.3f\n",
-                    a.imu, rate, 100.0 / rate);
-        }
-        if (gaps) {
-            fprintf(stderr, "msisim: warning: %ld gaps longer than 15 ms between samples "
-                    "(largest %.3f s); each still counts as one 10 ms step\n", gaps, dt_max);
-        }
-        if (no_tilt) {
-            fprintf(stderr, "msisim: warning: %ld samples with |f| < 1 m/s^2: gravity "
-                    "tilt correction skipped there\n", no_tilt);
-        }
-        if (sat) {
-            fprintf(stderr, "msisim: warning: %u fixed-point saturation events "
-                    "(inputs beyond the Q formats of docs/model.md)\n", sat);
-        }
-    }
+    print_summary(&a, &s);
     sim_close(&sim);
     return 0;
 }
