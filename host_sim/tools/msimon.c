@@ -727,121 +727,146 @@ static int parse_args(int argc, char **argv, mon_t *m, const char **path, const 
     return 0;
 }
 
-int main(int argc, char **argv)
+/* Open the input (an interface, standard input or a log file) and tell a
+ * live input from a regular file: 0, or EXIT_INPUT with the message
+ * printed. */
+static int open_input(input_t *in, mon_t *m, const char *path, const char *iface)
 {
-    static input_t in; /* 64 KiB buffer: not on the stack */
-    static mon_t m;
-    const char *path = NULL, *iface = NULL;
-    char line[LINE_MAX_LEN + 1], err[160];
-    candump_rec_t rec;
-    can_frame_t f;
-    struct sigaction sa;
     struct stat st;
-    int rc;
-
-    m.base = MSI_CAN_BASE_DEFAULT;
-    m.timeout_us = 1000000u;
-    rc = parse_args(argc, argv, &m, &path, &iface);
-    if (rc != 0) {
-        return rc;
-    }
-    m.tty = isatty(STDOUT_FILENO);
-
     if (iface != NULL) {
-        if (open_iface(&in, iface) != 0) {
+        if (open_iface(in, iface) != 0) {
             return EXIT_INPUT;
         }
-        m.name = iface;
+        m->name = iface;
     } else if (path == NULL || strcmp(path, "-") == 0) {
-        in.fd = STDIN_FILENO;
-        m.name = "<stdin>";
+        in->fd = STDIN_FILENO;
+        m->name = "<stdin>";
     } else {
-        in.fd = open(path, O_RDONLY);
-        if (in.fd < 0) {
+        in->fd = open(path, O_RDONLY);
+        if (in->fd < 0) {
             fprintf(stderr, "msimon: %s: cannot open: %s\n", path, strerror(errno));
             return EXIT_INPUT;
         }
-        m.name = path;
+        m->name = path;
     }
-    if (!in.is_can) {
-        if (fstat(in.fd, &st) != 0) {
-            fprintf(stderr, "msimon: %s: %s\n", m.name, strerror(errno));
+    if (!in->is_can) {
+        if (fstat(in->fd, &st) != 0) {
+            fprintf(stderr, "msimon: %s: %s\n", m->name, strerror(errno));
             return EXIT_INPUT;
         }
         if (S_ISDIR(st.st_mode)) {
-            fprintf(stderr, "msimon: %s: read error: %s\n", m.name, strerror(EISDIR));
+            fprintf(stderr, "msimon: %s: read error: %s\n", m->name, strerror(EISDIR));
             return EXIT_INPUT;
         }
-        in.live = !S_ISREG(st.st_mode);
+        in->live = !S_ISREG(st.st_mode);
     }
+    return 0;
+}
 
+/* ^C and SIGTERM end the monitor (with its summary) instead of killing it. */
+static void catch_signals(void)
+{
+    struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal; /* no SA_RESTART: poll() returns on ^C */
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+}
 
+/* Read frames until the end of the input or a signal, checking them and
+ * the silences, redrawing the live view: 0, or EXIT_INPUT with the message
+ * printed. */
+static int monitor(input_t *in, mon_t *m)
+{
+    char line[LINE_MAX_LEN + 1], err[160];
+    candump_rec_t rec;
+    can_frame_t f;
+    int rc;
+    m->ours_mono = mono_us();
+    while (!stop_flag) {
+        uint64_t now, t;
+        if (in->is_can) {
+            rc = next_can(in, &f, err, sizeof err);
+        } else {
+            rc = next_line(in, line, err, sizeof err);
+        }
+        if (rc == 0) {
+            break;
+        }
+        if (rc == -1) {
+            if (in->is_can) {
+                fprintf(stderr, "msimon: %s: %s\n", m->name, err);
+            } else {
+                fprintf(stderr, "msimon: %s:%ld: %s\n", m->name, in->line, err);
+            }
+            return EXIT_INPUT;
+        }
+        if (rc == 1) {
+            if (in->is_can) {
+                t = real_us();
+            } else {
+                if (candump_parse(line, &rec, err, sizeof err) != 0) {
+                    fprintf(stderr, "msimon: %s:%ld: %s\n", m->name, in->line, err);
+                    return EXIT_INPUT;
+                }
+                t = rec.t_us;
+                f = rec.f;
+            }
+            frame(m, t, &f);
+        }
+        now = mono_us();
+        if (in->live && !m->silent && now - m->ours_mono > m->timeout_us) {
+            wall_silence(m);
+        }
+        if (m->tty && !m->csv && m->dirty && now - m->drawn_mono >= REFRESH_US) {
+            draw(m, m->silent);
+        }
+        if (rc == -2) { /* nothing complete to read: sleep until input or a deadline */
+            uint64_t wait = UINT64_MAX;
+            if (!m->silent) {
+                uint64_t due = m->ours_mono + m->timeout_us + 1000u;
+                wait = due > now ? due - now : 0;
+            }
+            if (m->tty && !m->csv && m->dirty) {
+                uint64_t due = m->drawn_mono + REFRESH_US;
+                uint64_t w2 = due > now ? due - now : 0;
+                wait = w2 < wait ? w2 : wait;
+            }
+            if (wait_input(in, wait) < 0) {
+                fprintf(stderr, "msimon: %s: poll: %s\n", m->name, strerror(errno));
+                return EXIT_INPUT;
+            }
+        }
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static input_t in; /* 64 KiB buffer: not on the stack */
+    static mon_t m;
+    const char *path = NULL, *iface = NULL;
+    int rc;
+
+    m.base = MSI_CAN_BASE_DEFAULT;
+    m.timeout_us = 1000000u;
+    if ((rc = parse_args(argc, argv, &m, &path, &iface)) != 0) {
+        return rc;
+    }
+    m.tty = isatty(STDOUT_FILENO);
+    if ((rc = open_input(&in, &m, path, iface)) != 0) {
+        return rc;
+    }
+    catch_signals();
     if (m.csv) {
         printf("t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status,msdv_z\n");
     }
     if (in.live && !m.tty) {
         setvbuf(stdout, NULL, _IOLBF, 0); /* a pipe of a live bus: line by line */
     }
-    m.ours_mono = mono_us();
-    while (!stop_flag) {
-        uint64_t now, t;
-        if (in.is_can) {
-            rc = next_can(&in, &f, err, sizeof err);
-        } else {
-            rc = next_line(&in, line, err, sizeof err);
-        }
-        if (rc == 0) {
-            break;
-        }
-        if (rc == -1) {
-            if (in.is_can) {
-                fprintf(stderr, "msimon: %s: %s\n", m.name, err);
-            } else {
-                fprintf(stderr, "msimon: %s:%ld: %s\n", m.name, in.line, err);
-            }
-            return EXIT_INPUT;
-        }
-        if (rc == 1) {
-            if (in.is_can) {
-                t = real_us();
-            } else {
-                if (candump_parse(line, &rec, err, sizeof err) != 0) {
-                    fprintf(stderr, "msimon: %s:%ld: %s\n", m.name, in.line, err);
-                    return EXIT_INPUT;
-                }
-                t = rec.t_us;
-                f = rec.f;
-            }
-            frame(&m, t, &f);
-        }
-        now = mono_us();
-        if (in.live && !m.silent && now - m.ours_mono > m.timeout_us) {
-            wall_silence(&m);
-        }
-        if (m.tty && !m.csv && m.dirty && now - m.drawn_mono >= REFRESH_US) {
-            draw(&m, m.silent);
-        }
-        if (rc == -2) { /* nothing complete to read: sleep until input or a deadline */
-            uint64_t wait = UINT64_MAX;
-            if (!m.silent) {
-                uint64_t due = m.ours_mono + m.timeout_us + 1000u;
-                wait = due > now ? due - now : 0;
-            }
-            if (m.tty && !m.csv && m.dirty) {
-                uint64_t due = m.drawn_mono + REFRESH_US;
-                uint64_t w2 = due > now ? due - now : 0;
-                wait = w2 < wait ? w2 : wait;
-            }
-            if (wait_input(&in, wait) < 0) {
-                fprintf(stderr, "msimon: %s: poll: %s\n", m.name, strerror(errno));
-                return EXIT_INPUT;
-            }
-        }
+    if ((rc = monitor(&in, &m)) != 0) {
+        return rc;
     }
     if (m.tty && !m.csv) {
         draw(&m, 0);
