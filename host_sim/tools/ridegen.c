@@ -306,19 +306,27 @@ static int parse_num(const char *s, double lo, double hi, double *out)
     return 0;
 }
 
-int main(int argc, char **argv)
-{
-    int cond = -1, width = 320, height = 128, fps = 30, no_video = 0, i;
-    double minutes = 25, drive_min = 20, v;
-    uint64_t seed = 1;
-    const char *imu_path = NULL, *video_path = NULL;
-    ride_t r;
-    FILE *fi, *fv = NULL;
-    long n, k, nframes;
-    double max_v = 0, max_a = 0;
-    long left = 0, right = 0;
-    uint8_t *img = NULL, *room = NULL;
+/* The command line. */
+typedef struct {
+    int cond, width, height, fps;
+    double minutes, drive_min;
+    uint64_t seed;
+    const char *imu_path, *video_path; /* video_path NULL: no video */
+} opts_t;
 
+/* Parse the command line into o: 0, or the exit status (usage printed). */
+static int parse_args(int argc, char **argv, opts_t *o)
+{
+    int no_video = 0, i;
+    double v;
+    o->cond = -1;
+    o->width = 320;
+    o->height = 128;
+    o->fps = 30;
+    o->minutes = 25;
+    o->drive_min = 20;
+    o->seed = 1;
+    o->imu_path = o->video_path = NULL;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -328,7 +336,7 @@ int main(int argc, char **argv)
         }
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             usage(NULL);
-            return 0;
+            exit(0);
         }
         if (!val) {
             return usage("missing value or unknown option");
@@ -336,24 +344,24 @@ int main(int argc, char **argv)
         i++;
         if (!strcmp(a, "--condition")) {
             if (!strcmp(val, "LAD")) {
-                cond = LAD;
+                o->cond = LAD;
             } else if (!strcmp(val, "WAD")) {
-                cond = WAD;
+                o->cond = WAD;
             } else {
                 return usage("--condition must be LAD or WAD");
             }
         } else if (!strcmp(a, "--minutes")) {
-            if (parse_num(val, 1.0 / 6000, 1e4, &minutes)) {
+            if (parse_num(val, 1.0 / 6000, 1e4, &o->minutes)) {
                 return usage("bad --minutes");
             }
         } else if (!strcmp(a, "--drive-minutes")) {
-            if (parse_num(val, 0, 1e4, &drive_min)) {
+            if (parse_num(val, 0, 1e4, &o->drive_min)) {
                 return usage("bad --drive-minutes");
             }
         } else if (!strcmp(a, "--seed")) {
             char *end;
             errno = 0;
-            seed = strtoull(val, &end, 10);
+            o->seed = strtoull(val, &end, 10);
             if (errno || end == val || *end || val[0] == '-') {
                 return usage("bad --seed");
             }
@@ -364,136 +372,185 @@ int main(int argc, char **argv)
                 return usage("bad --width, --height or --fps");
             }
             if (a[2] == 'w') {
-                width = (int)v;
+                o->width = (int)v;
             } else if (a[2] == 'h') {
-                height = (int)v;
+                o->height = (int)v;
             } else {
-                fps = (int)v;
+                o->fps = (int)v;
             }
         } else if (!strcmp(a, "--imu")) {
-            imu_path = val;
+            o->imu_path = val;
         } else if (!strcmp(a, "--video")) {
-            video_path = val;
+            o->video_path = val;
         } else {
             return usage("unknown option");
         }
     }
-    if (cond < 0) {
+    if (o->cond < 0) {
         return usage("--condition is required");
     }
-    if (!imu_path) {
+    if (!o->imu_path) {
         return usage("--imu is required");
     }
     if (no_video) {
-        video_path = NULL;
+        o->video_path = NULL;
     }
-    if (!strcmp(imu_path, "-") && video_path && !strcmp(video_path, "-")) {
+    if (!strcmp(o->imu_path, "-") && o->video_path && !strcmp(o->video_path, "-")) {
         return usage("--imu - and --video - cannot both use standard output");
     }
-    ride_init(&r, cond, minutes * 60.0, drive_min * 60.0, seed);
+    return 0;
+}
 
-    if (outfile_open(&imu_out, "ridegen", imu_path) != 0) {
-        return 3;
-    }
-    fi = imu_out.fp;
-    n = (long)floor(r.total_s / IMU_DT + 0.5);
+/* What the summary and the limit check need. */
+typedef struct {
+    double max_v, max_a; /* m/s, m/s^2 */
+    long left, right;    /* completed half turns */
+} ride_stats_t;
+
+/* Write the IMU CSV (finished, not yet committed) and measure the ride:
+ * 0, or -1 with the message printed. */
+static int write_imu(ride_t *r, ride_stats_t *st)
+{
+    long n, k;
+    FILE *fi = imu_out.fp;
+    n = (long)floor(r->total_s / IMU_DT + 0.5);
     fprintf(fi, "t,ax,ay,az,wx,wy,wz\n");
     for (k = 0; k < n; k++) {
         double t = k * IMU_DT, f[3], w[3], sp, al, kap, psi, a;
-        imu_sample(&r, t, f, w);
-        sp = speed(&r, t);
-        path_at(arclen(&r, t), &kap, &psi);
-        al = accel_long(&r, t);
+        imu_sample(r, t, f, w);
+        sp = speed(r, t);
+        path_at(arclen(r, t), &kap, &psi);
+        al = accel_long(r, t);
         a = sqrt(al * al + sp * sp * kap * sp * sp * kap);
-        if (sp > max_v) {
-            max_v = sp;
+        if (sp > st->max_v) {
+            st->max_v = sp;
         }
-        if (a > max_a) {
-            max_a = a;
+        if (a > st->max_a) {
+            st->max_a = a;
         }
         fprintf(fi, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, f[0], f[1],
                 f[2], w[0], w[1], w[2]);
     }
     if (outfile_finish(&imu_out) != 0) {
-        return write_failed();
+        return -1;
     }
     {
         double tend = n > 0 ? (n - 1) * IMU_DT : 0;
-        long segs = (long)floor(arclen(&r, tend) / (PI * TURN_R)), j;
+        long segs = (long)floor(arclen(r, tend) / (PI * TURN_R)), j;
         for (j = 0; j < segs; j++) {
             if (seg_sign(j) > 0) {
-                left++;
+                st->left++;
             } else {
-                right++;
+                st->right++;
             }
         }
     }
-    if (max_v > V_MAX + 1e-9 || max_a > A_MAX + 1e-9) {
+    return 0;
+}
+
+/* Render one frame at time t into img (room[] as scratch for WAD): 0 or -1. */
+static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img, uint8_t *room)
+{
+    int width = so->width, room_rows = (int)floor(WAD_ROOM_FRAC * so->height + 0.5);
+    double pan, tg = true_theta_g(r, t, &pan);
+    so->kind = SCENE_ROOM;
+    so->theta_g = tg;
+    so->shift = -WALL_D * pan;
+    if (scene_render(so, r->cond == WAD ? room : img, (size_t)width)) {
+        return -1;
+    }
+    if (r->cond == WAD) {
+        so->kind = SCENE_TABLET;
+        so->theta_g = 90.0;
+        so->shift = 0;
+        if (scene_render(so, img, (size_t)width)) {
+            return -1;
+        }
+        memcpy(img, room, (size_t)room_rows * (size_t)width);
+    }
+    return 0;
+}
+
+/* Open and write the video (finished, not yet committed): 0, or -1 with
+ * the message printed. */
+static int write_video(const ride_t *r, const opts_t *o)
+{
+    scene_opts_t so;
+    size_t npix = (size_t)o->width * (size_t)o->height;
+    uint8_t *img, *room;
+    long k, nframes;
+    int rc = 0;
+    FILE *fv;
+    if (outfile_open(&video_out, "ridegen", o->video_path) != 0) {
+        return -1;
+    }
+    fv = video_out.fp;
+    img = malloc(npix);
+    room = malloc(npix);
+    if (!img || !room) {
+        fprintf(stderr, "ridegen: out of memory\n");
+        free(img);
+        free(room);
+        return -1;
+    }
+    fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", o->width, o->height, o->fps);
+    nframes = (long)ceil(r->total_s * o->fps - 1e-9);
+    scene_opts_default(&so);
+    so.width = o->width;
+    so.height = o->height;
+    so.seed = o->seed;
+    for (k = 0; k < nframes && rc == 0; k++) {
+        if (render_frame(r, &so, (double)k / o->fps, img, room) != 0) {
+            fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
+            rc = -1;
+        } else if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
+            fprintf(stderr, "ridegen: %s: write error at frame %ld: %s\n", o->video_path, k,
+                    strerror(errno));
+            rc = -1;
+        }
+    }
+    free(img);
+    free(room);
+    if (rc == 0 && outfile_finish(&video_out) != 0) {
+        rc = -1;
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    ride_t r;
+    ride_stats_t st = {0, 0, 0, 0};
+    int rc;
+
+    if ((rc = parse_args(argc, argv, &o)) != 0) {
+        return rc;
+    }
+    ride_init(&r, o.cond, o.minutes * 60.0, o.drive_min * 60.0, o.seed);
+    if (outfile_open(&imu_out, "ridegen", o.imu_path) != 0) {
+        return 3;
+    }
+    if (write_imu(&r, &st) != 0) {
+        return write_failed();
+    }
+    if (st.max_v > V_MAX + 1e-9 || st.max_a > A_MAX + 1e-9) {
         fprintf(stderr, "ridegen: limit violated: speed %.3f m/s, |a| %.3f m/s^2\n",
-                max_v, max_a);
+                st.max_v, st.max_a);
         outfile_abort(&imu_out);
         return 1;
     }
-
-    if (video_path) {
-        scene_opts_t so;
-        size_t npix = (size_t)width * (size_t)height;
-        int room_rows = (int)floor(WAD_ROOM_FRAC * height + 0.5);
-        if (outfile_open(&video_out, "ridegen", video_path) != 0) {
-            return write_failed();
-        }
-        fv = video_out.fp;
-        img = malloc(npix);
-        room = malloc(npix);
-        if (!img || !room) {
-            fprintf(stderr, "ridegen: out of memory\n");
-            return write_failed();
-        }
-        fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", width, height,
-                fps);
-        nframes = (long)ceil(r.total_s * fps - 1e-9);
-        scene_opts_default(&so);
-        so.width = width;
-        so.height = height;
-        so.seed = seed;
-        for (k = 0; k < nframes; k++) {
-            double t = (double)k / fps, pan, tg = true_theta_g(&r, t, &pan);
-            so.kind = SCENE_ROOM;
-            so.theta_g = tg;
-            so.shift = -WALL_D * pan;
-            if (scene_render(&so, cond == WAD ? room : img, (size_t)width)) {
-                fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
-                return write_failed();
-            }
-            if (cond == WAD) {
-                so.kind = SCENE_TABLET;
-                so.theta_g = 90.0;
-                so.shift = 0;
-                if (scene_render(&so, img, (size_t)width)) {
-                    fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
-                    return write_failed();
-                }
-                memcpy(img, room, (size_t)room_rows * (size_t)width);
-            }
-            if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
-                fprintf(stderr, "ridegen: %s: write error at frame %ld: %s\n",
-                        video_path, k, strerror(errno));
-                return write_failed();
-            }
-        }
-        if (outfile_finish(&video_out) != 0) {
-            return write_failed();
-        }
-        free(img);
-        free(room);
+    if (o.video_path && write_video(&r, &o) != 0) {
+        return write_failed();
     }
+    /* both complete before either is renamed */
     if (outfile_commit(&imu_out) != 0 || outfile_commit(&video_out) != 0) {
         return write_failed();
     }
     fprintf(stderr,
             "ridegen: %s %.2f min (drive %.2f min), max speed %.3f m/s, "
             "max |a| %.3f m/s^2, half turns left %ld right %ld\n",
-            cond == WAD ? "WAD" : "LAD", minutes, drive_min, max_v, max_a,
-            left, right);
+            o.cond == WAD ? "WAD" : "LAD", o.minutes, o.drive_min, st.max_v, st.max_a,
+            st.left, st.right);
     return 0;
 }
