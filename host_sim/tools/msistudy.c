@@ -281,41 +281,55 @@ static void print_anova(const char *what, const double *lad, const double *wad, 
     }
 }
 
-int main(int argc, char **argv)
-{
-    const char *manifest = NULL, *msisim = NULL;
-    char self[1024], tmpl[] = "/tmp/msistudyXXXXXX", kbuf[8] = "2";
-    int jobs = 2, i, running = 0, next = 0, done = 0, failed = 0, rc;
-    double lad[MAXP], wad[MAXP], rl[MAXP], rw[MAXP];
-    int grp[MAXP];
+/* The command line. */
+typedef struct {
+    const char *manifest, *msisim;
+    char self[1024]; /* default msisim: next to this program */
+    char kbuf[8];    /* --decimate, passed on as given */
+    int jobs;
+} opts_t;
 
+/* Parse the command line into o: 0, or the exit status (message printed). */
+static int parse_args(int argc, char **argv, opts_t *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->jobs = 2;
+    snprintf(o->kbuf, sizeof o->kbuf, "2");
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
             puts("usage: msistudy [-j N] [--msisim PATH] [--decimate K] MANIFEST.csv\n"
                  "MANIFEST: participant,group,condition,imu,video,misc (see the source header\n"
                  "or docs/study.md). Exit: 0 ok, 1 a trial failed, 2 usage, 3 bad manifest.");
-            return 0;
+            exit(0);
         } else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
-            jobs = atoi(argv[++i]);
-            if (jobs < 1 || jobs > 64) return fail(2, "-j %s: need 1..64%s", argv[i], "");
+            o->jobs = atoi(argv[++i]);
+            if (o->jobs < 1 || o->jobs > 64) return fail(2, "-j %s: need 1..64%s", argv[i], "");
         } else if (!strcmp(argv[i], "--msisim") && i + 1 < argc) {
-            msisim = argv[++i];
+            o->msisim = argv[++i];
         } else if (!strcmp(argv[i], "--decimate") && i + 1 < argc) {
-            snprintf(kbuf, sizeof kbuf, "%s", argv[++i]);
+            snprintf(o->kbuf, sizeof o->kbuf, "%s", argv[++i]);
         } else if (argv[i][0] == '-') {
             return fail(2, "unknown option %s%s", argv[i], "");
-        } else if (!manifest) {
-            manifest = argv[i];
+        } else if (!o->manifest) {
+            o->manifest = argv[i];
         } else {
             return fail(2, "unexpected argument %s%s", argv[i], "");
         }
     }
-    if (!manifest) return fail(2, "usage: msistudy [-j N] MANIFEST.csv%s%s", "", "");
-    if (!msisim) {
+    if (!o->manifest) return fail(2, "usage: msistudy [-j N] MANIFEST.csv%s%s", "", "");
+    if (!o->msisim) {
         const char *sl = strrchr(argv[0], '/');
-        snprintf(self, sizeof self, "%.*smsisim", sl ? (int)(sl - argv[0] + 1) : 0, argv[0]);
-        msisim = self;
+        snprintf(o->self, sizeof o->self, "%.*smsisim", sl ? (int)(sl - argv[0] + 1) : 0, argv[0]);
+        o->msisim = o->self;
     }
+    return 0;
+}
+
+/* Read and check the manifest, the pairs and the MISC files: 0 or 3. */
+static int load_study(const char *manifest)
+{
+    int rc, i;
     if ((rc = read_manifest(manifest)) != 0 || (rc = pair_up(manifest)) != 0) return rc;
     for (i = 0; i < ntr; i++) {
         if (*tr[i].misc && read_misc(&tr[i]) != 0) {
@@ -324,55 +338,80 @@ int main(int argc, char **argv)
             return fail(3, "%s: bad MISC file (need a column \"misc\" of values 0..10): %s", tr[i].misc, ln);
         }
     }
+    return 0;
+}
+
+/* Start msisim on trial t (child process, output to t->out): 0 or -1. */
+static int start_trial(const opts_t *o, trial_t *t)
+{
+    pid_t p = fork();
+    if (p == 0) {
+        const char *av[12];
+        int k = 0;
+        av[k++] = o->msisim; av[k++] = "--imu"; av[k++] = t->imu;
+        if (*t->video) { av[k++] = "--video"; av[k++] = t->video; av[k++] = "--decimate"; av[k++] = o->kbuf; }
+        av[k++] = "--out"; av[k++] = t->out; av[k] = NULL;
+        freopen("/dev/null", "w", stdout);
+        execv(o->msisim, (char *const *)av);
+        fprintf(stderr, "msistudy: cannot run %s: %s\n", o->msisim, strerror(errno));
+        _exit(127);
+    }
+    if (p < 0) return -1;
+    t->pid = p;
+    return 0;
+}
+
+/* Wait for one child and read its trial's results; 1 if it failed. */
+static int reap_trial(const char *manifest)
+{
+    int st, i, failed = 0;
+    pid_t p = wait(&st);
+    for (i = 0; i < ntr; i++) {
+        if (tr[i].pid == p) {
+            tr[i].pid = 0;
+            if (!WIFEXITED(st) || WEXITSTATUS(st) != 0 || read_result(&tr[i]) != 0) {
+                char ln[16];
+                snprintf(ln, sizeof ln, "%d", tr[i].line);
+                fprintf(stderr, "\nmsistudy: %s:%s: trial %s %s failed (msisim exit %d)\n", manifest,
+                        ln, tr[i].participant, tr[i].cond ? "WAD" : "LAD",
+                        WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+                failed++;
+            }
+        }
+    }
+    return failed;
+}
+
+/* Run every trial, up to -j at a time, with the progress bar: 0, or 1
+ * when a trial failed (message printed). */
+static int run_trials(const opts_t *o)
+{
+    char tmpl[] = "/tmp/msistudyXXXXXX";
+    int i, running = 0, next = 0, done = 0, failed = 0;
     if (!mkdtemp(tmpl)) return fail(1, "mkdtemp: %s%s", strerror(errno), "");
     for (i = 0; i < ntr; i++) snprintf(tr[i].out, sizeof tr[i].out, "%s/trial%03d.csv", tmpl, i);
 
     progress(0, ntr);
     while (done < ntr) {
-        while (running < jobs && next < ntr) {
-            trial_t *t = &tr[next];
-            pid_t p = fork();
-            if (p == 0) {
-                const char *av[12];
-                int k = 0;
-                av[k++] = msisim; av[k++] = "--imu"; av[k++] = t->imu;
-                if (*t->video) { av[k++] = "--video"; av[k++] = t->video; av[k++] = "--decimate"; av[k++] = kbuf; }
-                av[k++] = "--out"; av[k++] = t->out; av[k] = NULL;
-                freopen("/dev/null", "w", stdout);
-                execv(msisim, (char *const *)av);
-                fprintf(stderr, "msistudy: cannot run %s: %s\n", msisim, strerror(errno));
-                _exit(127);
-            }
-            if (p < 0) return fail(1, "fork: %s%s", strerror(errno), "");
-            t->pid = p;
+        while (running < o->jobs && next < ntr) {
+            if (start_trial(o, &tr[next]) != 0) return fail(1, "fork: %s%s", strerror(errno), "");
             next++;
             running++;
         }
-        {
-            int st;
-            pid_t p = wait(&st);
-            for (i = 0; i < ntr; i++) {
-                if (tr[i].pid == p) {
-                    tr[i].pid = 0;
-                    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0 || read_result(&tr[i]) != 0) {
-                        char ln[16];
-                        snprintf(ln, sizeof ln, "%d", tr[i].line);
-                        fprintf(stderr, "\nmsistudy: %s:%s: trial %s %s failed (msisim exit %d)\n", manifest,
-                                ln, tr[i].participant, tr[i].cond ? "WAD" : "LAD",
-                                WIFEXITED(st) ? WEXITSTATUS(st) : -1);
-                        failed++;
-                    }
-                }
-            }
-            running--;
-            done++;
-            progress(done, ntr);
-        }
+        failed += reap_trial(o->manifest);
+        running--;
+        done++;
+        progress(done, ntr);
     }
     for (i = 0; i < ntr; i++) remove(tr[i].out);
     rmdir(tmpl);
-    if (failed) return 1;
+    return failed ? 1 : 0;
+}
 
+/* Mean and max MSI and r of every trial. */
+static void print_trials(void)
+{
+    int i;
     printf("Per trial\n  %-12s %-9s %-4s %10s %10s %10s %10s %8s\n", "participant", "group", "cond",
            "mean SVC", "max SVC", "mean VV", "max VV", "r");
     for (i = 0; i < ntr; i++) {
@@ -381,58 +420,81 @@ int main(int argc, char **argv)
                t->group ? "WAD->LAD" : "LAD->WAD", t->cond ? "WAD" : "LAD", t->msi_mean[0], t->msi_max[0],
                t->msi_mean[1], t->msi_max[1], t->r);
     }
+}
+
+/* The four ANOVAs: mean and max MSI of each model. */
+static void print_anovas(void)
+{
+    static const char *what[4] = {"mean MSI, 6 DoF SVC", "max MSI, 6 DoF SVC",
+                                  "mean MSI, 6 DoF SVC-VV", "max MSI, 6 DoF SVC-VV"};
+    double lad[MAXP], wad[MAXP];
+    int grp[MAXP], i, w;
     for (i = 0; i < np; i++) grp[i] = tr[pl[i]].group;
-    {
-        static const char *what[4] = {"mean MSI, 6 DoF SVC", "max MSI, 6 DoF SVC",
-                                      "mean MSI, 6 DoF SVC-VV", "max MSI, 6 DoF SVC-VV"};
-        int w;
-        for (w = 0; w < 4; w++) {
-            int model = w / 2, mx = w % 2;
-            for (i = 0; i < np; i++) {
-                lad[i] = mx ? tr[pl[i]].msi_max[model] : tr[pl[i]].msi_mean[model];
-                wad[i] = mx ? tr[pw[i]].msi_max[model] : tr[pw[i]].msi_mean[model];
-            }
-            print_anova(what[w], lad, wad, grp);
-        }
-    }
-    {
-        stats_t_result_t t;
+    for (w = 0; w < 4; w++) {
+        int model = w / 2, mx = w % 2;
         for (i = 0; i < np; i++) {
-            rl[i] = tr[pl[i]].r;
-            rw[i] = tr[pw[i]].r;
+            lad[i] = mx ? tr[pl[i]].msi_max[model] : tr[pl[i]].msi_mean[model];
+            wad[i] = mx ? tr[pw[i]].msi_max[model] : tr[pw[i]].msi_mean[model];
         }
-        if (stats_paired_t(rl, rw, (size_t)np, &t) == 0) {
-            printf("\nPaired t-test of r(theta_vv, theta_g), LAD vs WAD: mean difference %.4f, t(%.0f) = %.4f, "
-                   "p = %.4g (two-sided)%s\n", t.mean_diff, t.df, t.t, t.p, t.p < 0.05 ? " *" : "");
-        } else {
-            printf("\nPaired t-test of r: not available (r needs video with varying theta_vv in every trial)\n");
-        }
+        print_anova(what[w], lad, wad, grp);
     }
-    {
-        int all = 1;
-        for (i = 0; i < ntr; i++) all = all && tr[i].have_misc;
-        if (all) {
-            double ml[MAXP], mw[MAXP], sl[MAXP], sw[MAXP];
-            int ex[MAXP], k, model;
-            for (k = 0; k < 2; k++) {
-                for (model = 0; model < 2; model++) {
-                    stats_confusion_t c;
-                    for (i = 0; i < np; i++) {
-                        const trial_t *a = &tr[pl[i]], *b = &tr[pw[i]];
-                        ml[i] = k ? a->misc_max : a->misc_mean;
-                        mw[i] = k ? b->misc_max : b->misc_mean;
-                        sl[i] = k ? a->msi_max[model] : a->msi_mean[model];
-                        sw[i] = k ? b->msi_max[model] : b->msi_mean[model];
-                        ex[i] = a->misc_all_zero && b->misc_all_zero;
-                    }
-                    stats_confusion(ml, mw, sl, sw, ex, (size_t)np, &c);
-                    printf("%sMSI vs MISC (%s, %s; positive = LAD < WAD; %u used): TP %u FP %u FN %u TN %u, "
-                           "accuracy %.3f precision %.3f recall %.3f F1 %.3f\n", k || model ? "" : "\n",
-                           k ? "max" : "mean", model ? "SVC-VV" : "SVC", c.n_used, c.tp, c.fp, c.fn, c.tn,
-                           c.accuracy, c.precision, c.recall, c.f1);
-                }
+}
+
+/* Paired t-test of r(theta_vv, theta_g), LAD vs WAD. */
+static void print_ttest(void)
+{
+    double rl[MAXP], rw[MAXP];
+    stats_t_result_t t;
+    int i;
+    for (i = 0; i < np; i++) {
+        rl[i] = tr[pl[i]].r;
+        rw[i] = tr[pw[i]].r;
+    }
+    if (stats_paired_t(rl, rw, (size_t)np, &t) == 0) {
+        printf("\nPaired t-test of r(theta_vv, theta_g), LAD vs WAD: mean difference %.4f, t(%.0f) = %.4f, "
+               "p = %.4g (two-sided)%s\n", t.mean_diff, t.df, t.t, t.p, t.p < 0.05 ? " *" : "");
+    } else {
+        printf("\nPaired t-test of r: not available (r needs video with varying theta_vv in every trial)\n");
+    }
+}
+
+/* With MISC for every trial: MSI against MISC, confusion matrices. */
+static void print_misc(void)
+{
+    double ml[MAXP], mw[MAXP], sl[MAXP], sw[MAXP];
+    int ex[MAXP], k, model, i, all = 1;
+    for (i = 0; i < ntr; i++) all = all && tr[i].have_misc;
+    if (!all) return;
+    for (k = 0; k < 2; k++) {
+        for (model = 0; model < 2; model++) {
+            stats_confusion_t c;
+            for (i = 0; i < np; i++) {
+                const trial_t *a = &tr[pl[i]], *b = &tr[pw[i]];
+                ml[i] = k ? a->misc_max : a->misc_mean;
+                mw[i] = k ? b->misc_max : b->misc_mean;
+                sl[i] = k ? a->msi_max[model] : a->msi_mean[model];
+                sw[i] = k ? b->msi_max[model] : b->msi_mean[model];
+                ex[i] = a->misc_all_zero && b->misc_all_zero;
             }
+            stats_confusion(ml, mw, sl, sw, ex, (size_t)np, &c);
+            printf("%sMSI vs MISC (%s, %s; positive = LAD < WAD; %u used): TP %u FP %u FN %u TN %u, "
+                   "accuracy %.3f precision %.3f recall %.3f F1 %.3f\n", k || model ? "" : "\n",
+                   k ? "max" : "mean", model ? "SVC-VV" : "SVC", c.n_used, c.tp, c.fp, c.fn, c.tn,
+                   c.accuracy, c.precision, c.recall, c.f1);
         }
     }
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    int rc;
+    if ((rc = parse_args(argc, argv, &o)) != 0) return rc;
+    if ((rc = load_study(o.manifest)) != 0) return rc;
+    if ((rc = run_trials(&o)) != 0) return rc;
+    print_trials();
+    print_anovas();
+    print_ttest();
+    print_misc();
     return 0;
 }
