@@ -40,7 +40,8 @@
  *
  * Output files are written as FILE.partial and renamed to FILE only when
  * both (IMU and video) are complete; on any failure the .partial files are
- * removed and an earlier FILE is left unchanged. Exit status: 0 ok,
+ * removed and an earlier FILE is left unchanged (io/outfile.h; FILE "-" is
+ * standard output, for one of the two). Exit status: 0 ok,
  * 1 a speed/acceleration limit was violated, 2 usage error, 3 an output
  * could not be written.
  */
