@@ -33,7 +33,6 @@
 #include "../io/cli.h"
 
 #define EXIT_PROBLEM 1
-#define EXIT_USAGE CLI_EXIT_USAGE
 #define EXIT_INPUT 3
 
 /* DBC ranges, as checked by msi_can_decode() (can_msi.c keeps its own). */
@@ -108,7 +107,7 @@ static void usage(FILE *o)
         o);
 }
 
-/* "msimon: MESSAGE" and the --help hint on stderr; returns EXIT_USAGE. */
+/* "msimon: MESSAGE" and the --help hint on stderr; returns 2 (usage). */
 #define usage_error(...) cli_usage_error("msimon", __VA_ARGS__)
 
 /* ---- formatting ---------------------------------------------------------- */

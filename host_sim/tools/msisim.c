@@ -642,8 +642,9 @@ int main(int argc, char **argv)
         return EXIT_INPUT;
     }
     /* both complete before either is renamed: a failure leaves neither */
-    if ((outfile_finish(&out) != 0) | (outfile_finish(&dump) != 0) ||
-        outfile_commit(&out) != 0 || outfile_commit(&dump) != 0) {
+    rc = outfile_finish(&out) != 0;
+    rc |= outfile_finish(&dump) != 0; /* finished (or failed) whatever the first did */
+    if (rc || outfile_commit(&out) != 0 || outfile_commit(&dump) != 0) {
         outfile_abort(&out);
         outfile_abort(&dump);
         sim_close(&sim);
