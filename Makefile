@@ -230,9 +230,11 @@ test-build: $(TOOLS) $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $
 # deps first and alone, then the build with both cores, then the tests
 test:
 	@$(MAKE) --no-print-directory deps
-	@echo "test: building (make -j$(TEST_JOBS) test-build)"
-	@$(MAKE) --no-print-directory -j$(TEST_JOBS) test-build >build/test-build.log 2>&1 \
-	    || { tail -n 40 build/test-build.log; echo "test: build failed (build/test-build.log)"; exit 1; }
+	@echo "test: building (make -j$(TEST_JOBS) test-build, log in build/test-build.log)"
+	@mkdir -p build; t0=$$(date +%s); \
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) test-build >build/test-build.log 2>&1 \
+	    || { tail -n 40 build/test-build.log; echo "test: build failed (build/test-build.log)"; exit 1; }; \
+	echo "test: built in $$(( $$(date +%s) - t0 )) s"
 	@tests/run.sh -j $(TEST_JOBS) $(TEST_ORDER)
 
 DEMO_DIR := build/demo

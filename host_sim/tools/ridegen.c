@@ -1,6 +1,6 @@
 /*
  * ridegen: synthetic ride of the paper's study (host only). Writes a head
- * IMU recording (CSV, INTERFACES.md section 2) and optionally a head-camera
+ * IMU recording (CSV, docs/interfaces.md section 2) and optionally a head-camera
  * video (Y4M Cmono, section 3) for the LAD or WAD riding condition.
  *
  * Path. Four rotation centres C0..C3 on a line, 2.5 m apart (X = 0, 2.5,
@@ -25,7 +25,7 @@
  * longitudinal acceleration (2 deg per m/s^2, 0.2 s lag), seeded smooth
  * random roll/pitch/yaw (sum of sinusoids) and occasional glances (yaw);
  * WAD adds a constant pitch down of 35 deg (looking at the tablet), smaller
- * glances. IMU at 100 Hz: w = body rate of the head attitude, f = R^T (a +
+ * glances (the head model and IMU shared with synthride: sim/head.h). IMU at 100 Hz: w = body rate of the head attitude, f = R^T (a +
  * g_up), white noise (0.03 m/s^2, 0.004 rad/s) and a seeded constant bias.
  *
  * Video (frame i at t = i / fps). LAD: SCENE_ROOM at the true theta_g =
@@ -40,7 +40,8 @@
  *
  * Output files are written as FILE.partial and renamed to FILE only when
  * both (IMU and video) are complete; on any failure the .partial files are
- * removed and an earlier FILE is left unchanged. Exit status: 0 ok,
+ * removed and an earlier FILE is left unchanged (io/outfile.h; FILE "-" is
+ * standard output, for one of the two). Exit status: 0 ok,
  * 1 a speed/acceleration limit was violated, 2 usage error, 3 an output
  * could not be written.
  */
@@ -51,8 +52,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../sim/kinematics.h"
-#include "../sim/rng.h"
+#include "../io/outfile.h"
+#include "../sim/head.h"
 #include "../ref/svc_ref.h"
 #include "../sim/scene.h"
 
@@ -77,7 +78,8 @@ static const int loop_sign[8] = {-1, +1, -1, +1, +1, -1, +1, -1};
 typedef struct {
     int cond;
     double total_s, drive_s, V;
-    kin_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
+    head_params_t head;
+    head_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
 } ride_t;
 
 
@@ -204,73 +206,44 @@ static void chair(const ride_t *r, double t, double *psi, double *yr,
     *alat = v * v * k;
 }
 
-static void qaxis(double ang, int axis, double q[4])
+/* The rider: rolls away from the turn (passive response, 3 deg per m/s^2),
+ * pitches with the longitudinal acceleration (2 deg per m/s^2), both 0.2 s
+ * late; glances of 6 deg roll and 30 deg yaw (0.3 of that under WAD, which
+ * also looks 35 deg down at the tablet). */
+static head_params_t rider(int cond)
 {
-    q[0] = cos(ang / 2);
-    q[1] = q[2] = q[3] = 0;
-    q[1 + axis] = sin(ang / 2);
-}
-
-/* head angles relative to the chair (rad): roll about z, pitch about x, yaw about y */
-static void head_angles(const ride_t *r, double t, double *roll, double *pitch,
-                        double *yaw)
-{
-    const double *a = r->rnd.amp, *p = r->rnd.ph, lag = 0.2;
-    double psi, yr, alat, along, glance, gscale = r->cond == WAD ? 0.3 : 1.0;
-    chair(r, t - lag, &psi, &yr, &alat);
-    along = accel_long(r, t - lag);
-    glance = sin(2 * PI * t / 37.0 + p[9]);
-    glance = glance * glance * glance * glance * glance; /* rare, large */
-    *roll = -3.0 * DEG * alat + 2.5 * DEG * a[0] * sin(2 * PI * 0.31 * t + p[0]) +
-            1.2 * DEG * a[1] * sin(2 * PI * 0.83 * t + p[1]) +
-            0.4 * DEG * a[2] * sin(2 * PI * 1.7 * t + p[2]) +
-            6 * DEG * gscale * sin(2 * PI * t / 53.0 + p[10]) * glance;
-    *pitch = 2.0 * DEG * along + 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
-             1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
-             0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]) +
-             (r->cond == WAD ? WAD_PITCH : 0.0);
-    *yaw = 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
-           2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
-           30 * DEG * gscale * glance;
+    head_params_t p = {-3.0, 2.0, {2.5, 1.2, 0.4}, 6, 30, 1.0, 0.0};
+    if (cond == WAD) {
+        p.glance_scale = 0.3;
+        p.pitch_offset = WAD_PITCH;
+    }
+    return p;
 }
 
 /* head attitude (head -> world, world y up); *pan = chair heading + head yaw */
 static void attitude(const ride_t *r, double t, double q[4], double *pan)
 {
-    double ro, pi, ya, psi, yr, alat, qv[4], qy[4], qp[4], qr[4];
-    head_angles(r, t, &ro, &pi, &ya);
+    const double lag = 0.2;
+    double ro, pi, ya, psi, yr, alat;
+    chair(r, t - lag, &psi, &yr, &alat);
+    head_angles(&r->head, &r->rnd, t, alat, accel_long(r, t - lag), &ro, &pi, &ya);
     chair(r, t, &psi, &yr, &alat);
-    qaxis(psi, 1, qv);
-    qaxis(ya, 1, qy);
-    qaxis(pi, 0, qp);
-    qaxis(ro, 2, qr);
-    svc_ref_qmul(qv, qy, q);
-    svc_ref_qmul(q, qp, q);
-    svc_ref_qmul(q, qr, q);
+    head_attitude(psi, ro, pi, ya, q);
     if (pan) {
         *pan = psi + ya;
     }
 }
 
+static void attitude_at(void *ctx, double t, double q[4])
+{
+    attitude(ctx, t, q, NULL);
+}
+
 static void imu_sample(ride_t *r, double t, double f[3], double w[3])
 {
-    const double h = 1e-4;
-    double q[4], q0[4], q1[4], acc[3];
-    double psi, alat, along, k;
-    attitude(r, t, q, NULL);
-    attitude(r, t - h / 2, q0, NULL);
-    attitude(r, t + h / 2, q1, NULL);
-    kin_body_rate(q, q0, q1, h, w);
-    /* chair acceleration in the world: forward (-sin psi, 0, -cos psi),
-     * left (-cos psi, 0, sin psi) */
+    double psi, k, sp = speed(r, t);
     path_at(arclen(r, t), &k, &psi);
-    along = accel_long(r, t);
-    alat = speed(r, t) * speed(r, t) * k;
-    acc[0] = -along * sin(psi) - alat * cos(psi);
-    acc[1] = 0;
-    acc[2] = -along * cos(psi) + alat * sin(psi);
-    kin_specific_force(q, acc, f);
-    kin_imu_errors(&r->rnd, 1.0, f, w);
+    head_imu_sample(attitude_at, r, t, psi, accel_long(r, t), sp * sp * k, &r->rnd, 1.0, f, w);
 }
 
 static double true_theta_g(const ride_t *r, double t, double *pan)
@@ -292,48 +265,19 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     if (r->V > V_MAX) {
         r->V = V_MAX;
     }
-    kin_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
+    r->head = rider(cond);
+    head_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
 }
 
-/* FILE.partial outputs, removed at exit unless committed. */
-static char part_path[2][4096];
-static int part_open[2];
+/* The IMU CSV and the video, under FILE.partial until both are complete. */
+static outfile_t imu_out, video_out;
 
-static void part_cleanup(void)
+/* Drop both outputs (an earlier FILE stays as it was): exit status 3. */
+static int write_failed(void)
 {
-    int i;
-    for (i = 0; i < 2; i++) {
-        if (part_open[i]) {
-            remove(part_path[i]);
-        }
-    }
-}
-
-/* fopen(path.partial, mode) as output i; NULL (errno set) on failure. */
-static FILE *part_fopen(int i, const char *path, const char *mode)
-{
-    FILE *f;
-    if (snprintf(part_path[i], sizeof part_path[i], "%s.partial", path) >=
-        (int)sizeof part_path[i]) {
-        errno = ENAMETOOLONG;
-        return NULL;
-    }
-    f = fopen(part_path[i], mode);
-    part_open[i] = f != NULL;
-    return f;
-}
-
-static int part_commit(int i, const char *path)
-{
-    if (!part_open[i]) {
-        return 0;
-    }
-    if (rename(part_path[i], path) != 0) {
-        fprintf(stderr, "ridegen: %s: %s\n", path, strerror(errno));
-        return -1;
-    }
-    part_open[i] = 0;
-    return 0;
+    outfile_abort(&imu_out);
+    outfile_abort(&video_out);
+    return 3;
 }
 
 static int usage(const char *msg)
@@ -344,7 +288,7 @@ static int usage(const char *msg)
     fprintf(stderr,
             "usage: ridegen --condition LAD|WAD [--minutes M] [--drive-minutes D]\n"
             "               [--seed N] [--width W --height H] [--fps F] [--no-video]\n"
-            "               --imu OUT.csv [--video OUT.y4m|-]\n"
+            "               --imu OUT.csv|- [--video OUT.y4m|-]   (at most one of them -, stdout)\n"
             "Exit status: 0 ok, 1 limit violated, 2 usage error, 3 output not written\n"
             "(outputs appear only when complete; see docs/study.md).\n");
     return 2;
@@ -363,19 +307,27 @@ static int parse_num(const char *s, double lo, double hi, double *out)
     return 0;
 }
 
-int main(int argc, char **argv)
-{
-    int cond = -1, width = 320, height = 128, fps = 30, no_video = 0, i;
-    double minutes = 25, drive_min = 20, v;
-    uint64_t seed = 1;
-    const char *imu_path = NULL, *video_path = NULL;
-    ride_t r;
-    FILE *fi, *fv = NULL;
-    long n, k, nframes;
-    double max_v = 0, max_a = 0;
-    long left = 0, right = 0;
-    uint8_t *img = NULL, *room = NULL;
+/* The command line. */
+typedef struct {
+    int cond, width, height, fps;
+    double minutes, drive_min;
+    uint64_t seed;
+    const char *imu_path, *video_path; /* video_path NULL: no video */
+} opts_t;
 
+/* Parse the command line into o: 0, or the exit status (usage printed). */
+static int parse_args(int argc, char **argv, opts_t *o)
+{
+    int no_video = 0, i;
+    double v;
+    o->cond = -1;
+    o->width = 320;
+    o->height = 128;
+    o->fps = 30;
+    o->minutes = 25;
+    o->drive_min = 20;
+    o->seed = 1;
+    o->imu_path = o->video_path = NULL;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -385,7 +337,7 @@ int main(int argc, char **argv)
         }
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             usage(NULL);
-            return 0;
+            exit(0);
         }
         if (!val) {
             return usage("missing value or unknown option");
@@ -393,24 +345,24 @@ int main(int argc, char **argv)
         i++;
         if (!strcmp(a, "--condition")) {
             if (!strcmp(val, "LAD")) {
-                cond = LAD;
+                o->cond = LAD;
             } else if (!strcmp(val, "WAD")) {
-                cond = WAD;
+                o->cond = WAD;
             } else {
                 return usage("--condition must be LAD or WAD");
             }
         } else if (!strcmp(a, "--minutes")) {
-            if (parse_num(val, 1.0 / 6000, 1e4, &minutes)) {
+            if (parse_num(val, 1.0 / 6000, 1e4, &o->minutes)) {
                 return usage("bad --minutes");
             }
         } else if (!strcmp(a, "--drive-minutes")) {
-            if (parse_num(val, 0, 1e4, &drive_min)) {
+            if (parse_num(val, 0, 1e4, &o->drive_min)) {
                 return usage("bad --drive-minutes");
             }
         } else if (!strcmp(a, "--seed")) {
             char *end;
             errno = 0;
-            seed = strtoull(val, &end, 10);
+            o->seed = strtoull(val, &end, 10);
             if (errno || end == val || *end || val[0] == '-') {
                 return usage("bad --seed");
             }
@@ -421,137 +373,185 @@ int main(int argc, char **argv)
                 return usage("bad --width, --height or --fps");
             }
             if (a[2] == 'w') {
-                width = (int)v;
+                o->width = (int)v;
             } else if (a[2] == 'h') {
-                height = (int)v;
+                o->height = (int)v;
             } else {
-                fps = (int)v;
+                o->fps = (int)v;
             }
         } else if (!strcmp(a, "--imu")) {
-            imu_path = val;
+            o->imu_path = val;
         } else if (!strcmp(a, "--video")) {
-            video_path = val;
+            o->video_path = val;
         } else {
             return usage("unknown option");
         }
     }
-    if (cond < 0) {
+    if (o->cond < 0) {
         return usage("--condition is required");
     }
-    if (!imu_path) {
+    if (!o->imu_path) {
         return usage("--imu is required");
     }
     if (no_video) {
-        video_path = NULL;
+        o->video_path = NULL;
     }
-    ride_init(&r, cond, minutes * 60.0, drive_min * 60.0, seed);
+    if (!strcmp(o->imu_path, "-") && o->video_path && !strcmp(o->video_path, "-")) {
+        return usage("--imu - and --video - cannot both use standard output");
+    }
+    return 0;
+}
 
-    atexit(part_cleanup);
-    fi = part_fopen(0, imu_path, "w");
-    if (!fi) {
-        fprintf(stderr, "ridegen: %s: %s\n", imu_path, strerror(errno));
-        return 3;
-    }
-    n = (long)floor(r.total_s / IMU_DT + 0.5);
+/* What the summary and the limit check need. */
+typedef struct {
+    double max_v, max_a; /* m/s, m/s^2 */
+    long left, right;    /* completed half turns */
+} ride_stats_t;
+
+/* Write the IMU CSV (finished, not yet committed) and measure the ride:
+ * 0, or -1 with the message printed. */
+static int write_imu(ride_t *r, ride_stats_t *st)
+{
+    long n, k;
+    FILE *fi = imu_out.fp;
+    n = (long)floor(r->total_s / IMU_DT + 0.5);
     fprintf(fi, "t,ax,ay,az,wx,wy,wz\n");
     for (k = 0; k < n; k++) {
         double t = k * IMU_DT, f[3], w[3], sp, al, kap, psi, a;
-        imu_sample(&r, t, f, w);
-        sp = speed(&r, t);
-        path_at(arclen(&r, t), &kap, &psi);
-        al = accel_long(&r, t);
+        imu_sample(r, t, f, w);
+        sp = speed(r, t);
+        path_at(arclen(r, t), &kap, &psi);
+        al = accel_long(r, t);
         a = sqrt(al * al + sp * sp * kap * sp * sp * kap);
-        if (sp > max_v) {
-            max_v = sp;
+        if (sp > st->max_v) {
+            st->max_v = sp;
         }
-        if (a > max_a) {
-            max_a = a;
+        if (a > st->max_a) {
+            st->max_a = a;
         }
         fprintf(fi, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, f[0], f[1],
                 f[2], w[0], w[1], w[2]);
     }
-    if (ferror(fi) | fclose(fi)) {
-        fprintf(stderr, "ridegen: %s: write error\n", imu_path);
-        return 3;
+    if (outfile_finish(&imu_out) != 0) {
+        return -1;
     }
     {
         double tend = n > 0 ? (n - 1) * IMU_DT : 0;
-        long segs = (long)floor(arclen(&r, tend) / (PI * TURN_R)), j;
+        long segs = (long)floor(arclen(r, tend) / (PI * TURN_R)), j;
         for (j = 0; j < segs; j++) {
             if (seg_sign(j) > 0) {
-                left++;
+                st->left++;
             } else {
-                right++;
+                st->right++;
             }
         }
     }
-    if (max_v > V_MAX + 1e-9 || max_a > A_MAX + 1e-9) {
-        fprintf(stderr, "ridegen: limit violated: speed %.3f m/s, |a| %.3f m/s^2\n",
-                max_v, max_a);
-        return 1;
-    }
+    return 0;
+}
 
-    if (video_path) {
-        scene_opts_t so;
-        size_t npix = (size_t)width * (size_t)height;
-        int room_rows = (int)floor(WAD_ROOM_FRAC * height + 0.5);
-        fv = strcmp(video_path, "-") ? part_fopen(1, video_path, "wb") : stdout;
-        if (!fv) {
-            fprintf(stderr, "ridegen: %s: %s\n", video_path, strerror(errno));
-            return 3;
+/* Render one frame at time t into img (room[] as scratch for WAD): 0 or -1. */
+static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img, uint8_t *room)
+{
+    int width = so->width, room_rows = (int)floor(WAD_ROOM_FRAC * so->height + 0.5);
+    double pan, tg = true_theta_g(r, t, &pan);
+    so->kind = SCENE_ROOM;
+    so->theta_g = tg;
+    so->shift = -WALL_D * pan;
+    if (scene_render(so, r->cond == WAD ? room : img, (size_t)width)) {
+        return -1;
+    }
+    if (r->cond == WAD) {
+        so->kind = SCENE_TABLET;
+        so->theta_g = 90.0;
+        so->shift = 0;
+        if (scene_render(so, img, (size_t)width)) {
+            return -1;
         }
-        img = malloc(npix);
-        room = malloc(npix);
-        if (!img || !room) {
-            fprintf(stderr, "ridegen: out of memory\n");
-            return 3;
-        }
-        fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", width, height,
-                fps);
-        nframes = (long)ceil(r.total_s * fps - 1e-9);
-        scene_opts_default(&so);
-        so.width = width;
-        so.height = height;
-        so.seed = seed;
-        for (k = 0; k < nframes; k++) {
-            double t = (double)k / fps, pan, tg = true_theta_g(&r, t, &pan);
-            so.kind = SCENE_ROOM;
-            so.theta_g = tg;
-            so.shift = -WALL_D * pan;
-            if (scene_render(&so, cond == WAD ? room : img, (size_t)width)) {
-                fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
-                return 3;
-            }
-            if (cond == WAD) {
-                so.kind = SCENE_TABLET;
-                so.theta_g = 90.0;
-                so.shift = 0;
-                if (scene_render(&so, img, (size_t)width)) {
-                    fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
-                    return 3;
-                }
-                memcpy(img, room, (size_t)room_rows * (size_t)width);
-            }
-            if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
-                fprintf(stderr, "ridegen: %s: write error at frame %ld\n",
-                        video_path, k);
-                return 3;
-            }
-        }
-        if (ferror(fv) | (fv != stdout ? fclose(fv) : fflush(fv))) {
-            fprintf(stderr, "ridegen: %s: write error\n", video_path);
-            return 3;
-        }
+        memcpy(img, room, (size_t)room_rows * (size_t)width);
+    }
+    return 0;
+}
+
+/* Open and write the video (finished, not yet committed): 0, or -1 with
+ * the message printed. */
+static int write_video(const ride_t *r, const opts_t *o)
+{
+    scene_opts_t so;
+    size_t npix = (size_t)o->width * (size_t)o->height;
+    uint8_t *img, *room;
+    long k, nframes;
+    int rc = 0;
+    FILE *fv;
+    if (outfile_open(&video_out, "ridegen", o->video_path) != 0) {
+        return -1;
+    }
+    fv = video_out.fp;
+    img = malloc(npix);
+    room = malloc(npix);
+    if (!img || !room) {
+        fprintf(stderr, "ridegen: out of memory\n");
         free(img);
         free(room);
+        return -1;
     }
-    if (part_commit(0, imu_path) != 0 || (video_path && part_commit(1, video_path) != 0)) {
+    fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", o->width, o->height, o->fps);
+    nframes = (long)ceil(r->total_s * o->fps - 1e-9);
+    scene_opts_default(&so);
+    so.width = o->width;
+    so.height = o->height;
+    so.seed = o->seed;
+    for (k = 0; k < nframes && rc == 0; k++) {
+        if (render_frame(r, &so, (double)k / o->fps, img, room) != 0) {
+            fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
+            rc = -1;
+        } else if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
+            fprintf(stderr, "ridegen: %s: write error at frame %ld: %s\n", o->video_path, k,
+                    strerror(errno));
+            rc = -1;
+        }
+    }
+    free(img);
+    free(room);
+    if (rc == 0 && outfile_finish(&video_out) != 0) {
+        rc = -1;
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    ride_t r;
+    ride_stats_t st = {0, 0, 0, 0};
+    int rc;
+
+    if ((rc = parse_args(argc, argv, &o)) != 0) {
+        return rc;
+    }
+    ride_init(&r, o.cond, o.minutes * 60.0, o.drive_min * 60.0, o.seed);
+    if (outfile_open(&imu_out, "ridegen", o.imu_path) != 0) {
         return 3;
+    }
+    if (write_imu(&r, &st) != 0) {
+        return write_failed();
+    }
+    if (st.max_v > V_MAX + 1e-9 || st.max_a > A_MAX + 1e-9) {
+        fprintf(stderr, "ridegen: limit violated: speed %.3f m/s, |a| %.3f m/s^2\n",
+                st.max_v, st.max_a);
+        outfile_abort(&imu_out);
+        return 1;
+    }
+    if (o.video_path && write_video(&r, &o) != 0) {
+        return write_failed();
+    }
+    /* both complete before either is renamed */
+    if (outfile_commit(&imu_out) != 0 || outfile_commit(&video_out) != 0) {
+        return write_failed();
     }
     fprintf(stderr,
             "ridegen: %s %.2f min (drive %.2f min), max speed %.3f m/s, "
             "max |a| %.3f m/s^2, half turns left %ld right %ld\n",
-            cond == WAD ? "WAD" : "LAD", minutes, drive_min, max_v, max_a,
-            left, right);
+            o.cond == WAD ? "WAD" : "LAD", o.minutes, o.drive_min, st.max_v, st.max_a,
+            st.left, st.right);
     return 0;
 }
