@@ -13,3 +13,10 @@ void errmsg_set(char *err, size_t errlen, const char *fmt, ...)
     vsnprintf(err, errlen, fmt, ap);
     va_end(ap);
 }
+
+void errmsg_vprefix(char *err, size_t errlen, const char *prefix, const char *fmt, va_list ap)
+{
+    char msg[512];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    errmsg_set(err, errlen, "%s: %s", prefix, msg);
+}

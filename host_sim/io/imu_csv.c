@@ -18,13 +18,13 @@ static const char *const key_names[IMU_CSV_NCOL] = {"t",  "ax", "ay", "az",
 static int line_err(imu_csv_t *r, char *err, size_t errlen, const char *fmt,
                     ...)
 {
-    char msg[256];
+    char where[sizeof r->name + 24];
     va_list ap;
 
+    snprintf(where, sizeof where, "%s:%ld", r->name, r->line);
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    errmsg_vprefix(err, errlen, where, fmt, ap);
     va_end(ap);
-    errmsg_set(err, errlen, "%s:%ld: %s", r->name, r->line, msg);
     r->state = 2;
     return -1;
 }

@@ -16,13 +16,11 @@ static const char accepted_c[] =
 /* "FILE: message"; stops the reader. */
 static int file_err(y4m_t *r, char *err, size_t errlen, const char *fmt, ...)
 {
-    char msg[512];
     va_list ap;
 
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    errmsg_vprefix(err, errlen, r->name, fmt, ap);
     va_end(ap);
-    errmsg_set(err, errlen, "%s: %s", r->name, msg);
     r->state = 3;
     return -1;
 }
@@ -30,13 +28,13 @@ static int file_err(y4m_t *r, char *err, size_t errlen, const char *fmt, ...)
 /* "FILE: frame N: message"; stops the reader. */
 static int frame_err(y4m_t *r, char *err, size_t errlen, const char *fmt, ...)
 {
-    char msg[512];
+    char where[sizeof r->name + 32];
     va_list ap;
 
+    snprintf(where, sizeof where, "%s: frame %ld", r->name, r->frame);
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    errmsg_vprefix(err, errlen, where, fmt, ap);
     va_end(ap);
-    errmsg_set(err, errlen, "%s: frame %ld: %s", r->name, r->frame, msg);
     r->state = 3;
     return -1;
 }
