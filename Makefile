@@ -26,6 +26,8 @@
 #   arm-m4   arm-none-eabi-gcc Cortex-M4 soft float: the board images
 #   arm-m0   arm-none-eabi-gcc Cortex-M0, freestanding: model/ only
 
+.DEFAULT_GOAL := all
+
 CC       ?= gcc
 FUZZ_CC  ?= clang
 ARM_CC   ?= arm-none-eabi-gcc
