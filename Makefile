@@ -141,7 +141,7 @@ $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LI
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
-DEMO_DEPS := gcc make libc6-dev ffmpeg gnuplot-nox
+DEMO_DEPS := gcc make libc6-dev gnuplot-nox
 
 # Test programs and scripts, run by tests/run.sh two at a time. The slow
 # ones (about 30 s or more each here) start first so that the two lanes
