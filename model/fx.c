@@ -35,33 +35,56 @@ uint32_t fx_isqrt64(uint64_t x)
     return (uint32_t)root;
 }
 
+/* floor(16 sqrt(t)) for t = 64..255: the first estimate of fx_isqrt32. */
+static const uint8_t fx_sqrt_tab[192] = {
+    128, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142,
+    143, 144, 144, 145, 146, 147, 148, 149, 150, 150, 151, 152, 153, 154, 155, 155,
+    156, 157, 158, 159, 160, 160, 161, 162, 163, 163, 164, 165, 166, 167, 167, 168,
+    169, 170, 170, 171, 172, 173, 173, 174, 175, 176, 176, 177, 178, 178, 179, 180,
+    181, 181, 182, 183, 183, 184, 185, 185, 186, 187, 187, 188, 189, 189, 190, 191,
+    192, 192, 193, 193, 194, 195, 195, 196, 197, 197, 198, 199, 199, 200, 201, 201,
+    202, 203, 203, 204, 204, 205, 206, 206, 207, 208, 208, 209, 209, 210, 211, 211,
+    212, 212, 213, 214, 214, 215, 215, 216, 217, 217, 218, 218, 219, 219, 220, 221,
+    221, 222, 222, 223, 224, 224, 225, 225, 226, 226, 227, 227, 228, 229, 229, 230,
+    230, 231, 231, 232, 232, 233, 234, 234, 235, 235, 236, 236, 237, 237, 238, 238,
+    239, 240, 240, 241, 241, 242, 242, 243, 243, 244, 244, 245, 245, 246, 246, 247,
+    247, 248, 248, 249, 249, 250, 250, 251, 251, 252, 252, 253, 253, 254, 254, 255,
+};
+
+/* round(sqrt(x)) with 32-bit arithmetic: an 8-bit first estimate from the
+ * top bits of x (a table), two integer Newton steps r = (r + x / r) / 2,
+ * which never fall below floor(sqrt(x)) and land within a few units of it,
+ * then the exact floor by r * r > x, then round to nearest as fx_isqrt64
+ * (up when x - r^2 > r). Equal to the bit-by-bit method for every x
+ * (tests/test_fx.c checks every rounding threshold and random inputs; the
+ * 2^32 inputs were compared once exhaustively, docs/performance.md). */
 uint16_t fx_isqrt32(uint32_t x)
 {
-    uint32_t rem = x, root = 0, bit;
+    uint32_t r;
+    int s;
     if (x == 0) {
         return 0;
     }
 #if defined(__GNUC__)
-    bit = (uint32_t)1 << ((unsigned)(31 - __builtin_clz(x)) & ~1u);
+    s = __builtin_clz(x) & ~1; /* even shift: x << s in [2^30, 2^32) */
 #else
-    bit = (uint32_t)1 << 30;
-    while (bit > rem) {
-        bit >>= 2;
+    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
     }
 #endif
-    while (bit != 0) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
+    /* sqrt(x << s) ~ 16 sqrt(t) 2^8, t = top 8 bits; >= 1 */
+    r = ((uint32_t)fx_sqrt_tab[((x << s) >> 24) - 64] << 8) >> (s / 2);
+    r = (r + x / r) >> 1;
+    r = (r + x / r) >> 1;
+    if (r > 65535u) {
+        r = 65535u;
     }
-    if (rem > root && root < 65535u) { /* round to nearest, as fx_isqrt64 */
-        root++;
+    while (r * r > x) {
+        r--;
     }
-    return (uint16_t)root;
+    if (x - r * r > r && r < 65535u) {
+        r++;
+    }
+    return (uint16_t)r;
 }
 
 #define CORDIC_N 30

@@ -107,6 +107,13 @@ int vvp_frame_end(vvp_t *v, vvp_result_t *out);
 /* Convenience: a whole frame in memory, row i at img + i * stride. */
 int vvp_frame(vvp_t *v, const uint8_t *img, uint32_t stride, vvp_result_t *out);
 
+/* The histogram bin of one Sobel gradient (gx along +x, gr along the rows,
+ * |gx|, |gr| < 2^16): the edge angle atan2(gx, gr) in [0, 180) after folding
+ * (gx, gr) to gx > 0, or gx = 0 and gr >= 0,
+ * rounded to the nearest degree, 30..150; -1 for a zero gradient or an angle
+ * outside [29.5, 150.5). Exactly what vvp_row() bins (for tests and tools). */
+int vvp_bin(int32_t gx, int32_t gr);
+
 /* Static working memory in bytes actually used for a configuration:
  * 8 * floor(width / k) for the row buffers (the arrays are sized for
  * VVP_MAX_W). */

@@ -74,6 +74,48 @@ static void test_isqrt(void)
     CHECK(fx_isqrt64(UINT64_MAX) == UINT32_MAX, "isqrt(max)");
 }
 
+/* fx_isqrt32 (table, Newton, exact correction) = round(sqrt(x)) capped at
+ * 65535, i.e. the bit-by-bit fx_isqrt64: at both sides of every place the
+ * result changes (x = k^2 + k and k^2 + k + 1 for every k), at every
+ * square, at 2^32 - 1, and on 2,000,000 random inputs. */
+static void test_isqrt32(void)
+{
+    long bad = 0, n = 0;
+    uint32_t k, d;
+    int i;
+#define ISQ_REF(x) (fx_isqrt64(x) > 65535u ? 65535u : fx_isqrt64(x))
+    for (k = 0; k <= 65535u; k++) {
+        uint64_t c[4];
+        int j;
+        c[0] = (uint64_t)k * k;
+        c[1] = c[0] + k;
+        c[2] = c[1] + 1;
+        c[3] = c[0] == 0 ? 0 : c[0] - 1;
+        for (j = 0; j < 4; j++) {
+            for (d = 0; d < 2; d++, n++) {
+                uint64_t x = c[j] + d;
+                if (x > UINT32_MAX) {
+                    continue;
+                }
+                if (fx_isqrt32((uint32_t)x) != ISQ_REF(x)) {
+                    bad++;
+                }
+            }
+        }
+    }
+    for (i = 0; i < 2000000; i++, n++) {
+        uint32_t x = (uint32_t)(rnd() >> (rnd() % 33));
+        if (fx_isqrt32(x) != ISQ_REF(x)) {
+            bad++;
+        }
+    }
+    CHECK(fx_isqrt32(UINT32_MAX) == 65535u && fx_isqrt32(0) == 0 && fx_isqrt32(1) == 1 &&
+              fx_isqrt32(2) == 1 && fx_isqrt32(3) == 2,
+          "isqrt32 at the ends");
+    CHECK(bad == 0, "isqrt32 differs from round(sqrt) in %ld of %ld cases", bad, n);
+#undef ISQ_REF
+}
+
 static void test_cordic(void)
 {
     double max_at = 0, max_sc = 0, max_deg = 0;
@@ -116,6 +158,7 @@ int main(void)
 {
     test_shifts();
     test_isqrt();
+    test_isqrt32();
     test_cordic();
     return th_done("test_fx");
 }

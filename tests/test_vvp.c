@@ -245,9 +245,75 @@ static void test_gray_normalisation(void)
     free(v);
 }
 
+/* The bin of one gradient (vvp_bin: the cotangent-cell table plus one exact
+ * boundary test) against atan2 in long double, independently of the
+ * boundary tables: every gradient with |gx|, |gr| <= 300, every cell's left
+ * end (256, q) and its neighbours, the extremes, and 2,000,000 random
+ * gradients up to the largest a k = 8 block row can make (65280). */
+static int ref_bin(int32_t gx, int32_t gr)
+{
+    long double th;
+    if (gx < 0 || (gx == 0 && gr < 0)) {
+        gx = -gx;
+        gr = -gr;
+    }
+    if (gx == 0 && gr == 0) {
+        return -1;
+    }
+    th = atan2l((long double)gx, (long double)gr) * 180.0L / 3.14159265358979323846264338327950288L;
+    if (th < 29.5L || th >= 150.5L) {
+        return -1;
+    }
+    return (int)floorl(th + 0.5L);
+}
+
+static void test_bin_exact(void)
+{
+    long n = 0, bad = 0;
+    int32_t gx, gr, q;
+    uint32_t seed = 12345u;
+    long i;
+    for (gx = -300; gx <= 300; gx++) {
+        for (gr = -300; gr <= 300; gr++, n++) {
+            if (vvp_bin(gx, gr) != ref_bin(gx, gr) && bad++ < 5) {
+                printf("  bin(%d, %d) = %d, atan2 says %d\n", gx, gr, vvp_bin(gx, gr), ref_bin(gx, gr));
+            }
+        }
+    }
+    for (q = -460; q <= 460; q++) {
+        int32_t m;
+        for (m = 1; m <= 255; m += 127) { /* (256 m, q m +- 1) and (256 m, q m) */
+            int d;
+            for (d = -1; d <= 1; d++, n++) {
+                if (vvp_bin(256 * m, q * m + d) != ref_bin(256 * m, q * m + d) && bad++ < 5) {
+                    printf("  bin(%d, %d) wrong\n", 256 * m, q * m + d);
+                }
+            }
+        }
+    }
+    for (i = 0; i < 2000000; i++, n++) {
+        seed = seed * 1664525u + 1013904223u;
+        gx = (int32_t)(seed >> 8) % 65281;
+        seed = seed * 1664525u + 1013904223u;
+        gr = (int32_t)(seed >> 8) % 65281;
+        seed = seed * 1664525u + 1013904223u;
+        if (seed & 0x100u) gx = -gx;
+        if (seed & 0x200u) gr = -gr;
+        if (vvp_bin(gx, gr) != ref_bin(gx, gr) && bad++ < 5) {
+            printf("  bin(%d, %d) = %d, atan2 says %d\n", gx, gr, vvp_bin(gx, gr), ref_bin(gx, gr));
+        }
+    }
+    CHECK(bad == 0, "vvp_bin differs from atan2 for %ld of %ld gradients", bad, n);
+    CHECK(vvp_bin(65280, 0) == 90 && vvp_bin(0, 65280) == -1 && vvp_bin(65280, 65280) == 45 &&
+              vvp_bin(-65280, 65280) == 135 && vvp_bin(0, 0) == -1,
+          "extremes");
+    printf("  vvp_bin = atan2 (long double) on %ld gradients\n", n);
+}
+
 int main(void)
 {
     test_table();
+    test_bin_exact();
     test_convention();
     test_ties();
     test_gray_normalisation();
