@@ -146,7 +146,7 @@ DEMO_DEPS := gcc make libc6-dev ffmpeg gnuplot-nox
 # Test programs and scripts, run by tests/run.sh two at a time. The slow
 # ones (about 30 s or more each here) start first so that the two lanes
 # finish together; the order of the rest does not matter.
-SCRIPT_TESTS := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
+SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
                 tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_socket.sh \
                 tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \

@@ -58,6 +58,8 @@ mk overflow     '0.01,0,9.81e999,0,0,0,0'
 mk backwards    '-0.01,0,9.81,0,0,0,0'
 mk duptime      '0,0,9.81,0,0,0,0'
 printf "$H\n$R\n\n0.02,0,9.81,0,0,0,0\n" >"$tmp/blank.csv"
+printf "$H\n$R\n0.01,0,9.81,0,0,0,0\n0.02,0,9.81,0,0,0,0\n0.03,0,9.81,0,0,0,0\n0.08,0,9.81,0,0,0,0\n" >"$tmp/gap.csv"
+awk 'NR == 1 || NR % 2 == 0' "$tmp/ride.csv" >"$tmp/half.csv"     # 50 Hz
 { printf "$H\n$R\n0.01,0,9.81,0,0,0,"; head -c 5000 /dev/zero | tr '\0' 0; printf '\n'; } >"$tmp/longline.csv"
 printf 't,ax,ay,az,wx,wy\n0,0,9.81,0,0,0\n' >"$tmp/missing.csv"
 printf 't,ax,ay,az,wx,wy,wz,ay\n0,0,9.81,0,0,0,0,1\n' >"$tmp/dupcol.csv"
@@ -77,8 +79,13 @@ for e in fixed double; do
     bad_run 3 'nan.csv:3: field 3 \(ay\) is not finite' $e 1 -- --imu "$tmp/nan.csv"
     bad_run 3 'inf.csv:3: field 5 \(wx\) is not finite' $e 1 -- --imu "$tmp/inf.csv"
     bad_run 3 'overflow.csv:3: field 3 \(ay\) is not finite' $e 1 -- --imu "$tmp/overflow.csv"
-    bad_run 3 'backwards.csv:3: time not increasing' $e 1 -- --imu "$tmp/backwards.csv"
-    bad_run 3 'duptime.csv:3: time not increasing' $e 1 -- --imu "$tmp/duptime.csv"
+    # out-of-order and repeated times: errors with --strict (without it the
+    # rows are dropped and counted, tests/test_resample.sh)
+    bad_run 3 'backwards.csv:3: time not increasing' $e 1 -- --imu "$tmp/backwards.csv" --strict
+    bad_run 3 'duptime.csv:3: time not increasing' $e 1 -- --imu "$tmp/duptime.csv" --strict
+    bad_run 3 'gap.csv:6: gap of 0.050 s before this row \(--strict\)' $e 1 -- --imu "$tmp/gap.csv" --strict
+    # --resample off: one step per row, so only 95..105 Hz
+    bad_run 3 'half.csv: sampled at 50.00 Hz: --resample off' $e 1 -- --imu "$tmp/half.csv" --resample off
     bad_run 3 'blank.csv:3: empty line' $e 1 -- --imu "$tmp/blank.csv"
     bad_run 3 'longline.csv:3: line longer than' $e 1 -- --imu "$tmp/longline.csv"
     bad_run 3 'mid.csv:1502: field 5 \(wx\) is not a number' $e 1 -- --imu "$tmp/mid.csv"
@@ -97,6 +104,11 @@ for e in fixed double; do
     bad_run 2 'gyro-unit: unknown unit' $e 0 -- --imu "$tmp/ride.csv" --gyro-unit rpm
     bad_run 2 'axis-remap: raw axis x used twice' $e 0 -- --imu "$tmp/ride.csv" --axis-remap x=x,y=x,z=z
     bad_run 2 'axis-remap: head axis y missing' $e 0 -- --imu "$tmp/ride.csv" --axis-remap x=y
+    # stream options
+    bad_run 2 "--resample: 'sometimes' is not auto or off" $e 0 -- --imu "$tmp/ride.csv" --resample sometimes
+    bad_run 2 '--acc and --gyro go together' $e 0 -- --acc "$tmp/ride.csv"
+    bad_run 2 '--imu or --acc and --gyro, not both' $e 0 -- --imu "$tmp/ride.csv" --acc "$tmp/ride.csv" --gyro "$tmp/ride.csv"
+    bad_run 2 'need --resample auto' $e 0 -- --acc "$tmp/ride.csv" --gyro "$tmp/ride.csv" --resample off
 done
 
 # Y4M (docs/interfaces.md 3): frame number named, exit 3, both engines

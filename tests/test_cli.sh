@@ -59,7 +59,8 @@ expect 3 'short.csv:3:' -- $M --imu "$tmp/short.csv"
 printf 't,ax,ay,az,wx,wy,wz\n0,0,9.81,0,0,0,0\n0.01,0,nan,0,0,0,0\n' >"$tmp/nan.csv"
 expect 3 'nan.csv:3:' -- $M --imu "$tmp/nan.csv"
 printf 't,ax,ay,az,wx,wy,wz\n0.02,0,9.81,0,0,0,0\n0.01,0,9.81,0,0,0,0\n' >"$tmp/back.csv"
-expect 3 'back.csv:3: time not increasing' -- $M --imu "$tmp/back.csv"
+expect 3 'back.csv:3: time not increasing' -- $M --imu "$tmp/back.csv" --strict
+expect 0 'back.csv:3: time 0.010000 s goes back from the previous row.s 0.020000 s: row dropped' -- $M --imu "$tmp/back.csv"
 printf 't,ax,ay,az,wx,wy,wz\n0,0,0.5,0,0,0,0\n' >"$tmp/weak.csv"
 expect 3 'weak.csv: first IMU sample has \|f\| < 1' -- $M --imu "$tmp/weak.csv"
 expect 3 'weak.csv: first IMU sample has \|f\| < 1' -- $M --imu "$tmp/weak.csv" --engine double
@@ -72,8 +73,17 @@ F=tests/data/fusion_sensor_data_slice.csv
 if $M --imu $F --out "$tmp/fusion.csv" --imu-col 't=Time (s)' \
       --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)' --imu-col 'az=Accelerometer Z (g)' \
       --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)' \
-      --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y >"$tmp/sum" 2>"$tmp/err"; then ok; else bad "fusion replay: $(cat "$tmp/err")"; fi
+      --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y --resample off >"$tmp/sum" 2>"$tmp/err"; then ok; else bad "fusion replay: $(cat "$tmp/err")"; fi
 [ "$(wc -l <"$tmp/fusion.csv")" = 6001 ] && ok || bad "fusion: $(wc -l <"$tmp/fusion.csv") lines, want 6001"
+# resampled (the default): its 99.8 Hz with jitter onto the grid, 60.10 s = 6011 steps
+$M --imu $F --out "$tmp/fusion_rs.csv" --imu-col 't=Time (s)' \
+      --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)' --imu-col 'az=Accelerometer Z (g)' \
+      --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)' \
+      --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y >"$tmp/sum_rs" 2>"$tmp/err" && ok || bad "fusion resampled: $(cat "$tmp/err")"
+[ "$(wc -l <"$tmp/fusion_rs.csv")" = 6012 ] && ok || bad "fusion resampled: $(wc -l <"$tmp/fusion_rs.csv") lines, want 6012"
+awk -F, 'NR>1 { d = $1 - (NR - 2) * 0.01; if (d < 0) d = -d; if (d > 5e-7) exit 1 }' "$tmp/fusion_rs.csv" && ok || bad "fusion resampled: t not on the 10 ms grid"
+grep -q 'linear interpolation onto the 10 ms grid' "$tmp/sum_rs" && ok || bad "fusion resampled summary: $(cat "$tmp/sum_rs")"
+paste -d, "$tmp/fusion.csv" "$tmp/fusion_rs.csv" | awk -F, 'NR>1 && NR<=6001 {d=$5-$19; if(d<0)d=-d; if(d>m)m=d} END {printf "  fusion: MSI_SVC-VV resampled vs one step per row: max |diff| %.4f pp\n", m; exit !(m < 0.02)}' && ok || bad "fusion resampled vs off"
 # the board starts nearly level: theta_g within 5 deg of upright on the first row
 awk -F, 'NR==2 {d=$3-90; if(d<0)d=-d; exit !(d<5)}' "$tmp/fusion.csv" && ok || bad "fusion first theta_g: $(sed -n 2p "$tmp/fusion.csv")"
 # a plausible theta_g trace: whenever the board has been still for 3 s

@@ -18,7 +18,15 @@ void hal_linux_init(hal_linux_t *p)
 
 int hal_linux_open_imu(hal_linux_t *p, const char *path, const imu_csv_opts_t *o)
 {
-    if (imu_csv_open(&p->imu, path, o, p->err, sizeof p->err) != 0) {
+    imu_stream_opts_t so;
+    imu_stream_opts_default(&so);
+    return hal_linux_open_imu_stream(p, path, NULL, o, &so);
+}
+
+int hal_linux_open_imu_stream(hal_linux_t *p, const char *path, const char *gyro,
+                              const imu_csv_opts_t *o, const imu_stream_opts_t *so)
+{
+    if (imu_stream_open(&p->imu, path, gyro, o, so, p->err, sizeof p->err) != 0) {
         return -1;
     }
     p->imu_on = 1;
@@ -62,13 +70,13 @@ static int64_t to_us(double t) { return (int64_t)llround(t * 1e6); }
 static int imu_read(void *ctx, hal_imu_sample_t *s)
 {
     hal_linux_t *p = ctx;
-    imu_csv_row_t r;
+    imu_stream_sample_t r;
     uint32_t sat = 0;
     int rc, i;
     if (!p->imu_on) {
         return HAL_END;
     }
-    rc = imu_csv_next(&p->imu, &r, p->err, sizeof p->err);
+    rc = imu_stream_next(&p->imu, &r, p->err, sizeof p->err);
     if (rc == 0) {
         return HAL_END;
     }
@@ -85,6 +93,7 @@ static int imu_read(void *ctx, hal_imu_sample_t *s)
         p->clamped++;
     }
     p->last_t = r.t;
+    p->last_flags = r.flags;
     return HAL_OK;
 }
 
@@ -170,7 +179,7 @@ void hal_linux_bind(hal_linux_t *p, hal_t *h)
 void hal_linux_close(hal_linux_t *p)
 {
     if (p->imu_on) {
-        imu_csv_close(&p->imu);
+        imu_stream_close(&p->imu);
     }
     if (p->cam_on) {
         y4m_close(&p->cam);

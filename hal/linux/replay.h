@@ -10,13 +10,14 @@
 #include <stdio.h>
 
 #include "../../host_sim/io/imu_csv.h"
+#include "../../host_sim/io/imu_stream.h"
 #include "../../host_sim/io/y4m.h"
 #include "../../model/vvp.h"
 #include "../hal.h"
 #include "can_socket.h"
 
 typedef struct {
-    imu_csv_t imu;
+    imu_stream_t imu;       /* the rows on the 10 ms grid */
     int imu_on;
     y4m_t cam;
     int cam_on, cam_eof, cam_in_frame;
@@ -27,7 +28,8 @@ typedef struct {
     char ifname[16];        /* interface name written in the log */
     can_socket_t sock;
     int sock_on;
-    double last_t;          /* s, last IMU sample as in the file */
+    double last_t;          /* s, last IMU sample (grid time, or the row's own) */
+    unsigned last_flags;    /* its IMU_FLAG_* */
     unsigned long clamped;  /* samples with a value clamped to its Q format */
     unsigned long can_frames;
     char err[512];
@@ -35,8 +37,13 @@ typedef struct {
 
 /* Initialise (nothing open). */
 void hal_linux_init(hal_linux_t *p);
-/* Open the IMU recording. 0 or -1 (message in p->err). */
+/* Open the IMU recording with the default stream options (resampled onto
+ * the 10 ms grid, host_sim/io/imu_stream.h). 0 or -1 (message in p->err). */
 int hal_linux_open_imu(hal_linux_t *p, const char *path, const imu_csv_opts_t *o);
+/* The same with stream options; gyro != NULL: path has the accelerometer
+ * and gyro the gyroscope (two files merged on the grid). */
+int hal_linux_open_imu_stream(hal_linux_t *p, const char *path, const char *gyro,
+                              const imu_csv_opts_t *o, const imu_stream_opts_t *so);
 /* Open the camera recording ("-" = stdin); frame i is at t0 + i / fps. */
 int hal_linux_open_camera(hal_linux_t *p, const char *path, double t0);
 /* Log CAN frames to fp in candump -L format, naming interface ifname. */

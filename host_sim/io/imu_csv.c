@@ -171,6 +171,14 @@ void imu_csv_opts_default(imu_csv_opts_t *o)
         o->remap_src[i] = i;
         o->remap_sign[i] = 1;
     }
+    o->sensors = IMU_CSV_ACC | IMU_CSV_GYRO;
+    o->allow_unordered = 0;
+}
+
+/* Is column k wanted under the sensor mask? (t always is.) */
+static int col_wanted(unsigned sensors, int k)
+{
+    return k == 0 || (k <= 3 ? (sensors & IMU_CSV_ACC) != 0 : (sensors & IMU_CSV_GYRO) != 0);
 }
 
 /* Parse "x=-y,y=z,z=x" into src/sign; 0 or -1 with a message. */
@@ -405,7 +413,9 @@ static int parse_header(imu_csv_t *r, const imu_csv_opts_t *o, char *err,
     }
     r->nfields = field;
     for (k = 0; k < IMU_CSV_NCOL; k++) {
-        if (r->idx[k] < 0) {
+        if (!col_wanted(o->sensors, k)) {
+            r->idx[k] = -1; /* not read, even when present */
+        } else if (r->idx[k] < 0) {
             const char *b = o->col[k], *e = b + strlen(b);
             trim(&b, &e);
             return line_err(r, err, errlen, "missing column \"%.*s\" (for %s)",
@@ -437,6 +447,13 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
         errmsg_set(err, errlen, "%s: invalid options: %s", r->name, msg);
         return -1;
     }
+    if ((o->sensors & (IMU_CSV_ACC | IMU_CSV_GYRO)) == 0 ||
+        (o->sensors & ~(IMU_CSV_ACC | IMU_CSV_GYRO)) != 0) {
+        errmsg_set(err, errlen, "%s: invalid options: sensors must be acc, gyro or both",
+                   r->name);
+        return -1;
+    }
+    r->allow_unordered = o->allow_unordered != 0;
     r->time_scale = o->time_scale;
     r->acc_scale = o->acc_scale;
     r->gyro_scale = o->gyro_scale;
@@ -560,7 +577,8 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
                         r->nfields, field);
     }
     for (k = 0; k < IMU_CSV_NCOL; k++) {
-        if (parse_num(r, k, fb[k], fe[k], &raw[k], err, errlen) != 0) {
+        raw[k] = 0.0;
+        if (r->idx[k] >= 0 && parse_num(r, k, fb[k], fe[k], &raw[k], err, errlen) != 0) {
             return -1;
         }
     }
@@ -576,7 +594,7 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
                             "value out of range after unit scaling");
         }
     }
-    if (r->have_prev && !(t > r->t_prev)) {
+    if (r->have_prev && !(t > r->t_prev) && !r->allow_unordered) {
         return line_err(r, err, errlen, "time not increasing: %f after %f",
                         raw[0], r->t_prev_raw);
     }
@@ -591,6 +609,8 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
     }
     return 1;
 }
+
+long imu_csv_line(const imu_csv_t *r) { return r->line; }
 
 void imu_csv_close(imu_csv_t *r)
 {

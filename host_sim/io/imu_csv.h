@@ -71,7 +71,19 @@ typedef struct {
      * reverses the sense of w. "x=x,y=z,z=-y" is a rotation. */
     int remap_src[3];
     int remap_sign[3];
+    /* Which sensor columns the file has: IMU_CSV_ACC | IMU_CSV_GYRO
+     * (default both). A column of a sensor left out is not looked for, and
+     * that sensor's values read as 0 (for a file with only an
+     * accelerometer or only a gyroscope, merged by host_sim/io/imu_stream). */
+    unsigned sensors;
+    /* 0 (default): a row whose time is not greater than the previous row's
+     * is an error ("time not increasing"). 1: such rows are returned as
+     * they are, for a caller that sorts them out (host_sim/io/imu_stream). */
+    int allow_unordered;
 } imu_csv_opts_t;
+
+#define IMU_CSV_ACC 1u
+#define IMU_CSV_GYRO 2u
 
 /* One sample: t in s; f specific force in m/s^2 and w angular velocity in
  * rad/s, both in the head frame. All values are finite. */
@@ -98,6 +110,7 @@ typedef struct imu_csv {
     double gyro_scale;
     int remap_src[3];
     int remap_sign[3];
+    int allow_unordered;
     char name[IMU_CSV_NAME_MAX]; /* path, or "<stdin>", for messages */
     char buf[IMU_CSV_LINE_MAX];  /* current line, NUL terminated */
 } imu_csv_t;
@@ -165,6 +178,10 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
  * unless 1 is returned.
  */
 int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen);
+
+/* 1-based line number of the row imu_csv_next() last returned (the
+ * header is line 1), for callers' messages. */
+long imu_csv_line(const imu_csv_t *r);
 
 /* Close the file (not standard input) and mark r closed. Safe to call
  * twice, or after a failed imu_csv_open(); not on a never-opened r. */

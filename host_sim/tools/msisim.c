@@ -19,6 +19,7 @@
 #include "../io/cli.h"
 #include "../ref/engine.h"
 #include "../io/imu_csv.h"
+#include "../io/imu_stream.h"
 #include "../io/outfile.h"
 #include "../ref/vvp_ref.h"
 #include "../io/y4m.h"
@@ -30,16 +31,26 @@
 static void usage(FILE *o)
 {
     fputs(
-        "usage: msisim --imu FILE.csv [--video FILE.y4m|-] [--out FILE.csv|-]\n"
+        "usage: msisim --imu FILE.csv | --acc FILE.csv --gyro FILE.csv\n"
+        "              [--video FILE.y4m|-] [--out FILE.csv|-]\n"
         "              [--candump FILE.log] [--can IFACE] [options]\n"
         "\n"
         "Runs the 6 DoF SVC (K_vc=5, K_vvc=0) and the 6 DoF SVC-VV (K_vc=2.5,\n"
-        "K_vvc=2.5) models on an IMU recording, one model step (10 ms) per\n"
-        "sample, and writes t,theta_vv,theta_g,msi_svc,msi_svcvv,... per sample.\n"
+        "K_vvc=2.5) models on an IMU recording put onto the model's 10 ms grid,\n"
+        "and writes t,theta_vv,theta_g,msi_svc,msi_svcvv,...,imu_flags per step.\n"
         "Without --video the visual vertical holds 90 deg (upright); with it, each\n"
         "frame's theta_vv holds from the frame's time until the next frame's.\n"
         "\n"
         "  --imu FILE           IMU CSV (t,ax,ay,az,wx,wy,wz: s, m/s^2, rad/s)\n"
+        "  --acc FILE, --gyro FILE  instead of --imu: an accelerometer CSV\n"
+        "                       (t,ax,ay,az) and a gyroscope CSV (t,wx,wy,wz), each\n"
+        "                       at its own rate, merged over the time both cover\n"
+        "  --resample M         auto (default): onto the 10 ms grid (low-pass above\n"
+        "                       105 Hz, then linear interpolation; a file already on\n"
+        "                       the grid passes untouched); off: one step per row,\n"
+        "                       95..105 Hz only\n"
+        "  --strict             duplicate, out-of-order rows and gaps are errors\n"
+        "                       (exit 3) instead of dropped/filled and counted\n"
         "  --video FILE|-       head-camera video, YUV4MPEG2 (luma used); '-' =\n"
         "                       standard input, e.g. from ffmpeg -f yuv4mpegpipe\n"
         "  --video-t0 S         IMU time of video frame 0 (default 0)\n"
@@ -87,13 +98,14 @@ static int parse_double(const char *s, double *v)
 }
 
 typedef struct {
-    const char *imu, *out, *video, *candump, *can, *can_name;
+    const char *imu, *acc, *gyro, *out, *video, *candump, *can, *can_name;
     long can_base;
     double video_t0;
     int decimate, border;
     engine_kind_t engine;
     engine_opts_t eo;
     imu_csv_opts_t io;
+    imu_stream_opts_t so;
 } args_t;
 
 static int parse_args(int argc, char **argv, args_t *a)
@@ -110,6 +122,8 @@ static int parse_args(int argc, char **argv, args_t *a)
     a->border = VVP_BORDER_INTERIOR;
     engine_opts_default(&a->eo);
     imu_csv_opts_default(&a->io);
+    imu_stream_opts_default(&a->so);
+    a->so.prog = "msisim";
     for (i = 1; i < argc; i++) {
         const char *o = argv[i], *v;
         char err[256];
@@ -121,12 +135,28 @@ static int parse_args(int argc, char **argv, args_t *a)
         if (strncmp(o, "--", 2) != 0) {
             return usage_error("unexpected argument '%s'", o);
         }
+        if (!strcmp(o, "--strict")) { /* the one option without a value */
+            a->so.strict = 1;
+            continue;
+        }
         if (i + 1 >= argc) {
             return usage_error("%s needs a value", o);
         }
         v = argv[++i];
         if (!strcmp(o, "--imu")) {
             a->imu = v;
+        } else if (!strcmp(o, "--acc")) {
+            a->acc = v;
+        } else if (!strcmp(o, "--gyro")) {
+            a->gyro = v;
+        } else if (!strcmp(o, "--resample")) {
+            if (!strcmp(v, "auto")) {
+                a->so.resample = 1;
+            } else if (!strcmp(v, "off")) {
+                a->so.resample = 0;
+            } else {
+                return usage_error("--resample: '%s' is not auto or off", v);
+            }
         } else if (!strcmp(o, "--out")) {
             a->out = v;
         } else if (!strcmp(o, "--candump")) {
@@ -205,8 +235,18 @@ static int parse_args(int argc, char **argv, args_t *a)
             }
         }
     }
-    if (!a->imu) {
-        return usage_error("--imu FILE is required");
+    if (a->imu && (a->acc || a->gyro)) {
+        return usage_error("--imu or --acc and --gyro, not both");
+    }
+    if (!a->imu && (!a->acc) != (!a->gyro)) {
+        return usage_error("--acc and --gyro go together");
+    }
+    if (!a->imu && !a->acc) {
+        return usage_error("--imu FILE is required (or --acc FILE --gyro FILE)");
+    }
+    if (a->acc && !a->so.resample) {
+        return usage_error("--acc and --gyro are merged on the 10 ms grid: they need "
+                           "--resample auto");
     }
     if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {
         return usage_error("--candump and --can send the firmware's frames: they need "
@@ -321,6 +361,7 @@ typedef struct {
     unsigned flags;
     unsigned status; /* MSI_ST_* of this step (docs/can.md; CAN latches IMU_STALE, NO_TILT) */
     double msdv;     /* m/s^1.5, ISO 2631-1 MSDV_z since start (docs/msdv.md) */
+    unsigned imu_flags; /* IMU_FLAG_* of the input sample (interpolated, held) */
 } row_t;
 
 /* The simulation: the firmware loop on the Linux HAL (fixed engine), or the
@@ -330,7 +371,7 @@ typedef struct {
     hal_linux_t hal;
     hal_t h;
     app_t app;
-    imu_csv_t r;
+    imu_stream_t r;
     engine_t e;
     video_t vid;
     long n;
@@ -346,7 +387,7 @@ static int sim_open(sim_t *m, const args_t *a)
     char err[512];
     m->fixed = a->engine == ENGINE_FIXED;
     m->n = 0;
-    m->imu_name = a->imu;
+    m->imu_name = a->imu ? a->imu : a->acc;
     if (m->fixed) {
         app_config_t c;
         app_config_default(&c);
@@ -362,7 +403,7 @@ static int sim_open(sim_t *m, const args_t *a)
             return EXIT_USAGE;
         }
         hal_linux_init(&m->hal);
-        if (hal_linux_open_imu(&m->hal, a->imu, &a->io) != 0 ||
+        if (hal_linux_open_imu_stream(&m->hal, m->imu_name, a->gyro, &a->io, &a->so) != 0 ||
             (a->video && hal_linux_open_camera(&m->hal, a->video, a->video_t0) != 0)) {
             fprintf(stderr, "msisim: %s\n", m->hal.err);
             hal_linux_close(&m->hal);
@@ -388,20 +429,20 @@ static int sim_open(sim_t *m, const args_t *a)
         fprintf(stderr, "msisim: model options out of range\n");
         return EXIT_USAGE;
     }
-    if (imu_csv_open(&m->r, a->imu, &a->io, err, sizeof err) != 0) {
+    if (imu_stream_open(&m->r, m->imu_name, a->gyro, &a->io, &a->so, err, sizeof err) != 0) {
         fprintf(stderr, "msisim: %s\n", err);
         return EXIT_INPUT;
     }
     if (video_open(&m->vid, a, err, sizeof err) != 0) {
         fprintf(stderr, "msisim: %s\n", err);
-        imu_csv_close(&m->r);
+        imu_stream_close(&m->r);
         video_close(&m->vid);
         return EXIT_INPUT;
     }
     if (m->vid.on && (m->vid.y.width / a->decimate < 3 || m->vid.y.height / a->decimate < 3)) {
         fprintf(stderr, "msisim: %s: %d x %d is too small for --decimate %d (need 3 x 3 "
                 "decimated pixels)\n", a->video, m->vid.y.width, m->vid.y.height, a->decimate);
-        imu_csv_close(&m->r);
+        imu_stream_close(&m->r);
         video_close(&m->vid);
         return EXIT_INPUT;
     }
@@ -444,10 +485,11 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         y->flags = a->out.flags | ((unsigned)a->vvp_no_edges << 1);
         y->status = a->status;
         y->msdv = ldexp((double)msdv_value(&a->msdv), -MSDV_VALUE_FRAC);
+        y->imu_flags = m->hal.last_flags;
     } else {
-        imu_csv_row_t s;
+        imu_stream_sample_t s;
         engine_out_t o;
-        int rc = imu_csv_next(&m->r, &s, err, n);
+        int rc = imu_stream_next(&m->r, &s, err, n);
         if (rc <= 0) {
             return rc;
         }
@@ -472,6 +514,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         }
         y->flags = o.flags | (m->vid.flags << 1);
         y->msdv = o.msdv;
+        y->imu_flags = s.flags;
         /* the firmware loop's status rules (firmware/app.c), for the
          * double engine */
         y->status = 0;
@@ -495,7 +538,7 @@ static void sim_close(sim_t *m)
     if (m->fixed) {
         hal_linux_close(&m->hal);
     } else {
-        imu_csv_close(&m->r);
+        imu_stream_close(&m->r);
         video_close(&m->vid);
     }
 }
@@ -519,7 +562,7 @@ static int open_outputs(const args_t *a, outfile_t *out, outfile_t *dump)
         hal_linux_set_candump(&sim.hal, dump->fp, a->can ? a->can : a->can_name);
     }
     if (out->fp) {
-        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status,msdv_z\n",
+        fputs("t,theta_vv,theta_g,msi_svc,msi_svcvv,dv_svc,dv_svcvv,gx,gy,gz,flags,status,msdv_z,imu_flags\n",
               out->fp);
     }
     return 0;
@@ -549,13 +592,43 @@ static int run(outfile_t *out, run_t *s, char *err, size_t errlen)
         s->last_msdv = y.msdv;
         if (y.flags & SVC_FLAG_NO_TILT) s->no_tilt++;
         if (out->fp) {
-            fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f\n",
+            fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f,%u\n",
                     y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
-                    y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv);
+                    y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv, y.imu_flags);
         }
         s->n++;
     }
     return rc < 0 ? -1 : 0;
+}
+
+/* The summary's IMU lines: how the rows were put onto the grid, what was
+ * dropped, filled and cut (docs/msisim.md, "Summary"). */
+static void print_imu_summary(FILE *o, const args_t *a, const imu_stream_t *st)
+{
+    int i;
+    for (i = 0; i < st->nsrc; i++) {
+        const imu_stream_src_t *c = &st->src[i];
+        const char *how = !a->so.resample ? "one step per row (--resample off)"
+                          : st->passthrough ? "on the 10 ms grid, passed through"
+                          : c->lowpass ? "low-pass 40 Hz, then linear interpolation onto the 10 ms grid"
+                                       : "linear interpolation onto the 10 ms grid";
+        fprintf(o, "  IMU%s: %s: %zu rows, %.2f Hz (median interval), %s\n",
+                st->nsrc == 1 ? "" : i == 0 ? " acc" : " gyro", imu_stream_name(st, i), c->n,
+                c->dt_nom > 0 ? 1.0 / c->dt_nom : 0.0, how);
+        if (c->dup || c->dropped || c->gaps) {
+            fprintf(o, "       dropped %ld exact duplicate rows, %ld rows out of time order; "
+                    "%ld gaps\n", c->dup, c->dropped, c->gaps);
+        }
+        if (st->nsrc == 2) {
+            fprintf(o, "       cut %.3f s at the start, %.3f s at the end (outside the other "
+                    "file's span)\n", c->cut_start, c->cut_end);
+        }
+    }
+    if (st->interp || st->held) {
+        fprintf(o, "  IMU steps: %ld interpolated across gaps <= 100 ms (imu_flags bit 0), "
+                "%ld held over longer gaps (bit 1); longest gap %.3f s\n", st->interp,
+                st->held, st->gap_max);
+    }
 }
 
 /* The summary (stdout, or stderr when an output is on stdout) and the
@@ -576,6 +649,7 @@ static void print_summary(const args_t *a, const run_t *s)
     fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", s->last_msi[0], s->max_msi[0]);
     fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", s->last_msi[1], s->max_msi[1]);
     fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", s->last_msdv);
+    print_imu_summary(summary, a, sim.fixed ? &sim.hal.imu : &sim.r);
     if (a->video) {
         const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
         long used = sim.fixed ? (long)st.frames : sim.vid.used;
@@ -595,14 +669,10 @@ static void print_summary(const args_t *a, const run_t *s)
                 st.tx_sent, a->candump ? " to " : "", a->candump ? a->candump : "",
                 st.tx_dropped, (unsigned)a->can_base);
     }
-    if (s->n > 1 && (rate < 95.0 || rate > 105.0)) {
-        fprintf(stderr, "msisim: warning: %s is sampled at %.2f Hz; the model takes "
-                "one 10 ms step per sample, so its time axis is scaled by %.3f\n",
-                a->imu, rate, 100.0 / rate);
-    }
-    if (s->gaps) {
+    if (s->gaps) { /* only with --resample off: the grid has none */
         fprintf(stderr, "msisim: warning: %ld gaps longer than 15 ms between samples "
-                "(largest %.3f s); each still counts as one 10 ms step\n", s->gaps, s->dt_max);
+                "(largest %.3f s); each still counts as one 10 ms step (--resample off)\n",
+                s->gaps, s->dt_max);
     }
     if (s->no_tilt) {
         fprintf(stderr, "msisim: warning: %ld samples with |f| < 1 m/s^2: gravity "
@@ -636,7 +706,8 @@ int main(int argc, char **argv)
         if (rc != 0) {
             fprintf(stderr, "msisim: %s\n", err);
         } else {
-            fprintf(stderr, "msisim: %s: no samples after the header\n", a.imu);
+            fprintf(stderr, "msisim: %s: no samples after the header\n",
+                    a.imu ? a.imu : a.acc);
         }
         outfile_abort(&out);
         outfile_abort(&dump);

@@ -1,0 +1,407 @@
+/* IMU sample stream onto the 10 ms grid; see imu_stream.h and
+ * docs/msisim.md, "Resampling". */
+#include "imu_stream.h"
+#include "errmsg.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define ON_GRID_TOL 1e-6   /* s: "on the grid" */
+#define LOWPASS_ABOVE 105.0 /* Hz, nominal rate above which the low-pass runs */
+#define WARN_BELOW 50.0    /* Hz */
+#define GAP_MIN 0.015      /* s: an interval is a gap only above this ... */
+#define GAP_NOM 1.75       /* ... and above this many nominal intervals */
+
+void imu_stream_opts_default(imu_stream_opts_t *o)
+{
+    o->resample = 1;
+    o->strict = 0;
+    o->warn = stderr;
+    o->prog = "imu_stream";
+}
+
+const char *imu_stream_name(const imu_stream_t *s, int i)
+{
+    return s->src[i < s->nsrc ? i : 0].r.name;
+}
+
+static void src_free(imu_stream_src_t *c)
+{
+    free(c->t);
+    free(c->v);
+    c->t = c->v = NULL;
+    c->n = c->cap = 0;
+}
+
+void imu_stream_close(imu_stream_t *s)
+{
+    int i;
+    for (i = 0; i < s->nsrc; i++) {
+        if (s->src[i].on) {
+            imu_csv_close(&s->src[i].r);
+            s->src[i].on = 0;
+        }
+        src_free(&s->src[i]);
+    }
+}
+
+int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
+                    const imu_csv_opts_t *o, const imu_stream_opts_t *so,
+                    char *err, size_t errlen)
+{
+    int i;
+    memset(s, 0, sizeof *s);
+    s->o = *so;
+    if (!s->o.prog) {
+        s->o.prog = "imu_stream";
+    }
+    s->nsrc = gyro ? 2 : 1;
+    if (gyro && !so->resample) {
+        errmsg_set(err, errlen, "separate accelerometer and gyroscope files need resampling "
+                   "(not --resample off)");
+        return -1;
+    }
+    for (i = 0; i < s->nsrc; i++) {
+        imu_csv_opts_t fo = *o;
+        imu_stream_src_t *c = &s->src[i];
+        c->sensors = s->nsrc == 1 ? (IMU_CSV_ACC | IMU_CSV_GYRO) : i == 0 ? IMU_CSV_ACC : IMU_CSV_GYRO;
+        if (s->nsrc == 2) {
+            fo.sensors = c->sensors;
+        }
+        fo.allow_unordered = !so->strict;
+        if (imu_csv_open(&c->r, i == 0 ? acc : gyro, &fo, err, errlen) != 0) {
+            imu_stream_close(s);
+            return -1;
+        }
+        c->on = 1;
+    }
+    return 0;
+}
+
+static void warn(const imu_stream_t *s, const char *fmt, ...)
+{
+    va_list ap;
+    if (!s->o.warn) {
+        return;
+    }
+    fprintf(s->o.warn, "%s: warning: ", s->o.prog);
+    va_start(ap, fmt);
+    vfprintf(s->o.warn, fmt, ap);
+    va_end(ap);
+    fputc('\n', s->o.warn);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double gap_thr(const imu_stream_src_t *c)
+{
+    double g = GAP_NOM * c->dt_nom;
+    return g > GAP_MIN ? g : GAP_MIN;
+}
+
+static int is_gap(const imu_stream_src_t *c, size_t i) /* interval i .. i+1 */
+{
+    return c->t[i + 1] - c->t[i] > gap_thr(c);
+}
+
+/* Read every row of c, dropping the duplicates and the rows out of order. */
+static int src_load(imu_stream_t *s, imu_stream_src_t *c, char *err, size_t errlen)
+{
+    imu_csv_row_t row;
+    int rc, j;
+    double *tmp;
+    size_t i;
+    while ((rc = imu_csv_next(&c->r, &row, err, errlen)) == 1) {
+        if (c->n > 0 && !(row.t > c->t[c->n - 1])) {
+            const double *p = c->v + 6 * (c->n - 1);
+            int same = row.t == c->t[c->n - 1];
+            for (j = 0; j < 3 && same; j++) {
+                same = row.f[j] == p[j] && row.w[j] == p[3 + j];
+            }
+            if (same) {
+                c->dup++;
+                continue;
+            }
+            if (++c->dropped <= IMU_STREAM_WARN_MAX) {
+                warn(s, "%s:%ld: time %.6f s %s the previous row's %.6f s: row dropped",
+                     c->r.name, imu_csv_line(&c->r), row.t,
+                     row.t == c->t[c->n - 1] ? "repeats, with other values," : "goes back from",
+                     c->t[c->n - 1]);
+            }
+            continue;
+        }
+        if (c->n == c->cap) {
+            size_t cap = c->cap ? 2 * c->cap : 4096;
+            double *t = realloc(c->t, cap * sizeof *t);
+            double *v = t ? realloc(c->v, cap * 6 * sizeof *v) : NULL;
+            if (t) c->t = t;
+            if (!t || !v) {
+                errmsg_set(err, errlen, "%s: out of memory after %zu rows", c->r.name, c->n);
+                return -1;
+            }
+            c->v = v;
+            c->cap = cap;
+        }
+        c->t[c->n] = row.t;
+        for (j = 0; j < 3; j++) {
+            c->v[6 * c->n + j] = row.f[j];
+            c->v[6 * c->n + 3 + j] = row.w[j];
+        }
+        c->n++;
+    }
+    imu_csv_close(&c->r);
+    c->on = 0;
+    if (rc < 0) {
+        return -1;
+    }
+    if (c->dropped > IMU_STREAM_WARN_MAX) {
+        warn(s, "%s: %ld more rows out of time order dropped (%ld in all)", c->r.name,
+             c->dropped - IMU_STREAM_WARN_MAX, c->dropped);
+    }
+    if (c->n == 0) {
+        return 0;
+    }
+    c->dt_nom = IMU_STREAM_DT;
+    if (c->n > 1) {
+        tmp = malloc((c->n - 1) * sizeof *tmp);
+        if (!tmp) {
+            errmsg_set(err, errlen, "%s: out of memory", c->r.name);
+            return -1;
+        }
+        for (i = 0; i + 1 < c->n; i++) {
+            tmp[i] = c->t[i + 1] - c->t[i];
+        }
+        qsort(tmp, c->n - 1, sizeof *tmp, cmp_double);
+        c->dt_nom = tmp[(c->n - 1) / 2];
+        free(tmp);
+        c->rate_mean = (double)(c->n - 1) / (c->t[c->n - 1] - c->t[0]);
+        for (i = 0; i + 1 < c->n; i++) {
+            if (is_gap(c, i)) {
+                double g = c->t[i + 1] - c->t[i];
+                c->gaps++;
+                if (g > s->gap_max) s->gap_max = g;
+                if (s->o.strict) {
+                    /* strict: no row was dropped, so row i is on line i + 2 */
+                    errmsg_set(err, errlen, "%s:%zu: gap of %.3f s before this row "
+                               "(--strict)", c->r.name, i + 3, g);
+                    return -1;
+                }
+            }
+        }
+    }
+    c->lowpass = 1.0 / c->dt_nom > LOWPASS_ABOVE;
+    return 0;
+}
+
+static int load(imu_stream_t *s, char *err, size_t errlen)
+{
+    int i;
+    size_t k;
+    for (i = 0; i < s->nsrc; i++) {
+        imu_stream_src_t *c = &s->src[i];
+        if (src_load(s, c, err, errlen) != 0) {
+            return -1;
+        }
+        if (c->n == 0) {
+            return 0; /* no samples: the caller says so */
+        }
+    }
+    if (s->o.strict) {
+        for (i = 0; i < s->nsrc; i++) {
+            if (s->src[i].dup) {
+                errmsg_set(err, errlen, "%s: %ld exact duplicate rows (--strict)",
+                           s->src[i].r.name, s->src[i].dup);
+                return -1;
+            }
+        }
+    }
+    if (!s->o.resample) {
+        const imu_stream_src_t *c = &s->src[0];
+        if (c->n > 1 && (c->rate_mean < 95.0 || c->rate_mean > 105.0)) {
+            errmsg_set(err, errlen, "%s: sampled at %.2f Hz: --resample off takes one 10 ms "
+                       "step per row and needs 95..105 Hz (use --resample auto)",
+                       c->r.name, c->rate_mean);
+            return -1;
+        }
+        return 0;
+    }
+    s->t0 = s->src[0].t[0];
+    s->t_end = s->src[0].t[s->src[0].n - 1];
+    for (i = 1; i < s->nsrc; i++) {
+        const imu_stream_src_t *c = &s->src[i];
+        if (c->t[0] > s->t0) s->t0 = c->t[0];
+        if (c->t[c->n - 1] < s->t_end) s->t_end = c->t[c->n - 1];
+    }
+    if (s->t_end < s->t0) {
+        errmsg_set(err, errlen, "%s and %s do not overlap in time", s->src[0].r.name,
+                   s->src[1].r.name);
+        return -1;
+    }
+    for (i = 0; i < s->nsrc; i++) {
+        imu_stream_src_t *c = &s->src[i];
+        c->cut_start = s->t0 - c->t[0];
+        c->cut_end = c->t[c->n - 1] - s->t_end;
+        if (1.0 / c->dt_nom < WARN_BELOW) {
+            warn(s, "%s is sampled at %.1f Hz, below 50 Hz: the 10 ms grid between its "
+                 "samples is interpolated linearly, faster motion is lost", c->r.name,
+                 1.0 / c->dt_nom);
+        }
+    }
+    if (s->nsrc == 1) {
+        const imu_stream_src_t *c = &s->src[0];
+        s->passthrough = 1;
+        for (k = 0; k < c->n && s->passthrough; k++) {
+            double q = (c->t[k] - s->t0) / IMU_STREAM_DT;
+            s->passthrough = fabs(c->t[k] - (s->t0 + (double)llround(q) * IMU_STREAM_DT)) <=
+                             ON_GRID_TOL;
+        }
+    }
+    return 0;
+}
+
+/* Low-passed value of row i of c (the 6 channels). The kernel is a
+ * Blackman-windowed sinc of cutoff fc over |tau| <= H, H = 0.1 s, shrunk
+ * symmetrically where the row is closer than that to an end or a gap, each
+ * row weighted by its share of time; normalised, so the DC gain is 1. */
+static void lowpassed(imu_stream_src_t *c, size_t i, double y[6])
+{
+    size_t lo = i, hi = i, j;
+    double ti = c->t[i], h = IMU_STREAM_HALF_WIDTH, sw = 0.0, acc[6] = {0};
+    int m;
+    for (m = 0; m < c->cn; m++) {
+        if (c->ci[m] == i) {
+            memcpy(y, c->cv[m], sizeof c->cv[m]);
+            return;
+        }
+    }
+    while (lo > 0 && !is_gap(c, lo - 1) && ti - c->t[lo - 1] <= h) lo--;
+    while (hi + 1 < c->n && !is_gap(c, hi) && c->t[hi + 1] - ti <= h) hi++;
+    if (lo == 0 || is_gap(c, lo - 1)) {
+        if (ti - c->t[lo] < h) h = ti - c->t[lo];
+    }
+    if (hi + 1 == c->n || is_gap(c, hi)) {
+        if (c->t[hi] - ti < h) h = c->t[hi] - ti;
+    }
+    if (h <= 0.0) {
+        memcpy(y, c->v + 6 * i, 6 * sizeof *y);
+    } else {
+        for (j = lo; j <= hi; j++) {
+            double tau = c->t[j] - ti, x, wgt, dl, dr;
+            if (fabs(tau) >= h) continue;
+            x = 2.0 * PI * IMU_STREAM_CUTOFF_HZ * tau;
+            dl = j > lo ? c->t[j] - c->t[j - 1] : c->dt_nom;
+            dr = j < hi ? c->t[j + 1] - c->t[j] : c->dt_nom;
+            wgt = (tau == 0.0 ? 1.0 : sin(x) / x) *
+                  (0.42 + 0.5 * cos(PI * tau / h) + 0.08 * cos(2.0 * PI * tau / h)) *
+                  0.5 * (dl + dr);
+            sw += wgt;
+            for (m = 0; m < 6; m++) acc[m] += wgt * c->v[6 * j + m];
+        }
+        for (m = 0; m < 6; m++) y[m] = acc[m] / sw;
+    }
+    m = c->cn < 2 ? c->cn++ : (c->ci[0] < c->ci[1] ? 0 : 1); /* replace the older */
+    c->ci[m] = i;
+    memcpy(c->cv[m], y, sizeof c->cv[m]);
+}
+
+static void value(imu_stream_src_t *c, size_t i, double y[6])
+{
+    if (c->lowpass) {
+        lowpassed(c, i, y);
+    } else {
+        memcpy(y, c->v + 6 * i, 6 * sizeof *y);
+    }
+}
+
+/* c's 6 channels at grid time tg (t0 <= tg <= the last row); flags. */
+static unsigned at(imu_stream_src_t *c, double tg, double y[6])
+{
+    double a[6], b[6], u;
+    size_t i;
+    int m;
+    while (c->seg + 1 < c->n && c->t[c->seg + 1] <= tg) c->seg++;
+    i = c->seg;
+    value(c, i, a);
+    if (i + 1 >= c->n || tg <= c->t[i]) {
+        memcpy(y, a, sizeof a);
+        return 0;
+    }
+    if (is_gap(c, i) && c->t[i + 1] - c->t[i] > IMU_STREAM_GAP_INTERP_MAX + 1e-9) {
+        memcpy(y, a, sizeof a);
+        return IMU_FLAG_HELD;
+    }
+    value(c, i + 1, b);
+    u = (tg - c->t[i]) / (c->t[i + 1] - c->t[i]);
+    for (m = 0; m < 6; m++) y[m] = a[m] + u * (b[m] - a[m]);
+    return is_gap(c, i) ? IMU_FLAG_INTERP : 0;
+}
+
+static void put(imu_stream_sample_t *out, double t, const double *f, const double *w, unsigned fl)
+{
+    int j;
+    out->t = t;
+    for (j = 0; j < 3; j++) {
+        out->f[j] = f[j];
+        out->w[j] = w[j];
+    }
+    out->flags = fl;
+}
+
+int imu_stream_next(imu_stream_t *s, imu_stream_sample_t *out, char *err, size_t errlen)
+{
+    imu_stream_src_t *c = &s->src[0];
+    double tg, ya[6], yg[6];
+    unsigned fl;
+    if (s->loaded == 0) {
+        s->loaded = load(s, err, errlen) == 0 ? 1 : -1;
+    }
+    if (s->loaded < 0) {
+        if (s->loaded == -1) {
+            s->loaded = -2; /* the message once; then a short one */
+        } else {
+            errmsg_set(err, errlen, "%s: stream stopped after an earlier error", c->r.name);
+        }
+        return -1;
+    }
+    if (c->n == 0 || (s->nsrc == 2 && s->src[1].n == 0)) {
+        return 0;
+    }
+    if (!s->o.resample || (s->passthrough && s->row < c->n &&
+                           llround((c->t[s->row] - s->t0) / IMU_STREAM_DT) == s->k)) {
+        /* a row as read: --resample off, or on the grid */
+        if (s->row >= c->n) {
+            return 0;
+        }
+        put(out, c->t[s->row], c->v + 6 * s->row, c->v + 6 * s->row + 3, 0);
+        s->row++;
+        s->k++;
+        s->out++;
+        return 1;
+    }
+    tg = s->t0 + (double)s->k * IMU_STREAM_DT;
+    if (tg > s->t_end + ON_GRID_TOL) {
+        return 0;
+    }
+    if (tg > s->t_end) {
+        tg = s->t_end; /* within 1 us of the end: the last row's value */
+    }
+    fl = at(c, tg, ya);
+    if (s->nsrc == 2) {
+        fl |= at(&s->src[1], tg, yg);
+        put(out, s->t0 + (double)s->k * IMU_STREAM_DT, ya, yg + 3, fl);
+    } else {
+        put(out, s->t0 + (double)s->k * IMU_STREAM_DT, ya, ya + 3, fl);
+    }
+    if (fl & IMU_FLAG_INTERP) s->interp++;
+    if (fl & IMU_FLAG_HELD) s->held++;
+    s->k++;
+    s->out++;
+    return 1;
+}

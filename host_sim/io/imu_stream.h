@@ -1,0 +1,112 @@
+/*
+ * IMU sample stream (host only): puts the rows of one IMU CSV, or of an
+ * accelerometer CSV and a gyroscope CSV, onto the model's 10 ms grid.
+ * Sits between the importer (imu_csv.h) and its users (hal/linux/replay.c,
+ * msisim's double engine). Method and reasons: docs/msisim.md, "Resampling".
+ *
+ *  - Grid: t0 + k * 0.01 s from the first usable sample (with two files, the
+ *    later of their first samples), up to the last time every file covers.
+ *  - A single file already on the grid (every t within 1 us of t0 + k*0.01)
+ *    passes through untouched: its rows, times and values as read.
+ *  - Otherwise each file is resampled on its own: above 105 Hz (nominal
+ *    rate, from the median interval) through an anti-alias low-pass, a
+ *    Blackman-windowed sinc with its cutoff at IMU_STREAM_CUTOFF_HZ, whose
+ *    weights are normalised per output so its DC gain is exactly 1; then
+ *    linear interpolation at the grid times. At or below 105 Hz, linear
+ *    interpolation only.
+ *  - Messy rows: an exact duplicate row is dropped and counted; a row whose
+ *    time goes backwards, or repeats with other values, is dropped,
+ *    counted, and warned about with its line (the first few).
+ *  - Gaps (an interval longer than 1.75 nominal intervals and 15 ms): grid
+ *    times inside a gap of up to 100 ms are interpolated across it
+ *    (IMU_FLAG_INTERP); inside a longer gap the last value is held
+ *    (IMU_FLAG_HELD).
+ *  - strict: every one of those (drop, gap) is an error instead.
+ *  - resample off: one sample per row, no grid; a mean rate outside
+ *    95..105 Hz is an error.
+ *
+ * The rows are read into memory on the first imu_stream_next() (56 bytes
+ * per row), so a bad row is reported there, as by imu_csv_next().
+ */
+#ifndef HOST_SIM_IMU_STREAM_H
+#define HOST_SIM_IMU_STREAM_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "imu_csv.h"
+
+#define IMU_STREAM_DT 0.01          /* s, the model's step */
+#define IMU_STREAM_CUTOFF_HZ 40.0   /* anti-alias low-pass cutoff */
+#define IMU_STREAM_HALF_WIDTH 0.1   /* s, half the low-pass kernel's span */
+#define IMU_STREAM_GAP_INTERP_MAX 0.1 /* s: longer gaps hold */
+#define IMU_STREAM_WARN_MAX 5       /* dropped rows warned about one by one */
+
+/* imu_flags of a sample (msisim's imu_flags column). */
+#define IMU_FLAG_INTERP 1u /* grid time inside a gap <= 100 ms, interpolated */
+#define IMU_FLAG_HELD 2u   /* grid time inside a longer gap, last value held */
+
+typedef struct {
+    int resample;     /* 1 auto (default), 0 off: one sample per row */
+    int strict;       /* 1: dropped rows and gaps are errors */
+    FILE *warn;       /* warnings go here (default stderr); NULL: none */
+    const char *prog; /* warning prefix, "PROG: warning: " (default "imu_stream") */
+} imu_stream_opts_t;
+
+typedef struct {
+    double t;      /* s: the grid time (a passed-through row's own time) */
+    double f[3];   /* m/s^2, head frame */
+    double w[3];   /* rad/s, head frame */
+    unsigned flags; /* IMU_FLAG_* */
+} imu_stream_sample_t;
+
+/* One input file and what was read from it. */
+typedef struct {
+    imu_csv_t r;
+    int on;
+    unsigned sensors;  /* IMU_CSV_ACC and/or IMU_CSV_GYRO taken from it */
+    double *t, *v;     /* n times, n * 6 values (f then w) */
+    size_t n, cap;
+    long dup, dropped; /* exact duplicates; backwards or repeated times */
+    long gaps;         /* intervals counted as gaps */
+    double dt_nom;     /* median interval, s */
+    double rate_mean;  /* (n - 1) / duration, Hz */
+    int lowpass;       /* 1: low-passed before interpolation */
+    double cut_start, cut_end; /* s of this file outside the common span */
+    size_t seg;        /* search position for the grid walk */
+    size_t ci[2];      /* low-pass cache: indexes ... */
+    double cv[2][6];   /* ... and their filtered values */
+    int cn;
+} imu_stream_src_t;
+
+typedef struct {
+    imu_stream_src_t src[2];
+    int nsrc;
+    imu_stream_opts_t o;
+    int loaded;        /* 0 before the first next(), 1 after, -1 failed */
+    int passthrough;   /* 1: single file on the grid */
+    double t0, t_end;  /* grid span */
+    long k;            /* next grid index */
+    size_t row;        /* next row (passthrough, resample off) */
+    long out, interp, held; /* samples returned, of them flagged */
+    double gap_max;    /* longest gap, s */
+} imu_stream_t;
+
+void imu_stream_opts_default(imu_stream_opts_t *o);
+
+/* Open one combined file (gyro == NULL) or an accelerometer file and a
+ * gyroscope file (o's sensors is overridden per file). 0, or -1 with the
+ * message in err and nothing left open. */
+int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
+                    const imu_csv_opts_t *o, const imu_stream_opts_t *so,
+                    char *err, size_t errlen);
+
+/* 1 sample, 0 end, -1 error ("FILE:LINE: ..." or "FILE: ..."). */
+int imu_stream_next(imu_stream_t *s, imu_stream_sample_t *out, char *err, size_t errlen);
+
+/* Name of file i (0: the combined or accelerometer file, 1: gyroscope). */
+const char *imu_stream_name(const imu_stream_t *s, int i);
+
+void imu_stream_close(imu_stream_t *s);
+
+#endif
