@@ -54,6 +54,77 @@ static int name_eq(const char *b, const char *e, const char *s)
     return n == (size_t)(se - s) && memcmp(b, s, n) == 0;
 }
 
+/* Does the header field [b, e) name s? Like name_eq, after removing one
+ * pair of double quotes around the trimmed field. */
+static int hdr_eq(const char *b, const char *e, const char *s)
+{
+    trim(&b, &e);
+    if (e - b >= 2 && *b == '"' && e[-1] == '"') {
+        b++;
+        e--;
+    }
+    return name_eq(b, e, s);
+}
+
+/* Field splitter over a NUL-terminated line: comma separated (every line
+ * has at least one field, possibly empty) or blank separated (runs of
+ * spaces and tabs; no empty fields). */
+typedef struct {
+    char *p;
+    int sep;
+    int done;
+} split_t;
+
+static void split_init(split_t *s, char *line, int sep)
+{
+    s->p = line;
+    s->sep = sep;
+    s->done = 0;
+}
+
+/* Next field as [*b, *e); 0 when there is none left. */
+static int split_next(split_t *s, char **b, char **e)
+{
+    if (s->done) {
+        return 0;
+    }
+    if (s->sep == IMU_CSV_SEP_COMMA) {
+        char *x = strchr(s->p, ',');
+        *b = s->p;
+        if (x == NULL) {
+            x = s->p + strlen(s->p);
+            s->done = 1;
+        } else {
+            s->p = x + 1;
+        }
+        *e = x;
+        return 1;
+    }
+    while (is_blank(*s->p)) {
+        s->p++;
+    }
+    if (*s->p == '\0') {
+        s->done = 1;
+        return 0;
+    }
+    *b = s->p;
+    while (*s->p != '\0' && !is_blank(*s->p)) {
+        s->p++;
+    }
+    *e = s->p;
+    return 1;
+}
+
+/* The text after a comment's '#' when comments are on and line is one,
+ * else NULL. */
+static char *comment_body(const imu_csv_t *r, char *line)
+{
+    while (is_blank(*line)) {
+        line++;
+    }
+    return r->comments && *line == '#' ? line + 1 : NULL;
+}
+
 /*
  * Read one line into r->buf without its newline and trailing \r; r->line
  * counts it. Returns 1 line read, 0 end of file before any byte, -1 error.
@@ -134,8 +205,39 @@ static int check_opts(const imu_csv_opts_t *o, char *msg, size_t msglen)
             return -1;
         }
     }
+    if (o->sep < IMU_CSV_SEP_COMMA || o->sep > IMU_CSV_SEP_AUTO) {
+        errmsg_set(msg, msglen, "sep must be IMU_CSV_SEP_COMMA, _BLANK or _AUTO");
+        return -1;
+    }
+    if ((o->cols_absent & ~0x7Eu) != 0 || (o->cols_absent & 0x7Eu) == 0x7Eu) {
+        errmsg_set(msg, msglen, "cols_absent: t cannot be absent, and at least "
+                   "one of ax..wz must be present");
+        return -1;
+    }
     for (i = 0; i < IMU_CSV_NCOL; i++) {
         const char *b = o->col[i], *e;
+        if (o->cols_absent & (1u << i)) {
+            continue;
+        }
+        if (o->col_alt[i] != NULL) {
+            const char *ab = o->col_alt[i], *ae = ab + strlen(ab);
+            trim(&ab, &ae);
+            if (ab == ae) {
+                errmsg_set(msg, msglen, "empty second column name for %s",
+                           key_names[i]);
+                return -1;
+            }
+            for (j = 0; j < IMU_CSV_NCOL; j++) {
+                if (j != i && !(o->cols_absent & (1u << j)) &&
+                    ((o->col[j] != NULL && name_eq(ab, ae, o->col[j])) ||
+                     (j < i && o->col_alt[j] != NULL &&
+                      name_eq(ab, ae, o->col_alt[j])))) {
+                    errmsg_set(msg, msglen, "%s and %s both use column \"%.*s\"",
+                               key_names[j], key_names[i], (int)(ae - ab), ab);
+                    return -1;
+                }
+            }
+        }
         if (b == NULL) {
             errmsg_set(msg, msglen, "no column name for %s", key_names[i]);
             return -1;
@@ -147,7 +249,7 @@ static int check_opts(const imu_csv_opts_t *o, char *msg, size_t msglen)
             return -1;
         }
         for (j = 0; j < i; j++) {
-            if (name_eq(b, e, o->col[j])) {
+            if (!(o->cols_absent & (1u << j)) && name_eq(b, e, o->col[j])) {
                 errmsg_set(msg, msglen, "%s and %s both use column \"%.*s\"",
                         key_names[j], key_names[i], (int)(e - b), b);
                 return -1;
@@ -163,7 +265,13 @@ void imu_csv_opts_default(imu_csv_opts_t *o)
 
     for (i = 0; i < IMU_CSV_NCOL; i++) {
         o->col[i] = key_names[i];
+        o->col_alt[i] = NULL;
     }
+    o->sep = IMU_CSV_SEP_COMMA;
+    o->comments = 0;
+    o->time_ns = 0;
+    o->check_step = 0;
+    o->cols_absent = 0;
     o->time_scale = 1.0;
     o->acc_scale = 1.0;
     o->gyro_scale = 1.0;
@@ -304,18 +412,23 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
     }
     if (strcmp(name, "time-unit") == 0) {
         double s;
+        int ns = 0;
         if (strcmp(value, "s") == 0) {
             s = 1.0;
         } else if (strcmp(value, "ms") == 0) {
             s = 1e-3;
         } else if (strcmp(value, "us") == 0) {
             s = 1e-6;
+        } else if (strcmp(value, "ns") == 0) {
+            s = 1e-9;
+            ns = 1;
         } else {
             errmsg_set(err, errlen,
-                    "time-unit: unknown unit \"%s\" (want s, ms, us)", value);
+                    "time-unit: unknown unit \"%s\" (want s, ms, us, ns)", value);
             return -1;
         }
         o->time_scale = s;
+        o->time_ns = ns;
         return 0;
     }
     if (strcmp(name, "acc-unit") == 0) {
@@ -364,54 +477,63 @@ int imu_csv_opt(imu_csv_opts_t *o, const char *name, const char *value,
     return -1;
 }
 
-/* Match the header in r->buf against o->col; fills r->idx, r->nfields. */
-static int parse_header(imu_csv_t *r, const imu_csv_opts_t *o, char *err,
-                        size_t errlen)
+/* Match the header line `line` (inside r->buf) against o->col/col_alt;
+ * fills r->idx, r->nfields and fixes r->sep. Returns 0, -1 with a line
+ * error, or with quiet set 1 instead of any error (a '#' line that is not
+ * the header). after_hash: '#' lines were seen before this one. */
+static int parse_header(imu_csv_t *r, const imu_csv_opts_t *o, char *line,
+                        int quiet, int after_hash, char *err, size_t errlen)
 {
-    const char *p = r->buf;
+    split_t sp;
+    char *b, *e;
+    int idx[IMU_CSV_NCOL];
     int field = 0;
     int k;
 
-    /* UTF-8 byte order mark, as written by some spreadsheet exports. */
-    if (memcmp(p, "\xEF\xBB\xBF", 3) == 0) {
-        p += 3;
+    r->sep = o->sep;
+    if (r->sep == IMU_CSV_SEP_AUTO) {
+        r->sep = strchr(line, ',') != NULL ? IMU_CSV_SEP_COMMA : IMU_CSV_SEP_BLANK;
     }
     for (k = 0; k < IMU_CSV_NCOL; k++) {
-        r->idx[k] = -1;
+        idx[k] = -1;
     }
-    for (;;) {
-        const char *e = strchr(p, ',');
-        if (e == NULL) {
-            e = p + strlen(p);
-        }
+    split_init(&sp, line, r->sep);
+    while (split_next(&sp, &b, &e)) {
         for (k = 0; k < IMU_CSV_NCOL; k++) {
-            if (!name_eq(p, e, o->col[k])) {
+            if ((o->cols_absent & (1u << k)) ||
+                !(hdr_eq(b, e, o->col[k]) ||
+                  (o->col_alt[k] != NULL && hdr_eq(b, e, o->col_alt[k])))) {
                 continue;
             }
-            if (r->idx[k] >= 0) {
-                const char *b = p, *te = e;
-                trim(&b, &te);
+            if (idx[k] >= 0) {
+                const char *tb = b, *te = e;
+                if (quiet) {
+                    return 1;
+                }
+                trim(&tb, &te);
                 return line_err(r, err, errlen,
                                 "duplicate column \"%.*s\" (fields %d and %d)",
-                                (int)(te - b), b, r->idx[k] + 1, field + 1);
+                                (int)(te - tb), tb, idx[k] + 1, field + 1);
             }
-            r->idx[k] = field;
+            idx[k] = field;
         }
         field++;
-        if (*e == '\0') {
-            break;
+    }
+    for (k = 0; k < IMU_CSV_NCOL; k++) {
+        if (idx[k] < 0 && !(o->cols_absent & (1u << k))) {
+            const char *nb = o->col[k], *ne = nb + strlen(nb);
+            if (quiet) {
+                return 1;
+            }
+            trim(&nb, &ne);
+            return line_err(r, err, errlen, "missing column \"%.*s\" (for %s)%s",
+                            (int)(ne - nb), nb, key_names[k],
+                            after_hash ? "; no '#' line before it held all "
+                                         "the names either" : "");
         }
-        p = e + 1;
+        r->idx[k] = idx[k];
     }
     r->nfields = field;
-    for (k = 0; k < IMU_CSV_NCOL; k++) {
-        if (r->idx[k] < 0) {
-            const char *b = o->col[k], *e = b + strlen(b);
-            trim(&b, &e);
-            return line_err(r, err, errlen, "missing column \"%.*s\" (for %s)",
-                            (int)(e - b), b, key_names[k]);
-        }
-    }
     return 0;
 }
 
@@ -419,7 +541,7 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
                  char *err, size_t errlen)
 {
     char msg[256];
-    int rc, i;
+    int rc, i, hashes = 0;
 
     r->fp = NULL;
     r->own_fp = 0;
@@ -429,6 +551,8 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
     r->have_prev = 0;
     r->t_prev = 0.0;
     r->t_prev_raw = 0.0;
+    r->t0_ns = 0;
+    r->t_prev_ns = 0;
     r->buf[0] = '\0';
     snprintf(r->name, sizeof r->name, "%s",
              strcmp(path, "-") == 0 ? "<stdin>" : path);
@@ -440,6 +564,11 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
     r->time_scale = o->time_scale;
     r->acc_scale = o->acc_scale;
     r->gyro_scale = o->gyro_scale;
+    r->time_ns = o->time_ns != 0;
+    r->check_step = o->check_step != 0;
+    r->comments = o->comments != 0;
+    r->cols_absent = o->cols_absent;
+    r->sep = o->sep;
     for (i = 0; i < 3; i++) {
         r->remap_src[i] = o->remap_src[i];
         r->remap_sign[i] = o->remap_sign[i];
@@ -457,14 +586,38 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
         r->own_fp = 1;
     }
     r->state = 0;
-    rc = read_line(r, err, errlen);
-    if (rc == 0) {
-        r->line = 1;
-        rc = line_err(r, err, errlen, "empty file (no header line)");
-    } else if (rc == 1 && is_empty_line(r->buf)) {
-        rc = line_err(r, err, errlen, "empty header line");
-    } else if (rc == 1) {
-        rc = parse_header(r, o, err, errlen);
+    for (;;) {
+        char *p = r->buf, *body;
+        rc = read_line(r, err, errlen);
+        if (rc == 0 && r->line == 0) {
+            r->line = 1;
+            rc = line_err(r, err, errlen, "empty file (no header line)");
+        } else if (rc == 0) {
+            rc = line_err(r, err, errlen, "no header line: no '#' line held "
+                          "all the column names and no other line followed");
+        }
+        if (rc < 0) {
+            break;
+        }
+        /* UTF-8 byte order mark, as written by some spreadsheet exports. */
+        if (r->line == 1 && memcmp(p, "\xEF\xBB\xBF", 3) == 0) {
+            p += 3;
+        }
+        if (is_empty_line(p)) {
+            rc = line_err(r, err, errlen, "empty header line");
+            break;
+        }
+        body = comment_body(r, p);
+        if (body != NULL) {
+            hashes++;
+            rc = parse_header(r, o, body, 1, 0, err, errlen);
+            if (rc == 1) {
+                continue;
+            }
+            break;
+        }
+        rc = parse_header(r, o, p, 0, hashes > 0, err, errlen);
+        break;
     }
     if (rc < 0) {
         imu_csv_close(r);
@@ -506,11 +659,76 @@ static int parse_num(imu_csv_t *r, int k, char *b, char *e, double *out,
     return 0;
 }
 
+/* Parse the field [b, e) as integer nanoseconds (optional sign, digits
+ * only) without a double in between. */
+static int parse_ns(imu_csv_t *r, char *b, char *e, long long *out, char *err,
+                    size_t errlen)
+{
+    const unsigned long long lim = 9223372036854775807ULL;
+    unsigned long long v = 0;
+    const char *p;
+    int neg = 0;
+
+    trim((const char **)&b, (const char **)&e);
+    if (b == e) {
+        return line_err(r, err, errlen, "field %d (t) is empty", r->idx[0] + 1);
+    }
+    p = b;
+    if (*p == '+' || *p == '-') {
+        neg = *p++ == '-';
+    }
+    if (p == e) {
+        goto not_int;
+    }
+    for (; p < e; p++) {
+        unsigned d;
+        if (*p < '0' || *p > '9') {
+            goto not_int;
+        }
+        d = (unsigned)(*p - '0');
+        if (v > (lim + (unsigned)neg - d) / 10) {
+            return line_err(r, err, errlen,
+                            "field %d (t) is outside the int64 range: \"%.*s\"",
+                            r->idx[0] + 1, (int)(e - b > 40 ? 40 : e - b), b);
+        }
+        v = v * 10 + d;
+    }
+    /* v <= 2^63 - 1 (+1 when negative): the conversion below is exact */
+    *out = neg ? (v == lim + 1 ? -(long long)lim - 1 : -(long long)v)
+               : (long long)v;
+    return 0;
+not_int:
+    return line_err(r, err, errlen,
+                    "field %d (t) is not an integer number of nanoseconds: "
+                    "\"%.*s\" (time unit ns; is the file in seconds?)",
+                    r->idx[0] + 1, (int)(e - b > 40 ? 40 : e - b), b);
+}
+
+static const char *unit_name(const imu_csv_t *r, char *buf, size_t n)
+{
+    if (r->time_ns) {
+        return "ns";
+    }
+    if (r->time_scale == 1.0) {
+        return "s";
+    }
+    if (r->time_scale == 1e-3) {
+        return "ms";
+    }
+    if (r->time_scale == 1e-6) {
+        return "us";
+    }
+    snprintf(buf, n, "%g s", r->time_scale);
+    return buf;
+}
+
 int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
 {
     char *fb[IMU_CSV_NCOL], *fe[IMU_CSV_NCOL];
     double raw[IMU_CSV_NCOL], acc[3], gyr[3], t;
-    char *p;
+    long long ns = 0;
+    split_t sp;
+    char *b, *e;
     int field, k, i, rc;
 
     if (r->state == 1) {
@@ -521,13 +739,15 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
                 r->name, r->line);
         return -1;
     }
-    rc = read_line(r, err, errlen);
-    if (rc <= 0) {
-        if (rc == 0) {
-            r->state = 1;
+    do {
+        rc = read_line(r, err, errlen);
+        if (rc <= 0) {
+            if (rc == 0) {
+                r->state = 1;
+            }
+            return rc;
         }
-        return rc;
-    }
+    } while (comment_body(r, r->buf) != NULL);
     if (is_empty_line(r->buf)) {
         return line_err(r, err, errlen, "empty line");
     }
@@ -535,37 +755,58 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
     /* Split in place; remember where the wanted fields are. */
     for (k = 0; k < IMU_CSV_NCOL; k++) {
         fb[k] = fe[k] = NULL;
+        raw[k] = 0.0;
     }
-    p = r->buf;
+    split_init(&sp, r->buf, r->sep);
     field = 0;
-    for (;;) {
-        char *e = strchr(p, ',');
-        if (e == NULL) {
-            e = p + strlen(p);
-        }
+    while (split_next(&sp, &b, &e)) {
         for (k = 0; k < IMU_CSV_NCOL; k++) {
-            if (r->idx[k] == field) {
-                fb[k] = p;
+            if (r->idx[k] == field && !(r->cols_absent & (1u << k))) {
+                fb[k] = b;
                 fe[k] = e;
             }
         }
         field++;
-        if (*e == '\0') {
-            break;
-        }
-        p = e + 1;
     }
     if (field != r->nfields) {
         return line_err(r, err, errlen, "expected %d fields, got %d",
                         r->nfields, field);
     }
     for (k = 0; k < IMU_CSV_NCOL; k++) {
+        if (r->cols_absent & (1u << k)) {
+            continue;
+        }
+        if (k == 0 && r->time_ns) {
+            if (parse_ns(r, fb[0], fe[0], &ns, err, errlen) != 0) {
+                return -1;
+            }
+            continue;
+        }
         if (parse_num(r, k, fb[k], fe[k], &raw[k], err, errlen) != 0) {
             return -1;
         }
     }
 
-    t = raw[0] * r->time_scale;
+    if (r->time_ns) {
+        unsigned long long d;
+        if (r->have_prev && !(ns > r->t_prev_ns)) {
+            return line_err(r, err, errlen, "time not increasing: %lld after %lld",
+                            ns, r->t_prev_ns);
+        }
+        if (!r->have_prev) {
+            r->t0_ns = ns;
+        }
+        /* ns >= t0: the unsigned difference is the exact distance */
+        d = (unsigned long long)ns - (unsigned long long)r->t0_ns;
+        if (d > (1ULL << 51)) {
+            return line_err(r, err, errlen,
+                            "time %lld ns is more than 2^51 ns (26 days) after "
+                            "the first row's %lld", ns, r->t0_ns);
+        }
+        t = (double)d * 1e-9;
+    } else {
+        t = raw[0] * r->time_scale;
+    }
     for (i = 0; i < 3; i++) {
         acc[i] = raw[1 + i] * r->acc_scale;
         gyr[i] = raw[4 + i] * r->gyro_scale;
@@ -576,19 +817,37 @@ int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen)
                             "value out of range after unit scaling");
         }
     }
-    if (r->have_prev && !(t > r->t_prev)) {
+    if (!r->time_ns && r->have_prev && !(t > r->t_prev)) {
         return line_err(r, err, errlen, "time not increasing: %f after %f",
                         raw[0], r->t_prev_raw);
     }
-    r->have_prev = 1;
+    if (r->check_step && r->have_prev == 1 &&
+        !(t - r->t_prev >= 1e-4 && t - r->t_prev <= 1.0)) {
+        char ub[32];
+        return line_err(r, err, errlen,
+                        "time step %g s from the first row: not 1e-4 .. 1 s, "
+                        "is the time unit right? (reading the times as %s)",
+                        t - r->t_prev, unit_name(r, ub, sizeof ub));
+    }
+    r->have_prev = r->have_prev ? 2 : 1;
     r->t_prev = t;
     r->t_prev_raw = raw[0];
+    r->t_prev_ns = ns;
 
     row->t = t;
     for (i = 0; i < 3; i++) {
         row->f[i] = r->remap_sign[i] * acc[r->remap_src[i]];
         row->w[i] = r->remap_sign[i] * gyr[r->remap_src[i]];
     }
+    return 1;
+}
+
+int imu_csv_t0_ns(const imu_csv_t *r, long long *t0)
+{
+    if (!r->time_ns || !r->have_prev) {
+        return 0;
+    }
+    *t0 = r->t0_ns;
     return 1;
 }
 

@@ -3,8 +3,10 @@
  * section 2 and returns samples in SI units in the head frame
  * (x right, y up, z backward; an upright head at rest reads f = (0, +9.81, 0)).
  *
- * Format: one header line, then one row per sample, comma separated, no
- * quoting. Columns are found by name in any order; extra columns are
+ * Format: one header line, then one row per sample, comma separated (or
+ * blank separated, see sep), no quoting except that a header name may be
+ * enclosed in one pair of double quotes (phyphox writes "Time (s)"), which
+ * are removed. Columns are found by name in any order; extra columns are
  * ignored. Header names and fields are compared/parsed after trimming
  * surrounding spaces and tabs; a trailing \r (CRLF files) is dropped; a
  * UTF-8 byte order mark before the header is skipped. The last line may lack
@@ -71,7 +73,42 @@ typedef struct {
      * reverses the sense of w. "x=x,y=z,z=-y" is a rotation. */
     int remap_src[3];
     int remap_sign[3];
+    /* Second accepted header name per column (NULL: none), for formats
+     * with two spellings (e.g. EuRoC's CSV and whitespace text files). The
+     * first header field matching col[k] or col_alt[k] is column k. */
+    const char *col_alt[IMU_CSV_NCOL];
+    /* Field separator: IMU_CSV_SEP_COMMA (default), IMU_CSV_SEP_BLANK (runs
+     * of spaces and tabs; leading and trailing blanks ignored) or
+     * IMU_CSV_SEP_AUTO (comma if the header line holds one, else blanks). */
+    int sep;
+    /* 1: a line whose first non-blank byte is '#' is a comment, skipped
+     * (it still counts in line numbers); the header may itself be such a
+     * line: the first '#' line whose fields, after the '#', hold every
+     * wanted name is the header (EuRoC: "#timestamp [ns],w_RS_S_x ...").
+     * A first non-'#' line is the header as without comments. Default 0. */
+    int comments;
+    /* 1: the time column holds integer nanoseconds (imu_csv_opt time-unit
+     * ns), parsed as int64 without going through a double; row t is then
+     * seconds since the FIRST ROW, computed from the int64 difference, so a
+     * 19-digit epoch time keeps its 1 ns resolution. The first row's raw
+     * value is kept (imu_csv_t0_ns). A non-integer time is an error naming
+     * the unit; so is a row more than 2^51 ns (26 days) after the first.
+     * time_scale is ignored. Default 0: t = raw * time_scale, absolute. */
+    int time_ns;
+    /* 1: the step between the first two rows must be 1e-4 .. 1 s after
+     * scaling, else an error suggesting the time unit is wrong (e.g. EuRoC
+     * times written in seconds). Default 0. */
+    int check_step;
+    /* Bit k (1 << k, k = 1..6 as in col[]) set: column k is not in this
+     * file (a file with only the accelerometer or only the gyroscope);
+     * col[k] is then not looked up and the value reads 0. Bit 0 (t) must be
+     * clear and at least one of the six values must be present. Default 0. */
+    unsigned cols_absent;
 } imu_csv_opts_t;
+
+#define IMU_CSV_SEP_COMMA 0
+#define IMU_CSV_SEP_BLANK 1
+#define IMU_CSV_SEP_AUTO 2
 
 /* One sample: t in s; f specific force in m/s^2 and w angular velocity in
  * rad/s, both in the head frame. All values are finite. */
@@ -93,6 +130,11 @@ typedef struct imu_csv {
     int have_prev;         /* 1 once a row has been returned */
     double t_prev;         /* previous row's t, s */
     double t_prev_raw;     /* previous row's t as written in the file */
+    long long t0_ns;       /* time_ns: first row's raw time */
+    long long t_prev_ns;   /* time_ns: previous row's raw time */
+    int time_ns, check_step, comments;
+    int sep;               /* IMU_CSV_SEP_COMMA or _BLANK once open */
+    unsigned cols_absent;
     double time_scale;     /* copies of the checked options */
     double acc_scale;
     double gyro_scale;
@@ -111,7 +153,8 @@ void imu_csv_opts_default(imu_csv_opts_t *o);
  *                 header name, may contain spaces and parentheses. o->col[KEY]
  *                 then points into value (value must outlive imu_csv_open).
  *                 e.g. "wx=Gyroscope X (deg/s)"
- *   "time-unit"   s | ms | us
+ *   "time-unit"   s | ms | us | ns   (ns: integer nanoseconds, sets
+ *                 time_ns; the others clear it)
  *   "acc-unit"    mps2 | g          (g = 9.80665 m/s^2)
  *   "gyro-unit"   rads | dps
  *   "axis-remap"  HEAD=[+|-]RAW,... with each of x,y,z exactly once on the
@@ -165,6 +208,10 @@ int imu_csv_open(imu_csv_t *r, const char *path, const imu_csv_opts_t *o,
  * unless 1 is returned.
  */
 int imu_csv_next(imu_csv_t *r, imu_csv_row_t *row, char *err, size_t errlen);
+
+/* With time_ns: the first row's raw time in ns into *t0, returning 1; 0
+ * (and *t0 untouched) without time_ns or before the first row. */
+int imu_csv_t0_ns(const imu_csv_t *r, long long *t0);
 
 /* Close the file (not standard input) and mark r closed. Safe to call
  * twice, or after a failed imu_csv_open(); not on a never-opened r. */
