@@ -19,6 +19,7 @@
 #include "../io/cli.h"
 #include "../ref/engine.h"
 #include "../io/imu_csv.h"
+#include "../io/imu_formats.h"
 #include "../io/outfile.h"
 #include "../ref/vvp_ref.h"
 #include "../io/y4m.h"
@@ -64,8 +65,10 @@ static void usage(FILE *o)
         "  --cf-gain A          tilt-error fraction corrected per 10 ms step,\n"
         "                       0..1 (default 0.01, about a 1 s time constant)\n"
         "IMU import (for other loggers' files):\n"
+        "  --imu-format F       csv (default), xio, euroc, sensorlogger (folder),\n"
+        "                       phyphox (folder): a logger's preset of the options below\n"
         "  --imu-col KEY=NAME   header name for KEY in t,ax,ay,az,wx,wy,wz\n"
-        "  --time-unit U        s (default), ms, us\n"
+        "  --time-unit U        s (default), ms, us, ns (integer)\n"
         "  --acc-unit U         mps2 (default), g\n"
         "  --gyro-unit U        rads (default), dps\n"
         "  --axis-remap MAP     head axes from raw axes, e.g. x=x,y=z,z=-y\n"
@@ -94,6 +97,7 @@ typedef struct {
     engine_kind_t engine;
     engine_opts_t eo;
     imu_csv_opts_t io;
+    imu_format_t fmt;
 } args_t;
 
 static int parse_args(int argc, char **argv, args_t *a)
@@ -110,6 +114,16 @@ static int parse_args(int argc, char **argv, args_t *a)
     a->border = VVP_BORDER_INTERIOR;
     engine_opts_default(&a->eo);
     imu_csv_opts_default(&a->io);
+    /* the preset first, so that the import options override it in any order */
+    for (i = 1; i + 1 < argc; i++) {
+        char err[256];
+        if (!strcmp(argv[i], "--imu-format") &&
+            (imu_format_parse(argv[i + 1], &a->fmt, err, sizeof err) != 0 ||
+             (!imu_format_is_folder(a->fmt) &&
+              imu_format_apply(a->fmt, &a->io, err, sizeof err) != 0))) {
+            return usage_error("--imu-format: %s", err);
+        }
+    }
     for (i = 1; i < argc; i++) {
         const char *o = argv[i], *v;
         char err[256];
@@ -127,6 +141,8 @@ static int parse_args(int argc, char **argv, args_t *a)
         v = argv[++i];
         if (!strcmp(o, "--imu")) {
             a->imu = v;
+        } else if (!strcmp(o, "--imu-format")) {
+            /* applied above */
         } else if (!strcmp(o, "--out")) {
             a->out = v;
         } else if (!strcmp(o, "--candump")) {
@@ -207,6 +223,19 @@ static int parse_args(int argc, char **argv, args_t *a)
     }
     if (!a->imu) {
         return usage_error("--imu FILE is required");
+    }
+    if (imu_format_is_folder(a->fmt)) {
+        imu_format_files_t ff;
+        char err[512];
+        if (imu_format_find_files(a->fmt, a->imu, &ff, err, sizeof err) != 0) {
+            fprintf(stderr, "msisim: %s\n", err);
+            exit(3);
+        }
+        fprintf(stderr, "msisim: --imu-format %s: accelerometer %s, gyroscope %s (%s)\n",
+                imu_format_name(a->fmt), ff.acc_path, ff.gyro_path, ff.note);
+        return usage_error("--imu-format %s: merging separate accelerometer and gyroscope "
+                           "files (the split-stream merge) is not in this build yet",
+                           imu_format_name(a->fmt));
     }
     if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {
         return usage_error("--candump and --can send the firmware's frames: they need "
