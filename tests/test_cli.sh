@@ -90,4 +90,15 @@ paste -d, $F "$tmp/fusion.csv" | awk -F, 'NR>1 {
 # without the options the same file is rejected with a clear message
 expect 3 'missing column "t"' -- $M --imu $F
 
+# --imu-format presets (tests/data/*.README.md): one line per format
+$M --imu-format xio --imu $F --out "$tmp/fusion_fmt.csv" >/dev/null 2>&1 && cmp -s "$tmp/fusion.csv" "$tmp/fusion_fmt.csv" \
+    && ok || bad "--imu-format xio differs from the seven options"
+$M --imu-format euroc --imu tests/data/euroc_imu0_data.csv --out "$tmp/euroc.csv" >/dev/null 2>&1 \
+    && [ "$(wc -l <"$tmp/euroc.csv")" = 401 ] && ok || bad "--imu-format euroc"
+expect 3 'euroc_imu.txt:3: time step 1.00001e\+07 s .* is the time unit right' -- $M --imu-format euroc --imu tests/data/euroc_imu.txt --time-unit s
+expect 2 'split-stream merge is not in this build yet' -- $M --imu-format sensorlogger --imu tests/data/sensorlogger_android
+expect 2 'accelerometer tests/data/phyphox/Accelerometer.csv, gyroscope tests/data/phyphox/Gyroscope.csv' -- $M --imu-format phyphox --imu tests/data/phyphox
+expect 3 'no Accelerometer.csv \(phyphox' -- $M --imu-format phyphox --imu "$tmp"
+expect 2 'unknown format "fits"' -- $M --imu-format fits --imu $F
+
 finish test_cli

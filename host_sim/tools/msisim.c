@@ -233,8 +233,7 @@ static int parse_args(int argc, char **argv, args_t *a)
         }
         fprintf(stderr, "msisim: --imu-format %s: accelerometer %s, gyroscope %s (%s)\n",
                 imu_format_name(a->fmt), ff.acc_path, ff.gyro_path, ff.note);
-        return usage_error("--imu-format %s: merging separate accelerometer and gyroscope "
-                           "files (the split-stream merge) is not in this build yet",
+        return usage_error("--imu-format %s: the split-stream merge is not in this build yet",
                            imu_format_name(a->fmt));
     }
     if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {

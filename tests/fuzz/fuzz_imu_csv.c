@@ -3,7 +3,11 @@
  *
  * Input layout: byte 0 picks import options (time/acc/gyro units, column
  * names, axis remap), byte 1 the error buffer size and an invalid option
- * field; when byte 0 asks for them, up to two length-prefixed option
+ * field, byte 2 a logger preset applied first (host_sim/io/imu_formats:
+ * 0 none, 1 xio, 2 euroc, 3/4 a Sensor Logger accelerometer / gyroscope
+ * file, 5 a phyphox accelerometer file, 6 '#' comments with blank
+ * separation, 7 integer ns times; bit 3 adds the first-step check, bit 4
+ * comments, bit 5 automatic separator); when byte 0 asks for them, up to two length-prefixed option
  * values follow (given to imu_csv_opt as "imu-col" / "axis-remap"); the
  * rest is the CSV file, read through a real path.
  *
@@ -16,6 +20,7 @@
 #include <math.h>
 
 #include "../../host_sim/io/imu_csv.h"
+#include "../../host_sim/io/imu_formats.h"
 #include "fuzz_util.h"
 
 static const size_t errlens[4] = {2, 9, 64, 256};
@@ -38,6 +43,48 @@ static void take_string(fz_in_t *in, char *s)
     in->n -= n;
 }
 
+/* The preset of byte 2 (see the top). */
+static void preset(imu_csv_opts_t *o, uint8_t b2)
+{
+    static const char *const sl[7] = {"time", "x", "y", "z", "x", "y", "z"};
+    static const char *const ph[7] = {"Time (s)", "Acceleration x (m/s^2)",
+        "Acceleration y (m/s^2)", "Acceleration z (m/s^2)", "wx", "wy", "wz"};
+    char err[256];
+    int k;
+
+    switch (b2 & 7u) {
+    case 1: FZ_ASSERT(imu_format_apply(IMU_FMT_XIO, o, err, sizeof err) == 0, "xio"); break;
+    case 2: FZ_ASSERT(imu_format_apply(IMU_FMT_EUROC, o, err, sizeof err) == 0, "euroc"); break;
+    case 3:
+    case 4:
+        for (k = 0; k < 7; k++) {
+            o->col[k] = sl[k];
+        }
+        o->time_ns = 1;
+        o->acc_scale = -9.80665;
+        o->cols_absent = (b2 & 7u) == 3 ? 0x70u : 0x0Eu;
+        break;
+    case 5:
+        for (k = 0; k < 7; k++) {
+            o->col[k] = ph[k];
+        }
+        o->cols_absent = 0x70u;
+        break;
+    case 6: o->comments = 1; o->sep = IMU_CSV_SEP_BLANK; break;
+    case 7: o->time_ns = 1; break;
+    default: break;
+    }
+    if (b2 & 8u) {
+        o->check_step = 1;
+    }
+    if (b2 & 16u) {
+        o->comments = 1;
+    }
+    if (b2 & 32u) {
+        o->sep = IMU_CSV_SEP_AUTO;
+    }
+}
+
 static void opt(imu_csv_opts_t *o, const char *name, const char *value, size_t errlen)
 {
     char err[256 + FZ_CANARY];
@@ -58,13 +105,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     imu_csv_row_t row;
     char err[256 + FZ_CANARY];
     char colv[64], remapv[64];
-    uint8_t b0 = fz_u8(&in), b1 = fz_u8(&in);
+    uint8_t b0 = fz_u8(&in), b1 = fz_u8(&in), b2 = fz_u8(&in);
     size_t errlen = errlens[b1 & 3u], i, lines = 1;
     int rc, bad_opt = 0;
     long rows = 0;
     double t_prev = 0.0;
 
     imu_csv_opts_default(&o);
+    preset(&o, b2);
     switch (b0 & 3u) {
     case 1: opt(&o, "time-unit", "ms", errlen); break;
     case 2: opt(&o, "time-unit", "us", errlen); break;
