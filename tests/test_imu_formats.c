@@ -83,6 +83,22 @@ static void preset(imu_csv_opts_t *o, imu_format_t f)
     CHECK(imu_format_apply(f, o, err, sizeof err) == 0, "apply %s: %s", imu_format_name(f), err);
 }
 
+/* Field by field (memcmp would compare padding too). */
+static int same_opts(const imu_csv_opts_t *a, const imu_csv_opts_t *b)
+{
+    int k, same = a->time_scale == b->time_scale && a->acc_scale == b->acc_scale &&
+                  a->gyro_scale == b->gyro_scale && a->sep == b->sep &&
+                  a->comments == b->comments && a->time_ns == b->time_ns &&
+                  a->check_step == b->check_step && a->cols_absent == b->cols_absent;
+    for (k = 0; k < IMU_CSV_NCOL; k++) {
+        same = same && a->col[k] == b->col[k] && a->col_alt[k] == b->col_alt[k];
+    }
+    for (k = 0; k < 3; k++) {
+        same = same && a->remap_src[k] == b->remap_src[k] && a->remap_sign[k] == b->remap_sign[k];
+    }
+    return same;
+}
+
 static void test_names(void)
 {
     imu_format_t f;
@@ -103,7 +119,7 @@ static void test_names(void)
           strstr(err, "folder format") != NULL, "%s", err);
     imu_csv_opts_default(&d);
     preset(&o, IMU_FMT_CSV);
-    CHECK(memcmp(&o, &d, sizeof o) == 0, "csv preset is the defaults");
+    CHECK(same_opts(&o, &d), "csv preset is the defaults");
 }
 
 /* x-io preset = the worked example's seven options. */
