@@ -100,4 +100,36 @@ paste -d, $F "$tmp/fusion.csv" | awk -F, 'NR>1 {
 # without the options the same file is rejected with a clear message
 expect 3 'missing column "t"' -- $M --imu $F
 
+# --imu-format presets (tests/data/*.README.md): one line per format
+$M --imu-format xio --imu $F --out "$tmp/fusion_fmt.csv" >/dev/null 2>&1 && cmp -s "$tmp/fusion_rs.csv" "$tmp/fusion_fmt.csv" \
+    && ok || bad "--imu-format xio differs from the seven options"
+# 400 rows at 200 Hz over 1.995 s: 200 steps on the 10 ms grid (0 .. 1.99 s)
+$M --imu-format euroc --imu tests/data/euroc_imu0_data.csv --out "$tmp/euroc.csv" >/dev/null 2>&1 \
+    && [ "$(wc -l <"$tmp/euroc.csv")" = 201 ] && ok || bad "--imu-format euroc"
+expect 3 'euroc_imu.txt:3: time step 1.00001e\+07 s .* is the time unit right' -- $M --imu-format euroc --imu tests/data/euroc_imu.txt --time-unit s
+# the folder formats: two files each, merged on the grid (200 rows at 100 Hz
+# over 1.99 s: 200 steps); Android and iOS samples hold the same motion
+for d in sensorlogger_android sensorlogger_ios; do
+    $M --imu-format sensorlogger --imu tests/data/$d --out "$tmp/$d.csv" >/dev/null 2>"$tmp/$d.err" \
+        && [ "$(wc -l <"$tmp/$d.csv")" = 201 ] && ok || bad "--imu-format sensorlogger $d: $(cat "$tmp/$d.err")"
+done
+grep -q 'accelerometer tests/data/sensorlogger_android/TotalAcceleration.csv' "$tmp/sensorlogger_android.err" \
+    && grep -q 'accelerometer tests/data/sensorlogger_ios/AccelerometerUncalibrated.csv' "$tmp/sensorlogger_ios.err" \
+    && ok || bad "sensorlogger: not the files with gravity"
+cmp -s "$tmp/sensorlogger_android.csv" "$tmp/sensorlogger_ios.csv" && ok || bad "sensorlogger: Android and iOS differ"
+# ns epoch clocks: a gyroscope file starting 20 ms later is aligned on the
+# common clock (the accelerometer's first 20 ms are cut, 198 steps)
+mkdir -p "$tmp/sl_late"; cp tests/data/sensorlogger_android/*.csv "$tmp/sl_late/"
+{ head -n 1 tests/data/sensorlogger_android/Gyroscope.csv; tail -n +4 tests/data/sensorlogger_android/Gyroscope.csv; } >"$tmp/sl_late/Gyroscope.csv"
+$M --imu-format sensorlogger --imu "$tmp/sl_late" --out "$tmp/sl_late.csv" >"$tmp/sl_late.out" 2>&1 \
+    && [ "$(wc -l <"$tmp/sl_late.csv")" = 199 ] && [ "$(sed -n 2p "$tmp/sl_late.csv" | cut -d, -f1)" = 0.020000 ] \
+    && grep -q 'cut 0.020 s at the start' "$tmp/sl_late.out" && ok || bad "sensorlogger clock alignment: $(head -c 300 "$tmp/sl_late.out")"
+$M --imu-format phyphox --imu tests/data/phyphox --out "$tmp/phyphox.csv" >/dev/null 2>"$tmp/phyphox.err" \
+    && [ "$(wc -l <"$tmp/phyphox.csv")" = 201 ] \
+    && grep -q 'accelerometer tests/data/phyphox/Accelerometer.csv, gyroscope tests/data/phyphox/Gyroscope.csv' "$tmp/phyphox.err" \
+    && ok || bad "--imu-format phyphox: $(cat "$tmp/phyphox.err")"
+expect 2 'needs --resample auto' -- $M --imu-format phyphox --imu tests/data/phyphox --resample off
+expect 3 'no Accelerometer.csv \(phyphox' -- $M --imu-format phyphox --imu "$tmp"
+expect 2 'unknown format "fits"' -- $M --imu-format fits --imu $F
+
 finish test_cli

@@ -21,6 +21,7 @@ void imu_stream_opts_default(imu_stream_opts_t *o)
     o->strict = 0;
     o->warn = stderr;
     o->prog = "imu_stream";
+    o->gyro_csv = NULL;
 }
 
 const char *imu_stream_name(const imu_stream_t *s, int i)
@@ -65,7 +66,7 @@ int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
         return -1;
     }
     for (i = 0; i < s->nsrc; i++) {
-        imu_csv_opts_t fo = *o;
+        imu_csv_opts_t fo = (i == 1 && so->gyro_csv) ? *so->gyro_csv : *o;
         imu_stream_src_t *c = &s->src[i];
         c->sensors = s->nsrc == 1 ? (IMU_CSV_ACC | IMU_CSV_GYRO) : i == 0 ? IMU_CSV_ACC : IMU_CSV_GYRO;
         if (s->nsrc == 2) {
@@ -211,6 +212,15 @@ static int load(imu_stream_t *s, char *err, size_t errlen)
         }
         if (c->n == 0) {
             return 0; /* no samples: the caller says so */
+        }
+    }
+    if (s->nsrc == 2) { /* both on ns epoch clocks: onto the accelerometer's */
+        long long a0, g0;
+        if (imu_csv_t0_ns(&s->src[0].r, &a0) && imu_csv_t0_ns(&s->src[1].r, &g0)) {
+            double off = (double)(g0 - a0) * 1e-9;
+            for (k = 0; k < s->src[1].n; k++) {
+                s->src[1].t[k] += off;
+            }
         }
     }
     if (s->o.strict) {

@@ -51,6 +51,10 @@ typedef struct {
     int strict;       /* 1: dropped rows and gaps are errors */
     FILE *warn;       /* warnings go here (default stderr); NULL: none */
     const char *prog; /* warning prefix, "PROG: warning: " (default "imu_stream") */
+    /* Import options of the gyroscope file when it differs from the
+     * accelerometer file's (a logger preset's per-file columns); NULL: the
+     * same options for both. */
+    const imu_csv_opts_t *gyro_csv;
 } imu_stream_opts_t;
 
 typedef struct {
@@ -95,7 +99,12 @@ typedef struct {
 void imu_stream_opts_default(imu_stream_opts_t *o);
 
 /* Open one combined file (gyro == NULL) or an accelerometer file and a
- * gyroscope file (o's sensors is overridden per file). 0, or -1 with the
+ * gyroscope file (o's sensors is overridden per file; so->gyro_csv, when
+ * set, replaces o for the gyroscope file). When both files carry integer
+ * ns times (imu_csv time_ns: each file's t counts from its own first row),
+ * the gyroscope's times are shifted onto the accelerometer's clock by the
+ * difference of their first rows' ns, so the two merge on the common clock
+ * (Sensor Logger's epoch times). 0, or -1 with the
  * message in err and nothing left open. */
 int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
                     const imu_csv_opts_t *o, const imu_stream_opts_t *so,

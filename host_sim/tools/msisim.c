@@ -19,6 +19,7 @@
 #include "../io/cli.h"
 #include "../ref/engine.h"
 #include "../io/imu_csv.h"
+#include "../io/imu_formats.h"
 #include "../io/imu_stream.h"
 #include "../io/outfile.h"
 #include "../ref/vvp_ref.h"
@@ -75,8 +76,10 @@ static void usage(FILE *o)
         "  --cf-gain A          tilt-error fraction corrected per 10 ms step,\n"
         "                       0..1 (default 0.01, about a 1 s time constant)\n"
         "IMU import (for other loggers' files):\n"
+        "  --imu-format F       csv (default), xio, euroc, sensorlogger (folder),\n"
+        "                       phyphox (folder): a logger's preset of the options below\n"
         "  --imu-col KEY=NAME   header name for KEY in t,ax,ay,az,wx,wy,wz\n"
-        "  --time-unit U        s (default), ms, us\n"
+        "  --time-unit U        s (default), ms, us, ns (integer)\n"
         "  --acc-unit U         mps2 (default), g\n"
         "  --gyro-unit U        rads (default), dps\n"
         "  --axis-remap MAP     head axes from raw axes, e.g. x=x,y=z,z=-y\n"
@@ -106,6 +109,12 @@ typedef struct {
     engine_opts_t eo;
     imu_csv_opts_t io;
     imu_stream_opts_t so;
+    imu_format_t fmt;
+    imu_format_files_t ff; /* a folder format's two files and their options */
+    /* the import options given (--imu-col ...), replayed on a folder
+     * format's two files */
+    const char *imu_key[64], *imu_val[64];
+    int n_imu;
 } args_t;
 
 static int parse_args(int argc, char **argv, args_t *a)
@@ -124,6 +133,16 @@ static int parse_args(int argc, char **argv, args_t *a)
     imu_csv_opts_default(&a->io);
     imu_stream_opts_default(&a->so);
     a->so.prog = "msisim";
+    /* the preset first, so that the import options override it in any order */
+    for (i = 1; i + 1 < argc; i++) {
+        char err[256];
+        if (!strcmp(argv[i], "--imu-format") &&
+            (imu_format_parse(argv[i + 1], &a->fmt, err, sizeof err) != 0 ||
+             (!imu_format_is_folder(a->fmt) &&
+              imu_format_apply(a->fmt, &a->io, err, sizeof err) != 0))) {
+            return usage_error("--imu-format: %s", err);
+        }
+    }
     for (i = 1; i < argc; i++) {
         const char *o = argv[i], *v;
         char err[256];
@@ -157,6 +176,8 @@ static int parse_args(int argc, char **argv, args_t *a)
             } else {
                 return usage_error("--resample: '%s' is not auto or off", v);
             }
+        } else if (!strcmp(o, "--imu-format")) {
+            /* applied above */
         } else if (!strcmp(o, "--out")) {
             a->out = v;
         } else if (!strcmp(o, "--candump")) {
@@ -233,6 +254,11 @@ static int parse_args(int argc, char **argv, args_t *a)
             if (imu_csv_opt(&a->io, o + 2, v, err, sizeof err) != 0) {
                 return usage_error("%s: %s", o, err);
             }
+            if (a->n_imu == (int)(sizeof a->imu_key / sizeof a->imu_key[0])) {
+                return usage_error("more than %d import options", a->n_imu);
+            }
+            a->imu_key[a->n_imu] = o + 2;
+            a->imu_val[a->n_imu++] = v;
         }
     }
     if (a->imu && (a->acc || a->gyro)) {
@@ -247,6 +273,34 @@ static int parse_args(int argc, char **argv, args_t *a)
     if (a->acc && !a->so.resample) {
         return usage_error("--acc and --gyro are merged on the 10 ms grid: they need "
                            "--resample auto");
+    }
+    if (imu_format_is_folder(a->fmt)) {
+        char err[512];
+        int j;
+        if (!a->imu || a->acc) {
+            return usage_error("--imu-format %s reads a folder: --imu DIR", imu_format_name(a->fmt));
+        }
+        if (imu_format_find_files(a->fmt, a->imu, &a->ff, err, sizeof err) != 0) {
+            fprintf(stderr, "msisim: %s\n", err);
+            exit(3);
+        }
+        for (j = 0; j < a->n_imu; j++) { /* the user's options over the preset's */
+            if (imu_csv_opt(&a->ff.acc_opts, a->imu_key[j], a->imu_val[j], err, sizeof err) != 0 ||
+                imu_csv_opt(&a->ff.gyro_opts, a->imu_key[j], a->imu_val[j], err, sizeof err) != 0) {
+                return usage_error("--%s: %s", a->imu_key[j], err);
+            }
+        }
+        fprintf(stderr, "msisim: --imu-format %s: accelerometer %s, gyroscope %s (%s)\n",
+                imu_format_name(a->fmt), a->ff.acc_path, a->ff.gyro_path, a->ff.note);
+        if (!a->so.resample) {
+            return usage_error("--imu-format %s: the two files are merged on the 10 ms grid: "
+                               "it needs --resample auto", imu_format_name(a->fmt));
+        }
+        a->imu = NULL;
+        a->acc = a->ff.acc_path;
+        a->gyro = a->ff.gyro_path;
+        a->io = a->ff.acc_opts;
+        a->so.gyro_csv = &a->ff.gyro_opts;
     }
     if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {
         return usage_error("--candump and --can send the firmware's frames: they need "
