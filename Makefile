@@ -46,9 +46,14 @@ ARM_VVP  := -DVVP_MAX_W=160 -DVVP_MAX_H=120
 CC_host      = $(CC)
 CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS)
 LDFLAGS_host =
+# FFmpeg's libraries (host_sim/io/video_ff.c) for the host and asan
+# binaries; the fuzz and ARM flavours never link them
+FFMPEG_LIBS  := -lavformat -lavcodec -lswscale -lavutil
+LDLIBS_host  = $(FFMPEG_LIBS)
 CC_asan      = $(CC)
 CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE)
 LDFLAGS_asan = $(SANITIZE)
+LDLIBS_asan  = $(FFMPEG_LIBS)
 CC_fuzz      = $(FUZZ_CC)
 CFLAGS_fuzz  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O2 -g -fsanitize=fuzzer-no-link,address,undefined \
                -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -100,7 +105,7 @@ $(foreach f,$(FLAVOURS),$(eval $(call FLAVOUR_RULES,$(f))))
 define BIN
 $(2): $(call obj,$(1),$(3)) $(call lib,$(1),$(4))
 	@mkdir -p $$(@D)
-	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$^ -lm
+	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$^ $$(LDLIBS_$(1)) -lm
 BINS_$(1) += $(2)
 endef
 
@@ -140,8 +145,10 @@ $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LI
 # when missing), and the demo's
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
-             util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
-DEMO_DEPS := gcc make libc6-dev ffmpeg gnuplot-nox
+             util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+DEMO_DEPS := gcc make libc6-dev ffmpeg gnuplot-nox \
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 
 # Test programs and scripts, run by tests/run.sh two at a time. The slow
 # ones (about 30 s or more each here) start first so that the two lanes
