@@ -909,7 +909,7 @@ static void test_replay_truncated_is_fatal(void)
     fclose(v);
     hal_linux_init(p);
     imu_csv_opts_default(&o);
-    CHECK(hal_linux_open_imu(p, imu, &o) == 0 && hal_linux_open_camera(p, vid, 0.0) == 0,
+    CHECK(hal_linux_open_imu(p, imu, &o) == 0 && hal_linux_open_camera(p, vid, 0, 0.0, CAMSRC_CLOCK_RELATIVE) == 0,
           "replay open: %s", p->err);
     hal_linux_bind(p, &h);
     app_config_default(&c);

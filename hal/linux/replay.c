@@ -25,17 +25,14 @@ int hal_linux_open_imu(hal_linux_t *p, const char *path, const imu_csv_opts_t *o
     return 0;
 }
 
-int hal_linux_open_camera(hal_linux_t *p, const char *path, double t0)
+int hal_linux_open_camera(hal_linux_t *p, const char *path, int list, double t0,
+                          camsrc_clock_t clock)
 {
-    y4m_opts_t o;
-    y4m_opts_default(&o);
-    o.max_w = VVP_MAX_W;
-    o.max_h = VVP_MAX_H;
-    if (y4m_open(&p->cam, path, &o, p->err, sizeof p->err) != 0) {
+    if (camsrc_open(&p->cam, path, list, t0, clock, VVP_MAX_W, VVP_MAX_H, p->err,
+                    sizeof p->err) != 0) {
         return -1;
     }
     p->cam_on = 1;
-    p->cam_t0 = t0;
     return 0;
 }
 
@@ -88,19 +85,31 @@ static int imu_read(void *ctx, hal_imu_sample_t *s)
     return HAL_OK;
 }
 
+/* The frames stamped at or before up_to_us, one per call, at their own
+ * times (camsrc: t0 + i / fps for Y4M, presentation or listed times
+ * otherwise); the first call, at the first sample, chooses the clock. */
 static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
 {
     hal_linux_t *p = ctx;
+    double tf;
     int64_t t;
     int rc;
     if (!p->cam_on || p->cam_eof) {
         return HAL_NONE;
     }
-    t = to_us(y4m_frame_time(&p->cam, p->cam_next, p->cam_t0));
+    rc = camsrc_peek(&p->cam, (double)up_to_us * 1e-6, &tf, p->err, sizeof p->err);
+    if (rc < 0) {
+        return HAL_ERR;
+    }
+    if (rc == 0) {
+        p->cam_eof = 1;
+        return HAL_NONE;
+    }
+    t = to_us(tf);
     if (t > up_to_us) {
         return HAL_NONE;
     }
-    rc = y4m_next_frame(&p->cam, p->err, sizeof p->err);
+    rc = camsrc_begin(&p->cam, p->err, sizeof p->err);
     if (rc == 0) {
         p->cam_eof = 1;
         return HAL_NONE;
@@ -108,7 +117,6 @@ static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
     if (rc < 0) {
         return HAL_ERR;
     }
-    p->cam_next++;
     fr->t_us = t;
     fr->width = (uint16_t)p->cam.width;
     fr->height = (uint16_t)p->cam.height;
@@ -118,7 +126,7 @@ static int cam_begin(void *ctx, int64_t up_to_us, hal_cam_frame_t *fr)
 static int cam_row(void *ctx, const uint8_t **row)
 {
     hal_linux_t *p = ctx;
-    if (y4m_read_row(&p->cam, p->row, p->err, sizeof p->err) != 0) {
+    if (camsrc_read_row(&p->cam, p->row, p->err, sizeof p->err) != 0) {
         return HAL_ERR;
     }
     *row = p->row;
@@ -173,7 +181,7 @@ void hal_linux_close(hal_linux_t *p)
         imu_csv_close(&p->imu);
     }
     if (p->cam_on) {
-        y4m_close(&p->cam);
+        camsrc_close(&p->cam);
     }
     if (p->sock_on) {
         can_socket_close(&p->sock);

@@ -10,7 +10,7 @@
 #include <stdio.h>
 
 #include "../../host_sim/io/imu_csv.h"
-#include "../../host_sim/io/y4m.h"
+#include "../../host_sim/io/camsrc.h"
 #include "../../model/vvp.h"
 #include "../hal.h"
 #include "can_socket.h"
@@ -18,10 +18,8 @@
 typedef struct {
     imu_csv_t imu;
     int imu_on;
-    y4m_t cam;
-    int cam_on, cam_eof, cam_in_frame;
-    double cam_t0;          /* s: time of frame 0 */
-    long cam_next;          /* index of the next frame to start */
+    camsrc_t cam;           /* frames with their times on the IMU's clock */
+    int cam_on, cam_eof;
     uint8_t row[VVP_MAX_W];
     FILE *candump;          /* NULL: no log */
     char ifname[16];        /* interface name written in the log */
@@ -37,8 +35,10 @@ typedef struct {
 void hal_linux_init(hal_linux_t *p);
 /* Open the IMU recording. 0 or -1 (message in p->err). */
 int hal_linux_open_imu(hal_linux_t *p, const char *path, const imu_csv_opts_t *o);
-/* Open the camera recording ("-" = stdin); frame i is at t0 + i / fps. */
-int hal_linux_open_camera(hal_linux_t *p, const char *path, double t0);
+/* Open the camera recording ("-" = stdin, Y4M; list: an image list) with
+ * frame 0 at IMU time t0, or at absolute times (camsrc.h, clock). */
+int hal_linux_open_camera(hal_linux_t *p, const char *path, int list, double t0,
+                          camsrc_clock_t clock);
 /* Log CAN frames to fp in candump -L format, naming interface ifname. */
 void hal_linux_set_candump(hal_linux_t *p, FILE *fp, const char *ifname);
 /* Send CAN frames on a SocketCAN interface too. 0 or -1. */

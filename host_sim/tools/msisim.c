@@ -21,7 +21,7 @@
 #include "../io/imu_csv.h"
 #include "../io/outfile.h"
 #include "../ref/vvp_ref.h"
-#include "../io/y4m.h"
+#include "../io/camsrc.h"
 
 #define EXIT_WRITE 1
 #define EXIT_USAGE CLI_EXIT_USAGE
@@ -30,7 +30,8 @@
 static void usage(FILE *o)
 {
     fputs(
-        "usage: msisim --imu FILE.csv [--video FILE.y4m|-] [--out FILE.csv|-]\n"
+        "usage: msisim --imu FILE.csv [--video FILE|- | --video-frames LIST]\n"
+        "              [--out FILE.csv|-]\n"
         "              [--candump FILE.log] [--can IFACE] [options]\n"
         "\n"
         "Runs the 6 DoF SVC (K_vc=5, K_vvc=0) and the 6 DoF SVC-VV (K_vc=2.5,\n"
@@ -40,9 +41,14 @@ static void usage(FILE *o)
         "frame's theta_vv holds from the frame's time until the next frame's.\n"
         "\n"
         "  --imu FILE           IMU CSV (t,ax,ay,az,wx,wy,wz: s, m/s^2, rad/s)\n"
-        "  --video FILE|-       head-camera video, YUV4MPEG2 (luma used); '-' =\n"
-        "                       standard input, e.g. from ffmpeg -f yuv4mpegpipe\n"
-        "  --video-t0 S         IMU time of video frame 0 (default 0)\n"
+        "  --video FILE|-       head-camera video (luma used): YUV4MPEG2, or any\n"
+        "                       container and codec FFmpeg reads, each frame at its\n"
+        "                       time stamp; '-' = YUV4MPEG2 on standard input\n"
+        "  --video-frames LIST  image sequence with one time stamp (ns) per image:\n"
+        "                       EuRoC cam0/data.csv (images in data/) or times.txt\n"
+        "                       (<ns> <s> lines, images/<ns>.png|jpg)\n"
+        "  --video-t0 S         IMU time of video frame 0 (default 0; without it,\n"
+        "                       absolute video and IMU times are aligned as they are)\n"
         "  --decimate K         visual vertical on K x K block means, 1..8\n"
         "                       (default 2: 1000x400 -> 500x200; see docs/vvp.md)\n"
         "  --vvp-border B       interior (default) or reflect101 Sobel border\n"
@@ -88,6 +94,8 @@ static int parse_double(const char *s, double *v)
 
 typedef struct {
     const char *imu, *out, *video, *candump, *can, *can_name;
+    int video_list;  /* --video-frames: video is an image list */
+    int video_t0_set;
     long can_base;
     double video_t0;
     int decimate, border;
@@ -146,12 +154,17 @@ static int parse_args(int argc, char **argv, args_t *a)
             if (errno || end == v || *end || a->can_base < 0 || a->can_base > 0x7FC) {
                 return usage_error("--can-base: '%s' is not an 11-bit identifier 0..0x7FC", v);
             }
-        } else if (!strcmp(o, "--video")) {
+        } else if (!strcmp(o, "--video") || !strcmp(o, "--video-frames")) {
+            if (a->video) {
+                return usage_error("give one of --video and --video-frames, once");
+            }
             a->video = v;
+            a->video_list = !strcmp(o, "--video-frames");
         } else if (!strcmp(o, "--video-t0")) {
             if (!parse_double(v, &a->video_t0)) {
                 return usage_error("--video-t0: '%s' is not a number", v);
             }
+            a->video_t0_set = 1;
         } else if (!strcmp(o, "--decimate")) {
             if (!parse_double(v, &d) || d != floor(d) || d < 1 || d > VVP_MAX_K) {
                 return usage_error("--decimate: '%s' is not an integer 1..8", v);
@@ -220,45 +233,45 @@ static int parse_args(int argc, char **argv, args_t *a)
 
 /* The head camera for --engine double (the fixed engine runs the firmware
  * loop, firmware/app.c, with the same zero-order hold): frames are read
- * lazily, each frame's theta_vv holds from its time stamp t0 + i/fps until
- * the next frame's. */
+ * lazily through camsrc, as the HAL does, each frame's theta_vv holding
+ * from its time stamp until the next frame's. */
 typedef struct {
     int on, eof;
-    y4m_t y;
+    camsrc_t c;
     vvp_ref_t ref;
     uint8_t *frame; /* one luma frame */
-    double t0, next_t;
-    double last_t;  /* time of the newest frame used, s */
     double theta;   /* held visual vertical, deg */
     unsigned flags; /* bit 0: the held frame had no usable edges */
     long used, no_edges;
 } video_t;
 
+/* The clock rule of docs/msisim.md "Video": --video-t0 puts frame 0 there;
+ * without it, absolute video and IMU times are aligned as they are. */
+static camsrc_clock_t video_clock(const args_t *a)
+{
+    return a->video_t0_set ? CAMSRC_CLOCK_RELATIVE : CAMSRC_CLOCK_AUTO;
+}
+
 static int video_open(video_t *w, const args_t *a, char *err, size_t n)
 {
-    y4m_opts_t o;
     vvp_ref_cfg_t c;
     memset(w, 0, sizeof *w);
     w->theta = 90.0;
     if (!a->video) {
         return 0;
     }
-    y4m_opts_default(&o);
-    o.max_w = VVP_MAX_W;
-    o.max_h = VVP_MAX_H;
-    if (y4m_open(&w->y, a->video, &o, err, n) != 0) {
+    if (camsrc_open(&w->c, a->video, a->video_list, a->video_t0, video_clock(a), VVP_MAX_W,
+                    VVP_MAX_H, err, n) != 0) {
         return -1;
     }
     w->on = 1;
-    w->t0 = a->video_t0;
-    w->next_t = y4m_frame_time(&w->y, 0, w->t0);
     c.k = a->decimate;
     c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
                                                   : VVP_REF_BORDER_INTERIOR;
     vvp_ref_init(&w->ref, &c);
-    w->frame = malloc((size_t)w->y.width * (size_t)w->y.height);
+    w->frame = malloc((size_t)w->c.width * (size_t)w->c.height);
     if (!w->frame) {
-        snprintf(err, n, "out of memory for a %d x %d frame", w->y.width, w->y.height);
+        snprintf(err, n, "out of memory for a %d x %d frame", w->c.width, w->c.height);
         return -1;
     }
     return 0;
@@ -268,17 +281,16 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
 static int video_frame(video_t *w, char *err, size_t n)
 {
     vvp_ref_out_t o;
-    int rc = y4m_next_frame(&w->y, err, n), r;
+    int rc = camsrc_begin(&w->c, err, n), r;
     if (rc <= 0) {
         return rc;
     }
-    for (r = 0; r < w->y.height; r++) {
-        if (y4m_read_row(&w->y, w->frame + (size_t)r * (size_t)w->y.width, err, n) != 0) {
+    for (r = 0; r < w->c.height; r++) {
+        if (camsrc_read_row(&w->c, w->frame + (size_t)r * (size_t)w->c.width, err, n) != 0) {
             return -1;
         }
     }
-    vvp_ref_frame(&w->ref, w->frame, w->y.width, w->y.height, (size_t)w->y.width, &o);
-    w->last_t = w->next_t;
+    vvp_ref_frame(&w->ref, w->frame, w->c.width, w->c.height, (size_t)w->c.width, &o);
     w->theta = o.theta;
     w->flags = o.no_edges ? 1u : 0u;
     w->used++;
@@ -292,16 +304,24 @@ static int video_frame(video_t *w, char *err, size_t n)
  * the firmware loop's). */
 static int video_at(video_t *w, double t, char *err, size_t n)
 {
-    while (w->on && !w->eof && llround(w->next_t * 1e6) <= llround(t * 1e6)) {
-        int rc = video_frame(w, err, n);
+    while (w->on && !w->eof) {
+        double next_t;
+        int rc = camsrc_peek(&w->c, t, &next_t, err, n);
         if (rc < 0) {
             return -1;
         }
-        if (rc == 0) {
-            w->eof = 1;
+        if (rc > 0 && llround(next_t * 1e6) > llround(t * 1e6)) {
             break;
         }
-        w->next_t = y4m_frame_time(&w->y, w->used, w->t0);
+        if (rc > 0) {
+            rc = video_frame(w, err, n);
+            if (rc < 0) {
+                return -1;
+            }
+        }
+        if (rc == 0) {
+            w->eof = 1;
+        }
     }
     return 0;
 }
@@ -309,7 +329,7 @@ static int video_at(video_t *w, double t, char *err, size_t n)
 static void video_close(video_t *w)
 {
     if (w->on) {
-        y4m_close(&w->y);
+        camsrc_close(&w->c);
     }
     free(w->frame);
     w->frame = NULL;
@@ -363,7 +383,8 @@ static int sim_open(sim_t *m, const args_t *a)
         }
         hal_linux_init(&m->hal);
         if (hal_linux_open_imu(&m->hal, a->imu, &a->io) != 0 ||
-            (a->video && hal_linux_open_camera(&m->hal, a->video, a->video_t0) != 0)) {
+            (a->video && hal_linux_open_camera(&m->hal, a->video, a->video_list, a->video_t0,
+                                               video_clock(a)) != 0)) {
             fprintf(stderr, "msisim: %s\n", m->hal.err);
             hal_linux_close(&m->hal);
             return EXIT_INPUT;
@@ -398,9 +419,9 @@ static int sim_open(sim_t *m, const args_t *a)
         video_close(&m->vid);
         return EXIT_INPUT;
     }
-    if (m->vid.on && (m->vid.y.width / a->decimate < 3 || m->vid.y.height / a->decimate < 3)) {
+    if (m->vid.on && (m->vid.c.width / a->decimate < 3 || m->vid.c.height / a->decimate < 3)) {
         fprintf(stderr, "msisim: %s: %d x %d is too small for --decimate %d (need 3 x 3 "
-                "decimated pixels)\n", a->video, m->vid.y.width, m->vid.y.height, a->decimate);
+                "decimated pixels)\n", a->video, m->vid.c.width, m->vid.c.height, a->decimate);
         imu_csv_close(&m->r);
         video_close(&m->vid);
         return EXIT_INPUT;
@@ -479,7 +500,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         if (m->n > 0 && s.t - m->t_prev > 0.050) y->status |= MSI_ST_IMU_STALE;
         if (!m->vid.on) {
             y->status |= MSI_ST_CAM_NONE;
-        } else if (m->vid.used == 0 || s.t - m->vid.last_t > 0.200) {
+        } else if (m->vid.used == 0 || s.t - m->vid.c.last_t > 0.200) {
             y->status |= MSI_ST_CAM_STALE;
         }
         if (m->vid.flags) y->status |= MSI_ST_CAM_NO_EDGES;
@@ -577,14 +598,22 @@ static void print_summary(const args_t *a, const run_t *s)
     fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", s->last_msi[1], s->max_msi[1]);
     fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", s->last_msdv);
     if (a->video) {
-        const y4m_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.y;
+        const camsrc_t *v = sim.fixed ? &sim.hal.cam : &sim.vid.c;
         long used = sim.fixed ? (long)st.frames : sim.vid.used;
         long noe = sim.fixed ? (long)st.frames_no_edges : sim.vid.no_edges;
         int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
-        double last = y4m_frame_time(v, used > 0 ? used - 1 : 0, a->video_t0);
-        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps used, --decimate %d, "
-                "%ld without usable edges\n", used, v->width, v->height,
-                (double)v->fps_num / v->fps_den, a->decimate, noe);
+        double last = v->used > 0 ? v->last_t : a->video_t0;
+        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps%s used, --decimate %d, "
+                "%ld without usable edges\n", used, v->width, v->height, camsrc_fps(v),
+                v->kind == CAMSRC_Y4M ? "" : " (mean, own time stamps)", a->decimate, noe);
+        if (v->kind != CAMSRC_Y4M) {
+            int epoch;
+            double first = camsrc_first_time(v, &epoch);
+            fprintf(summary, "  video clock: %s; first frame stamped %.9f s%s, at IMU time "
+                    "%.6f s\n", v->absolute ? "absolute (video and IMU in epoch seconds)"
+                    : "relative (frame 0 at --video-t0)", first,
+                    epoch ? " since the epoch" : "", v->first_t);
+        }
         if (eof && last < s->t_prev - 0.5) {
             fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
                     "recording (%.3f s); theta_vv held its last value\n", last, s->t_prev);

@@ -1,0 +1,149 @@
+/* The replay's head camera over y4m and video_ff; see camsrc.h. */
+#include "camsrc.h"
+#include "errmsg.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* Y4M by name or magic; a file that cannot be opened goes to the Y4M
+ * reader too, whose "cannot open" message is the documented one. */
+static int is_y4m(const char *path)
+{
+    static const char magic[] = "YUV4MPEG2 ";
+    char buf[sizeof magic - 1];
+    size_t n = strlen(path);
+    FILE *fp;
+    int y;
+    if (!strcmp(path, "-") || (n >= 4 && !strcmp(path + n - 4, ".y4m"))) {
+        return 1;
+    }
+    fp = fopen(path, "rb");
+    if (!fp) {
+        return 1;
+    }
+    y = fread(buf, 1, sizeof buf, fp) == sizeof buf && !memcmp(buf, magic, sizeof buf);
+    fclose(fp);
+    return y;
+}
+
+int camsrc_open(camsrc_t *c, const char *path, int list, double t0, camsrc_clock_t clock,
+                int max_w, int max_h, char *err, size_t errlen)
+{
+    memset(c, 0, sizeof *c);
+    c->t0 = t0;
+    c->clock = clock;
+    if (!list && is_y4m(path)) {
+        y4m_opts_t o;
+        y4m_opts_default(&o);
+        o.max_w = max_w;
+        o.max_h = max_h;
+        if (y4m_open(&c->y, path, &o, err, errlen) != 0) {
+            return -1;
+        }
+        c->kind = CAMSRC_Y4M;
+        c->width = c->y.width;
+        c->height = c->y.height;
+    } else {
+        video_ff_opts_t o;
+        int rc;
+        video_ff_opts_default(&o);
+        o.max_w = max_w;
+        o.max_h = max_h;
+        rc = list ? video_ff_open_list(&c->f, path, &o, err, errlen)
+                  : video_ff_open(&c->f, path, &o, err, errlen);
+        if (rc != 0) {
+            return -1;
+        }
+        c->kind = list ? CAMSRC_LIST : CAMSRC_FF;
+        c->width = c->f.width;
+        c->height = c->f.height;
+    }
+    c->on = 1;
+    return 0;
+}
+
+int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
+{
+    if (!c->on || c->eof) {
+        return 0;
+    }
+    if (!c->aligned) {
+        c->aligned = 1;
+        c->absolute = c->clock == CAMSRC_CLOCK_AUTO && c->kind != CAMSRC_Y4M &&
+                      c->f.t_first_epoch && imu_t >= CAMSRC_EPOCH_MIN_S;
+    }
+    if (c->kind == CAMSRC_Y4M) {
+        *t = y4m_frame_time(&c->y, c->next, c->t0);
+        return 1;
+    }
+    if (!c->pending) {
+        int rc = video_ff_next_frame(&c->f, err, errlen);
+        if (rc <= 0) {
+            c->eof = rc == 0;
+            return rc;
+        }
+        c->pending = 1;
+    }
+    *t = c->absolute ? c->f.t_first + c->f.t : c->t0 + c->f.t;
+    return 1;
+}
+
+int camsrc_begin(camsrc_t *c, char *err, size_t errlen)
+{
+    double t;
+    int rc = camsrc_peek(c, 0.0, &t, err, errlen);
+    if (rc <= 0) {
+        return rc;
+    }
+    if (c->kind == CAMSRC_Y4M) {
+        rc = y4m_next_frame(&c->y, err, errlen);
+        if (rc <= 0) {
+            c->eof = rc == 0;
+            return rc;
+        }
+    }
+    c->pending = 0;
+    if (c->used == 0) {
+        c->first_t = t;
+    }
+    c->last_t = t;
+    c->next++;
+    c->used++;
+    return 1;
+}
+
+int camsrc_read_row(camsrc_t *c, uint8_t *row, char *err, size_t errlen)
+{
+    if (c->kind == CAMSRC_Y4M) {
+        return y4m_read_row(&c->y, row, err, errlen);
+    }
+    return video_ff_read_row(&c->f, row, err, errlen);
+}
+
+double camsrc_fps(const camsrc_t *c)
+{
+    if (c->kind == CAMSRC_Y4M) {
+        return (double)c->y.fps_num / c->y.fps_den;
+    }
+    return c->used > 1 && c->last_t > c->first_t ? (double)(c->used - 1) / (c->last_t - c->first_t)
+                                                 : 0.0;
+}
+
+double camsrc_first_time(const camsrc_t *c, int *epoch)
+{
+    *epoch = c->kind != CAMSRC_Y4M && c->f.t_first_epoch;
+    return c->kind == CAMSRC_Y4M ? 0.0 : c->f.t_first;
+}
+
+void camsrc_close(camsrc_t *c)
+{
+    if (!c->on) {
+        return;
+    }
+    if (c->kind == CAMSRC_Y4M) {
+        y4m_close(&c->y);
+    } else {
+        video_ff_close(&c->f);
+    }
+    c->on = 0;
+}

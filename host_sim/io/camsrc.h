@@ -1,0 +1,87 @@
+/*
+ * The head camera of a replay (host only): one interface over the two
+ * video readers, with each frame's time on the IMU's clock. Used by the
+ * linux HAL (hal/linux/replay.c, the firmware loop) and by msisim's double
+ * engine, so both hold theta_vv from the same frame times.
+ *
+ *   YUV4MPEG2 (y4m.h): standard input ("-"), a name ending in .y4m, or a
+ *       file starting with "YUV4MPEG2 "; frame i at t0 + i / fps. The
+ *       no-dependency path, bit-identical to the reader used alone.
+ *   anything else (video_ff.h): FFmpeg reads it; frame i at its
+ *       presentation time, relative to frame 0's.
+ *   an image list (video_ff_open_list): each image at its listed time.
+ *
+ * Clock (docs/msisim.md "Video"): CAMSRC_CLOCK_RELATIVE puts frame 0 at t0
+ * (the IMU time given by --video-t0). CAMSRC_CLOCK_AUTO does the same
+ * unless the video's first time is absolute (seconds since the epoch, an
+ * image list with epoch ns stamps) and the IMU's first sample time is too
+ * (>= 1e9 s, i.e. after 2001-09-09): then every frame is at its absolute
+ * time, t0 ignored. The choice is made at the first camsrc_peek(), from
+ * the time the caller passes (the first IMU sample's).
+ *
+ * Use: camsrc_peek() tells the next frame's time without starting it; when
+ * the frame is due, camsrc_begin() starts it and camsrc_read_row() gives
+ * its height rows of width luma bytes.
+ */
+#ifndef HOST_SIM_CAMSRC_H
+#define HOST_SIM_CAMSRC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "video_ff.h"
+#include "y4m.h"
+
+typedef enum { CAMSRC_Y4M = 0, CAMSRC_FF, CAMSRC_LIST } camsrc_kind_t;
+typedef enum { CAMSRC_CLOCK_RELATIVE = 0, CAMSRC_CLOCK_AUTO } camsrc_clock_t;
+
+/* IMU and video times at or beyond this are taken as seconds since the
+ * epoch (2001-09-09). */
+#define CAMSRC_EPOCH_MIN_S 1e9
+
+typedef struct {
+    camsrc_kind_t kind;
+    int width, height;  /* luma size */
+    y4m_t y;            /* kind CAMSRC_Y4M */
+    video_ff_t f;       /* CAMSRC_FF, CAMSRC_LIST */
+    double t0;          /* s: IMU time of frame 0 (relative clock) */
+    camsrc_clock_t clock;
+    int aligned;        /* 1 once the clock is chosen (first peek) */
+    int absolute;       /* 1: frames at their absolute times */
+    long next;          /* index of the next frame to start */
+    long used;          /* frames started */
+    int pending;        /* FF: next frame decoded, not started */
+    int eof;
+    double last_t;      /* time of the newest frame started, s */
+    double first_t;     /* time of frame 0, s, once started */
+    int on;
+} camsrc_t;
+
+/*
+ * Open path (list: an image list) with frames up to max_w x max_h. 0, or
+ * -1 with the reader's one-line message in err; nothing left open.
+ */
+int camsrc_open(camsrc_t *c, const char *path, int list, double t0, camsrc_clock_t clock,
+                int max_w, int max_h, char *err, size_t errlen);
+
+/* The next frame's time on the IMU's clock (s): 1, 0 when there is none
+ * left, -1 with err. imu_t is the current IMU sample's time: the first
+ * call chooses the clock from it. No frame is started. */
+int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen);
+
+/* Start the frame camsrc_peek() told of: 1, 0 at the end, -1 with err. */
+int camsrc_begin(camsrc_t *c, char *err, size_t errlen);
+
+/* The current frame's next luma row (width bytes). 0 or -1. */
+int camsrc_read_row(camsrc_t *c, uint8_t *row, char *err, size_t errlen);
+
+/* "30.000 fps" for Y4M, the mean rate of the frames started otherwise. */
+double camsrc_fps(const camsrc_t *c);
+
+/* The video's first time as the input states it and whether it is epoch
+ * seconds (Y4M and containers: 0). */
+double camsrc_first_time(const camsrc_t *c, int *epoch);
+
+void camsrc_close(camsrc_t *c);
+
+#endif
