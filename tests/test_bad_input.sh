@@ -134,6 +134,27 @@ for e in fixed double; do
     bad_run 3 '<stdin>: empty file' $e 0 -- "${V[@]}" - </dev/null
 done
 
+# FFmpeg inputs and image lists (docs/interfaces.md 3): the file named
+head -c 20000 /dev/urandom >"$tmp/junk.mp4"
+mkdir -p "$tmp/cam0/data"
+ffmpeg -loglevel error -f lavfi -i testsrc=size=64x48:rate=30 -frames:v 3 -start_number 0 "$tmp/cam0/data/%d.png" \
+    && ok || bad "ffmpeg pngs"
+cp "$tmp/junk.mp4" "$tmp/cam0/data/junk.png"
+printf '#timestamp [ns],filename\n0,0.png\n33333333,gone.png\n' >"$tmp/cam0/gone.csv"
+printf '#timestamp [ns],filename\n' >"$tmp/cam0/empty.csv"
+printf '0,0.png\n33333333,1.png\n66666666,junk.png\n' >"$tmp/cam0/junk.csv"
+printf '0,0.png\n0,1.png\n' >"$tmp/cam0/order.csv"
+for e in fixed double; do
+    F=(--imu "$tmp/imu.csv" --video-frames)
+    bad_run 3 'junk.mp4: not a video FFmpeg can read' $e 0 -- --imu "$tmp/imu.csv" --video "$tmp/junk.mp4"
+    bad_run 3 'none.mp4: cannot open' $e 0 -- --imu "$tmp/imu.csv" --video "$tmp/none.mp4"
+    bad_run 3 'gone.csv:3: .*data/gone.png: cannot open' $e 0 -- "${F[@]}" "$tmp/cam0/gone.csv"
+    bad_run 3 'empty.csv: no images listed' $e 0 -- "${F[@]}" "$tmp/cam0/empty.csv"
+    bad_run 3 'order.csv:2: time stamp 0 ns is not after' $e 0 -- "${F[@]}" "$tmp/cam0/order.csv"
+    bad_run 3 'junk.csv: frame 2: .*junk.png' $e 1 -- "${F[@]}" "$tmp/cam0/junk.csv"
+    bad_run 3 'none.csv: cannot open' $e 0 -- "${F[@]}" "$tmp/cam0/none.csv"
+done
+
 # CLI usage errors (exit 2): nothing opened, earlier outputs untouched
 for e in fixed double; do
     bad_run 2 'imu FILE is required' $e 0 --

@@ -66,4 +66,84 @@ expect 3 'cannot open' -- $M --imu "$tmp/imu.csv" --video "$tmp/none.y4m"
 expect 2 'decimate' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --decimate 9
 expect 2 'vvp-border' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --vvp-border wrap
 
+# ---- any FFmpeg input, on its own time stamps (host_sim/io/video_ff) ----
+R=${TOOLS:-build/host}/ridegen
+$R --condition LAD --minutes 0.2 --width 160 --height 64 --seed 3 --imu "$tmp/r.csv" --video "$tmp/r.y4m" \
+    >/dev/null 2>&1 && ok || bad "ridegen"
+for e in fixed double; do
+    $M --imu "$tmp/r.csv" --video "$tmp/r.y4m" --engine $e --out "$tmp/r_$e.csv" >/dev/null 2>&1 || bad "r.y4m $e"
+done
+# lossless H.264 MP4, 1/15360 s ticks, frame N at N/30 s - 0..3 ms + 5 ms
+# when N mod 3 = 1: every frame stays in the 10 ms IMU step it had at
+# N/30, so the ZOH gives exactly the Y4M's rows
+ENC=(-fps_mode passthrough -enc_time_base:v 1/15360 -video_track_timescale 15360 -c:v libx264 -qp 0 -pix_fmt gray)
+ffmpeg -loglevel error -y -i "$tmp/r.y4m" -vf "settb=1/15360,setpts=N*512-15*mod(N\,4)+77*eq(mod(N\,3)\,1)" \
+    "${ENC[@]}" "$tmp/jit.mp4" && ok || bad "ffmpeg jit.mp4"
+[ "$(ffprobe -v error -select_streams v -show_entries packet=pts -of csv=p=0 "$tmp/jit.mp4" | sed -n 2p)" = 574 ] \
+    && ok || bad "jit.mp4 does not carry the jittered time stamps"
+for e in fixed double; do
+    $M --imu "$tmp/r.csv" --video "$tmp/jit.mp4" --engine $e --out "$tmp/jit_$e.csv" >"$tmp/sum" 2>&1 || bad "jit.mp4 $e: $(cat "$tmp/sum")"
+    cmp -s "$tmp/jit_$e.csv" "$tmp/r_$e.csv" && ok || bad "jittered MP4 and Y4M differ ($e)"
+done
+grep -q '360 frames of 160 x 64 at 30.0[0-9]* fps (mean, own time stamps)' "$tmp/sum" && ok || bad "mp4 summary: $(cat "$tmp/sum")"
+# frames dropped (n mod 5 = 2, n mod 7 = 3), the rest at n/30: theta_vv of
+# IMU row k must be that of the newest kept frame with n/30 <= k/100, the
+# kept frames' values taken from the same frames packed into a 100 fps Y4M
+SEL="select=not(eq(mod(n\,5)\,2))*not(eq(mod(n\,7)\,3))"
+ffmpeg -loglevel error -y -i "$tmp/r.y4m" -vf "settb=1/15360,$SEL" "${ENC[@]}" "$tmp/drop.mp4" && ok || bad "ffmpeg drop.mp4"
+ffmpeg -loglevel error -y -i "$tmp/r.y4m" -vf "$SEL,setpts=N" -fps_mode passthrough -r 100 -f yuv4mpegpipe \
+    -pix_fmt gray "$tmp/packed.y4m" && ok || bad "ffmpeg packed.y4m"
+zoh_check() { # PACKED.csv RUN.csv: 0 when every row is the newest kept frame's
+    awk -F, 'FNR==1 {f++; next} f==1 {th[FNR-2]=$2; next}
+        {k=FNR-2; while (n<360 && int((n*10+2)/3) <= k) {if (n%5!=2 && n%7!=3) j++; n++}
+         e=(j>0)?th[j-1]:"90.000000"; if ($2!=e) bad++}
+        END {exit !(bad==0 && k==1199)}' "$1" "$2"
+}
+for e in fixed double; do
+    $M --imu "$tmp/r.csv" --video "$tmp/packed.y4m" --engine $e --out "$tmp/packed_$e.csv" >/dev/null 2>&1
+    $M --imu "$tmp/r.csv" --video "$tmp/drop.mp4" --engine $e --out "$tmp/drop_$e.csv" >/dev/null 2>&1 || bad "drop.mp4 $e"
+    zoh_check "$tmp/packed_$e.csv" "$tmp/drop_$e.csv" && ok || bad "MP4 with dropped frames: theta_vv not held from each frame's time ($e)"
+done
+# the same kept frames as an EuRoC image list (cam0/data.csv, data/*.png,
+# gray PNGs straight from the Y4M)
+# at their times in ns since the epoch: the same rows as the MP4
+mkdir -p "$tmp/cam0/data"
+ffmpeg -loglevel error -y -i "$tmp/r.y4m" -vf "$SEL" -fps_mode passthrough -start_number 0 "$tmp/cam0/data/%03d.png" \
+    && ok || bad "pngs"
+E=1403636580
+{ echo "#timestamp [ns],filename"
+  awk -v e=$E 'BEGIN {for (n=0; n<360; n++) if (n%5!=2 && n%7!=3) printf "%d%09d,%03d.png\n", e+int(n/30), int((n%30)*1e9/30+0.5), j++}'
+} >"$tmp/cam0/data.csv"
+# the IMU on the same epoch clock, the video starting 0.5 s into it
+awk -F, -v e=$E 'NR==1 {print; next} {t=$1-0.5; $1=sprintf("%.6f", e+t); print}' OFS=, "$tmp/r.csv" >"$tmp/r_epoch.csv"
+for e in fixed double; do
+    $M --imu "$tmp/r.csv" --video-frames "$tmp/cam0/data.csv" --video-t0 0 --engine $e --out "$tmp/list_$e.csv" \
+        >/dev/null 2>&1 || bad "list $e"
+    cmp -s "$tmp/list_$e.csv" "$tmp/drop_$e.csv" && ok || bad "image list and MP4 differ ($e)"
+    $M --imu "$tmp/r.csv" --video "$tmp/drop.mp4" --video-t0 0.5 --engine $e --out "$tmp/drop05_$e.csv" >/dev/null 2>&1
+    $M --imu "$tmp/r_epoch.csv" --video-frames "$tmp/cam0/data.csv" --engine $e --out "$tmp/abs_$e.csv" >"$tmp/sum" 2>&1
+    cmp -s <(cut -d, -f2- "$tmp/abs_$e.csv") <(cut -d, -f2- "$tmp/drop05_$e.csv") && ok || bad "absolute alignment ($e): $(cat "$tmp/sum")"
+done
+grep -q 'video clock: absolute' "$tmp/sum" && ok || bad "absolute clock not reported: $(cat "$tmp/sum")"
+# times.txt form: <ns> <s>, images/<ns>.png
+mkdir -p "$tmp/seq/images"
+j=0; while read -r l; do
+    case $l in \#*) continue;; esac
+    ns=${l%%,*}; echo "$ns $ns" >>"$tmp/seq/times.txt"; cp "$tmp/cam0/data/${l#*,}" "$tmp/seq/images/$ns.png"
+done <"$tmp/cam0/data.csv"
+$M --imu "$tmp/r_epoch.csv" --video-frames "$tmp/seq/times.txt" --out "$tmp/times.csv" >/dev/null 2>&1
+cmp -s "$tmp/times.csv" "$tmp/abs_fixed.csv" && ok || bad "times.txt and data.csv differ"
+
+# bad FFmpeg inputs: exit 3, the file named, no output left
+head -c 20000 /dev/urandom >"$tmp/junk.mp4"
+expect 3 'junk.mp4: ' -- $M --imu "$tmp/r.csv" --video "$tmp/junk.mp4" --out "$tmp/j.csv"
+head -c 300000 "$tmp/jit.mp4" >"$tmp/cut.mp4"
+expect 3 'cut.mp4: ' -- $M --imu "$tmp/r.csv" --video "$tmp/cut.mp4" --out "$tmp/j.csv"
+sed '5s/,.*/,gone.png/' "$tmp/cam0/data.csv" >"$tmp/cam0/gone.csv"
+expect 3 'gone.csv:5: .*data/gone.png: cannot open' -- $M --imu "$tmp/r.csv" --video-frames "$tmp/cam0/gone.csv" --out "$tmp/j.csv"
+echo "#timestamp [ns],filename" >"$tmp/cam0/empty.csv"
+expect 3 'empty.csv: no images listed' -- $M --imu "$tmp/r.csv" --video-frames "$tmp/cam0/empty.csv" --out "$tmp/j.csv"
+[ ! -e "$tmp/j.csv" ] && [ ! -e "$tmp/j.csv.partial" ] && ok || bad "output left after a bad video"
+expect 2 'one of --video and --video-frames' -- $M --imu "$tmp/r.csv" --video "$tmp/r.y4m" --video-frames "$tmp/cam0/data.csv"
+
 finish test_video_cli
