@@ -48,7 +48,8 @@ CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS)
 LDFLAGS_host =
 # FFmpeg's libraries (host_sim/io/video_ff.c) for the host and asan
 # binaries; the fuzz and ARM flavours never link them
-FFMPEG_LIBS  := -lavformat -lavcodec -lswscale -lavutil
+# (--as-needed: only binaries that use the reader depend on them)
+FFMPEG_LIBS  := -Wl,--as-needed -lavformat -lavcodec -lswscale -lavutil -Wl,--no-as-needed
 LDLIBS_host  = $(FFMPEG_LIBS)
 CC_asan      = $(CC)
 CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE)
@@ -131,6 +132,11 @@ $(foreach f,host asan,$(foreach s,$(BOARD_SRC),\
     $(eval $(call BIN,$(f),build/$(f)/tests/board/$(basename $(notdir $(s))),$(s),board_drivers))))
 $(eval $(call BIN,host,build/host/tests/long/test_longrun,tests/long/test_longrun.c,$(HOST_LIBS)))
 $(eval $(call BIN,host,build/host/tests/can_socket_send,tests/can_socket_send.c,hal_linux hostio hal))
+# msisim without FFmpeg, for tests/test_valgrind.sh (tests/video_ff_stub.c says why)
+build/host/tests/msisim_vg: build/host/obj/host_sim/tools/msisim.o build/host/obj/tests/video_ff_stub.o \
+                            $(call lib,host,$(LIBS_msisim))
+	@mkdir -p $(@D)
+	$(CC_host) $(LDFLAGS_host) -o $@ $^ $(LDLIBS_host) -lm
 UNIT_TESTS := $(patsubst tests/%.c,build/host/tests/%,$(UNIT_SRC) $(BOARD_SRC))
 ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(UNIT_SRC) $(BOARD_SRC))
 LONG_TESTS := build/host/tests/long/test_longrun
@@ -233,7 +239,7 @@ deps:
 
 # everything the tests run, built in one pass (make -j)
 test-build: $(TOOLS) $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
-            build/host/tests/can_socket_send $(HELMET) $(QEMU_IMG) qemu-parts \
+            build/host/tests/can_socket_send build/host/tests/msisim_vg $(HELMET) $(QEMU_IMG) qemu-parts \
             $(call lib,arm-m0,model) $(call lib,nofp,model)
 
 # deps first and alone, then the build with both cores, then the tests

@@ -5,6 +5,9 @@
 # truncated Y4M, malformed candump line, bad manifest) that must end with
 # the documented exit status 3. Any memcheck error, or a definite or
 # indirect leak, makes valgrind exit 99. valgrind missing: a failure.
+# msisim runs as build/host/tests/msisim_vg, msisim without FFmpeg
+# (tests/video_ff_stub.c: Debian 12's libavcodec cannot load under
+# valgrind 3.19); the FFmpeg reader is checked by ASan+UBSan instead.
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib.sh
@@ -12,7 +15,7 @@ B=build/host
 if ! command -v valgrind >/dev/null; then
     bad "valgrind not installed (apt-get install valgrind)"; finish test_valgrind; exit 1
 fi
-for t in msisim msimon synthride ridegen msistudy; do
+for t in msisim msimon synthride ridegen msistudy tests/msisim_vg; do
     [ -x "$B/$t" ] || bad "$B/$t not built (make)"
 done
 VG=(valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect
@@ -40,8 +43,8 @@ $B/ridegen --condition LAD --minutes 0.05 --drive-minutes 0.05 --width 48 --heig
 vg 0 synthride -- $B/synthride --minutes 0.05 --seed 4 -o "$tmp/vg_ride.csv"
 vg 0 ridegen -- $B/ridegen --condition WAD --minutes 0.03 --drive-minutes 0.03 --width 32 --height 24 \
     --fps 10 --seed 5 --imu "$tmp/vg_rg.csv" --video "$tmp/vg_rg.y4m"
-vg 0 msisim_imu -- $B/msisim --imu "$tmp/ride.csv" --out "$tmp/msi.csv"
-vg 0 msisim_video -- $B/msisim --imu "$tmp/rg.csv" --video "$tmp/rg.y4m" --out "$tmp/msi_v.csv" \
+vg 0 msisim_imu -- $B/tests/msisim_vg --imu "$tmp/ride.csv" --out "$tmp/msi.csv"
+vg 0 msisim_video -- $B/tests/msisim_vg --imu "$tmp/rg.csv" --video "$tmp/rg.y4m" --out "$tmp/msi_v.csv" \
     --candump "$tmp/rg.log"
 [ -s "$tmp/msi_v.csv" ] && [ -s "$tmp/rg.log" ] && ok || bad "msisim under valgrind wrote no CSV or log"
 vg 0 msimon_csv -- $B/msimon --csv "$tmp/rg.log"
@@ -64,10 +67,10 @@ vg 0 msistudy -- $B/msistudy -j 2 --msisim $B/msisim "$tmp/study/manifest.csv"
 
 # bad inputs: documented exit status 3, and still no memcheck error
 head -n 20 "$tmp/ride.csv" >"$tmp/bad.csv"; echo "0.5,1,2,x,4,5,6" >>"$tmp/bad.csv"
-vg 3 bad_csv -- $B/msisim --imu "$tmp/bad.csv" --out "$tmp/bad_out.csv"
+vg 3 bad_csv -- $B/tests/msisim_vg --imu "$tmp/bad.csv" --out "$tmp/bad_out.csv"
 grep -q 'bad.csv:21:' "$tmp/bad_csv.err" && ok || bad "bad CSV message: $(cat "$tmp/bad_csv.err")"
 head -c $(( $(stat -c %s "$tmp/rg.y4m") - 700 )) "$tmp/rg.y4m" >"$tmp/trunc.y4m"
-vg 3 truncated_y4m -- $B/msisim --imu "$tmp/rg.csv" --video "$tmp/trunc.y4m" --out "$tmp/trunc_out.csv"
+vg 3 truncated_y4m -- $B/tests/msisim_vg --imu "$tmp/rg.csv" --video "$tmp/trunc.y4m" --out "$tmp/trunc_out.csv"
 grep -q 'trunc.y4m: frame [0-9]*: truncated' "$tmp/truncated_y4m.err" && ok || bad "truncated Y4M message: $(cat "$tmp/truncated_y4m.err")"
 { head -n 5 "$tmp/rg.log"; echo "(1700000000.000000) can0 4D0#00112"; } >"$tmp/bad.log"
 vg 3 bad_candump -- $B/msimon --csv "$tmp/bad.log"
