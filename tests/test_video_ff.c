@@ -79,6 +79,23 @@ static void check_frames(video_ff_t *v, const uint8_t *ref, const int64_t *want_
     CHECK(video_ff_next_frame(v, err, sizeof err) == 0, "%s: end repeats", what);
 }
 
+/* The list cam0/NAME holding text fails to open with want in the message. */
+static void list_fails(const char *name, const char *text, const char *want)
+{
+    char path[300], err[512];
+    video_ff_t v;
+    FILE *fp;
+    snprintf(path, sizeof path, "%s/cam0/%s", dir, name);
+    fp = fopen(path, "w");
+    if (fp) {
+        fputs(text, fp);
+        fclose(fp);
+    }
+    CHECK(video_ff_open_list(&v, path, NULL, err, sizeof err) == -1 && strstr(err, want) &&
+          !strchr(err, '\n'), "%s: %s (want %s)", name, err, want);
+    video_ff_close(&v);
+}
+
 int main(void)
 {
     static uint8_t ref[(size_t)W * H * N];
@@ -201,37 +218,19 @@ int main(void)
     CHECK(video_ff_open(&v, path, NULL, err, sizeof err) == -1 && strstr(err, "none.mp4: cannot open"),
           "missing: %s", err);
     video_ff_close(&v);
-    snprintf(path, sizeof path, "%s/cam0/empty.csv", dir);
-    fp = fopen(path, "w");
-    fprintf(fp, "#timestamp [ns],filename\n");
-    fclose(fp);
-    CHECK(video_ff_open_list(&v, path, NULL, err, sizeof err) == -1 &&
-          strstr(err, "empty.csv: no images listed"), "empty list: %s", err);
-    video_ff_close(&v);
+    list_fails("empty.csv", "#timestamp [ns],filename\n", "empty.csv: no images listed");
+    list_fails("missing.csv", "#timestamp [ns],filename\n100,00.png\n200,gone.png\n",
+               "missing.csv:3: ");
+    list_fails("missing.csv", "#timestamp [ns],filename\n100,00.png\n200,gone.png\n",
+               "data/gone.png: cannot open");
+    list_fails("missing.csv", "200,00.png\n100,01.png\n",
+               "missing.csv:2: time stamp 100 ns is not after");
+    list_fails("missing.csv", "1e9,00.png\n", "missing.csv:1: bad time stamp");
     snprintf(path, sizeof path, "%s/cam0/missing.csv", dir);
     fp = fopen(path, "w");
-    fprintf(fp, "#timestamp [ns],filename\n100,00.png\n200,gone.png\n");
-    fclose(fp);
-    CHECK(video_ff_open_list(&v, path, NULL, err, sizeof err) == -1 &&
-          strstr(err, "missing.csv:3: ") && strstr(err, "data/gone.png: cannot open"),
-          "missing image: %s", err);
-    video_ff_close(&v);
-    fp = fopen(path, "w");
-    fprintf(fp, "200,00.png\n100,01.png\n");
-    fclose(fp);
-    CHECK(video_ff_open_list(&v, path, NULL, err, sizeof err) == -1 &&
-          strstr(err, "missing.csv:2: time stamp 100 ns is not after"), "order: %s", err);
-    video_ff_close(&v);
-    fp = fopen(path, "w");
-    fprintf(fp, "1e9,00.png\n");
-    fclose(fp);
-    CHECK(video_ff_open_list(&v, path, NULL, err, sizeof err) == -1 &&
-          strstr(err, "missing.csv:1: bad time stamp"), "bad stamp: %s", err);
-    video_ff_close(&v);
     /* an image that does not decode: found at its frame */
     snprintf(cmd, sizeof cmd, "cp %s/junk.mp4 %s/cam0/data/bad.png", dir, dir);
     CHECK(system(cmd) == 0, "cp junk");
-    fp = fopen(path, "w");
     fprintf(fp, "100,00.png\n200,bad.png\n");
     fclose(fp);
     CHECK(video_ff_open_list(&v, path, NULL, err, sizeof err) == 0, "open: %s", err);
