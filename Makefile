@@ -46,9 +46,15 @@ ARM_VVP  := -DVVP_MAX_W=160 -DVVP_MAX_H=120
 CC_host      = $(CC)
 CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS)
 LDFLAGS_host =
+# FFmpeg's libraries (host_sim/io/video_ff.c) for the host and asan
+# binaries; the fuzz and ARM flavours never link them
+# (--as-needed: only binaries that use the reader depend on them)
+FFMPEG_LIBS  := -Wl,--as-needed -lavformat -lavcodec -lswscale -lavutil -Wl,--no-as-needed
+LDLIBS_host  = $(FFMPEG_LIBS)
 CC_asan      = $(CC)
 CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE)
 LDFLAGS_asan = $(SANITIZE)
+LDLIBS_asan  = $(FFMPEG_LIBS)
 CC_fuzz      = $(FUZZ_CC)
 CFLAGS_fuzz  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O2 -g -fsanitize=fuzzer-no-link,address,undefined \
                -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -100,7 +106,7 @@ $(foreach f,$(FLAVOURS),$(eval $(call FLAVOUR_RULES,$(f))))
 define BIN
 $(2): $(call obj,$(1),$(3)) $(call lib,$(1),$(4))
 	@mkdir -p $$(@D)
-	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$^ -lm
+	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$^ $$(LDLIBS_$(1)) -lm
 BINS_$(1) += $(2)
 endef
 
@@ -126,6 +132,11 @@ $(foreach f,host asan,$(foreach s,$(BOARD_SRC),\
     $(eval $(call BIN,$(f),build/$(f)/tests/board/$(basename $(notdir $(s))),$(s),board_drivers))))
 $(eval $(call BIN,host,build/host/tests/long/test_longrun,tests/long/test_longrun.c,$(HOST_LIBS)))
 $(eval $(call BIN,host,build/host/tests/can_socket_send,tests/can_socket_send.c,hal_linux hostio hal))
+# msisim without FFmpeg, for tests/test_valgrind.sh (tests/video_ff_stub.c says why)
+build/host/tests/msisim_vg: build/host/obj/host_sim/tools/msisim.o build/host/obj/tests/video_ff_stub.o \
+                            $(call lib,host,$(LIBS_msisim))
+	@mkdir -p $(@D)
+	$(CC_host) $(LDFLAGS_host) -o $@ $^ $(LDLIBS_host) -lm
 UNIT_TESTS := $(patsubst tests/%.c,build/host/tests/%,$(UNIT_SRC) $(BOARD_SRC))
 ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(UNIT_SRC) $(BOARD_SRC))
 LONG_TESTS := build/host/tests/long/test_longrun
@@ -140,8 +151,10 @@ $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LI
 # when missing), and the demo's
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
-             util-linux qemu-system-arm clang libclang-rt-14-dev valgrind
-DEMO_DEPS := gcc make libc6-dev gnuplot-nox
+             util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 
 # Test programs and scripts, run by tests/run.sh two at a time. The slow
 # ones (about 30 s or more each here) start first so that the two lanes
@@ -226,7 +239,7 @@ deps:
 
 # everything the tests run, built in one pass (make -j)
 test-build: $(TOOLS) $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
-            build/host/tests/can_socket_send $(HELMET) $(QEMU_IMG) qemu-parts \
+            build/host/tests/can_socket_send build/host/tests/msisim_vg $(HELMET) $(QEMU_IMG) qemu-parts \
             $(call lib,arm-m0,model) $(call lib,nofp,model)
 
 # deps first and alone, then the build with both cores, then the tests

@@ -24,6 +24,11 @@ void imu_stream_opts_default(imu_stream_opts_t *o)
     o->gyro_csv = NULL;
 }
 
+int imu_stream_t0_ns(const imu_stream_t *s, long long *t0)
+{
+    return s->nsrc > 0 && imu_csv_t0_ns(&s->src[0].r, t0);
+}
+
 const char *imu_stream_name(const imu_stream_t *s, int i)
 {
     return s->src[i < s->nsrc ? i : 0].r.name;

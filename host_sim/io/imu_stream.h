@@ -110,6 +110,11 @@ int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
                     const imu_csv_opts_t *o, const imu_stream_opts_t *so,
                     char *err, size_t errlen);
 
+/* With integer ns times in the (first) file: its first row's raw time in
+ * ns, the stream's time 0, into *t0, returning 1 (after the first
+ * imu_stream_next()); 0 otherwise. */
+int imu_stream_t0_ns(const imu_stream_t *s, long long *t0);
+
 /* 1 sample, 0 end, -1 error ("FILE:LINE: ..." or "FILE: ..."). */
 int imu_stream_next(imu_stream_t *s, imu_stream_sample_t *out, char *err, size_t errlen);
 
