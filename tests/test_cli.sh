@@ -68,6 +68,25 @@ printf 't,ax,ay,az,wx,wy,wz\n' >"$tmp/empty.csv"
 expect 3 'no samples' -- $M --imu "$tmp/empty.csv"
 expect 3 'cannot open' -- $M --imu "$tmp/does_not_exist.csv"
 
+# plausibility (docs/msisim.md "Plausibility"): an accelerometer that does
+# not read 1 g is an error naming the likely cause; a first still second far
+# from head +y is a warning with an --axis-remap to try
+still() { # FILE AX AY AZ: 3 s at 100 Hz, a slow yaw
+    awk -v ax=$2 -v ay=$3 -v az=$4 'BEGIN {print "t,ax,ay,az,wx,wy,wz"; for (i = 0; i < 300; i++) printf "%.2f,%s,%s,%s,0,0,0.01\n", i / 100, ax, ay, az}' >"$1"
+}
+still "$tmp/in_g.csv" 0 1 0
+expect 3 'in_g.csv: the accelerometer.s median \|f\| is 1.000 m/s\^2, not 9.81 within 20 %: it looks like g: add --acc-unit g' -- $M --imu "$tmp/in_g.csv"
+expect 0 '' -- $M --imu "$tmp/in_g.csv" --acc-unit g
+expect 0 '' -- $M --imu "$tmp/in_g.csv" --no-gravity-check
+still "$tmp/lin.csv" 0 0.05 0.02
+expect 3 'lin.csv: .* gravity looks removed' -- $M --imu "$tmp/lin.csv"
+still "$tmp/zup.csv" 0 0 9.81
+expect 0 'zup.csv: the first still second reads f = \(0.00, 0.00, 9.81\) m/s\^2, 90 deg from head \+y .* --axis-remap x=x,y=z,z=-y would make \+z up' -- $M --imu "$tmp/zup.csv"
+$M --imu "$tmp/zup.csv" --axis-remap x=x,y=z,z=-y 2>&1 >/dev/null | grep -q 'still second' && bad "the suggested remap still warns" || ok
+still "$tmp/xdown.csv" -9.81 0 0
+$M --imu "$tmp/xdown.csv" 2>&1 >/dev/null | grep -q -- '--axis-remap x=y,y=-x,z=z would make -x up' && ok || bad "-x up: no remap suggested"
+$M --imu "$tmp/xdown.csv" --axis-remap x=y,y=-x,z=z 2>&1 >/dev/null | grep -q 'still second' && bad "the suggested -x remap still warns" || ok
+
 # the third-party x-io Fusion recording (tests/data, MIT), replayed with import options
 F=tests/data/fusion_sensor_data_slice.csv
 if $M --imu $F --out "$tmp/fusion.csv" --imu-col 't=Time (s)' \

@@ -22,6 +22,7 @@ void imu_stream_opts_default(imu_stream_opts_t *o)
     o->warn = stderr;
     o->prog = "imu_stream";
     o->gyro_csv = NULL;
+    o->gravity_check = 0;
 }
 
 int imu_stream_t0_ns(const imu_stream_t *s, long long *t0)
@@ -206,6 +207,104 @@ static int src_load(imu_stream_t *s, imu_stream_src_t *c, char *err, size_t errl
     return 0;
 }
 
+#define G_NOM 9.81          /* m/s^2 */
+#define CHECK_MIN_ROWS 100  /* fewer accelerometer rows: no gravity check */
+#define UPRIGHT_MAX_DEG 30.0
+
+/* The accelerometer must read gravity: the median |f| over the file (a ride
+ * spends most of its time near 1 g whatever the vehicle does, so no gyro
+ * is needed to find rest) within 20 % of 9.81 m/s^2, else an error naming
+ * the likely cause; and the mean f over the first still second (100 rows
+ * whose f stays within 1 m/s^2 of their mean and within 10 % of g) within
+ * 30 deg of head +y, else a warning with the remap that would make the
+ * dominant axis up (a proper rotation, applied to the axes as imported). */
+static int gravity_check(imu_stream_t *s, char *err, size_t errlen)
+{
+    const imu_stream_src_t *c = &s->src[0];
+    double *m, med, mean[3] = {0, 0, 0}, ang;
+    size_t i, j, win = CHECK_MIN_ROWS, start = 0;
+    int found = 0, ax = 0;
+    if (c->n < CHECK_MIN_ROWS) {
+        return 0;
+    }
+    m = malloc(c->n * sizeof *m);
+    if (!m) {
+        errmsg_set(err, errlen, "%s: out of memory", c->r.name);
+        return -1;
+    }
+    for (i = 0; i < c->n; i++) {
+        const double *f = c->v + 6 * i;
+        m[i] = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    }
+    qsort(m, c->n, sizeof *m, cmp_double);
+    med = m[c->n / 2];
+    free(m);
+    if (med < 0.8 * G_NOM || med > 1.2 * G_NOM) {
+        const char *why =
+            med >= 0.8 && med <= 1.2
+                ? "it looks like g: add --acc-unit g (or, if it is m/s^2, gravity was removed)"
+            : med < 0.8 * G_NOM / 2
+                ? "gravity looks removed (a linear-acceleration export?): the models need the "
+                  "specific force with gravity (for Sensor Logger, TotalAcceleration.csv)"
+                : "check --acc-unit and the accelerometer columns (--imu-col)";
+        errmsg_set(err, errlen, "%s: the accelerometer's median |f| is %.3f m/s^2, not 9.81 "
+                   "within 20 %%: %s; --no-gravity-check skips this check", c->r.name, med, why);
+        return -1;
+    }
+    for (start = 0; start + win <= c->n && !found; start++) {
+        double mu[3] = {0, 0, 0}, dev = 0;
+        for (i = start; i < start + win; i++) {
+            for (j = 0; j < 3; j++) {
+                mu[j] += c->v[6 * i + j] / (double)win;
+            }
+        }
+        for (i = start; i < start + win && dev <= 1.0; i++) {
+            const double *f = c->v + 6 * i;
+            double d = sqrt((f[0] - mu[0]) * (f[0] - mu[0]) + (f[1] - mu[1]) * (f[1] - mu[1]) +
+                            (f[2] - mu[2]) * (f[2] - mu[2]));
+            double n = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+            dev = d > dev ? d : dev;
+            if (n < 0.9 * G_NOM || n > 1.1 * G_NOM) {
+                dev = 2.0;
+            }
+        }
+        if (dev <= 1.0) {
+            found = 1;
+            for (j = 0; j < 3; j++) {
+                mean[j] = mu[j];
+            }
+        }
+    }
+    if (!found) {
+        return 0;
+    }
+    ang = acos(mean[1] / sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2])) *
+          180.0 / 3.14159265358979323846;
+    if (ang > UPRIGHT_MAX_DEG) {
+        static const char *const remap[6] = {
+            "x=-y,y=x,z=z", "x=y,y=-x,z=z",  /* +x up, -x up */
+            NULL, "x=-x,y=-y,z=z",           /* +y up, -y up */
+            "x=x,y=z,z=-y", "x=x,y=-z,z=y",  /* +z up, -z up */
+        };
+        for (j = 1; j < 3; j++) {
+            if (fabs(mean[j]) > fabs(mean[ax])) {
+                ax = (int)j;
+            }
+        }
+        if (remap[2 * ax + (mean[ax] < 0)]) {
+            warn(s, "%s: the first still second reads f = (%.2f, %.2f, %.2f) m/s^2, %.0f deg "
+                 "from head +y (up): the axes may not be the head's; --axis-remap %s would "
+                 "make %c%c up (a suggestion, not applied; with an --axis-remap already "
+                 "given, compose the two)", c->r.name, mean[0], mean[1], mean[2], ang,
+                 remap[2 * ax + (mean[ax] < 0)], mean[ax] < 0 ? '-' : '+', "xyz"[ax]);
+        } else {
+            warn(s, "%s: the first still second reads f = (%.2f, %.2f, %.2f) m/s^2: the head "
+                 "starts %.0f deg from upright", c->r.name, mean[0], mean[1], mean[2], ang);
+        }
+    }
+    return 0;
+}
+
 static int load(imu_stream_t *s, char *err, size_t errlen)
 {
     int i;
@@ -227,6 +326,9 @@ static int load(imu_stream_t *s, char *err, size_t errlen)
                 s->src[1].t[k] += off;
             }
         }
+    }
+    if (s->o.gravity_check && gravity_check(s, err, errlen) != 0) {
+        return -1;
     }
     if (s->o.strict) {
         for (i = 0; i < s->nsrc; i++) {
@@ -263,7 +365,7 @@ static int load(imu_stream_t *s, char *err, size_t errlen)
         imu_stream_src_t *c = &s->src[i];
         c->cut_start = s->t0 - c->t[0];
         c->cut_end = c->t[c->n - 1] - s->t_end;
-        if (1.0 / c->dt_nom < WARN_BELOW) {
+        if (1.0 / c->dt_nom < WARN_BELOW * (1.0 - 1e-6)) { /* 50 Hz itself is fine */
             warn(s, "%s is sampled at %.1f Hz, below 50 Hz: the 10 ms grid between its "
                  "samples is interpolated linearly, faster motion is lost", c->r.name,
                  1.0 / c->dt_nom);

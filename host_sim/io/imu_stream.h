@@ -51,6 +51,12 @@ typedef struct {
     int strict;       /* 1: dropped rows and gaps are errors */
     FILE *warn;       /* warnings go here (default stderr); NULL: none */
     const char *prog; /* warning prefix, "PROG: warning: " (default "imu_stream") */
+    /* 1: check that the accelerometer reads gravity (gravity_check() in
+     * imu_stream.c, docs/msisim.md "Plausibility"): a median |f| outside
+     * 9.81 m/s^2 +- 20 % is an error with the likely cause, a first still
+     * second far from head +y a warning with an --axis-remap to try.
+     * Default 0 (msisim turns it on). */
+    int gravity_check;
     /* Import options of the gyroscope file when it differs from the
      * accelerometer file's (a logger preset's per-file columns); NULL: the
      * same options for both. */

@@ -50,6 +50,8 @@ static void usage(FILE *o)
         "                       105 Hz, then linear interpolation; a file already on\n"
         "                       the grid passes untouched); off: one step per row,\n"
         "                       95..105 Hz only\n"
+        "  --no-gravity-check   skip the check that the accelerometer reads 1 g\n"
+        "                       (median |f| 9.81 m/s^2 +- 20 %; docs/msisim.md)\n"
         "  --strict             duplicate, out-of-order rows and gaps are errors\n"
         "                       (exit 3) instead of dropped/filled and counted\n"
         "  --video FILE|-       head-camera video (luma used): YUV4MPEG2, or any\n"
@@ -140,6 +142,7 @@ static int parse_args(int argc, char **argv, args_t *a)
     imu_csv_opts_default(&a->io);
     imu_stream_opts_default(&a->so);
     a->so.prog = "msisim";
+    a->so.gravity_check = 1;
     /* the preset first, so that the import options override it in any order */
     for (i = 1; i + 1 < argc; i++) {
         char err[256];
@@ -161,8 +164,12 @@ static int parse_args(int argc, char **argv, args_t *a)
         if (strncmp(o, "--", 2) != 0) {
             return usage_error("unexpected argument '%s'", o);
         }
-        if (!strcmp(o, "--strict")) { /* the one option without a value */
+        if (!strcmp(o, "--strict")) { /* the options without a value */
             a->so.strict = 1;
+            continue;
+        }
+        if (!strcmp(o, "--no-gravity-check")) {
+            a->so.gravity_check = 0;
             continue;
         }
         if (i + 1 >= argc) {
@@ -688,10 +695,14 @@ static void print_imu_summary(FILE *o, const args_t *a, const imu_stream_t *st)
     int i;
     for (i = 0; i < st->nsrc; i++) {
         const imu_stream_src_t *c = &st->src[i];
-        const char *how = !a->so.resample ? "one step per row (--resample off)"
-                          : st->passthrough ? "on the 10 ms grid, passed through"
-                          : c->lowpass ? "low-pass 40 Hz, then linear interpolation onto the 10 ms grid"
-                                       : "linear interpolation onto the 10 ms grid";
+        char between[96];
+        const char *how;
+        snprintf(between, sizeof between, "its rows on the 10 ms grid passed through, the %ld "
+                 "steps between them interpolated", st->out - (long)c->n);
+        how = !a->so.resample ? "one step per row (--resample off)"
+              : st->passthrough ? (st->out > (long)c->n ? between : "on the 10 ms grid, passed through")
+              : c->lowpass ? "low-pass 40 Hz, then linear interpolation onto the 10 ms grid"
+                           : "linear interpolation onto the 10 ms grid";
         fprintf(o, "  IMU%s: %s: %zu rows, %.2f Hz (median interval), %s\n",
                 st->nsrc == 1 ? "" : i == 0 ? " acc" : " gyro", imu_stream_name(st, i), c->n,
                 c->dt_nom > 0 ? 1.0 / c->dt_nom : 0.0, how);
