@@ -77,15 +77,16 @@ SRC_firmware  := $(wildcard firmware/*.c)
 SRC_hal       := $(wildcard hal/*.c)
 SRC_hal_linux := $(wildcard hal/linux/*.c)
 SRC_hostio    := $(wildcard host_sim/io/*.c)
+SRC_replay    := $(wildcard host_sim/replay/*.c)
 SRC_sim       := $(wildcard host_sim/ref/*.c host_sim/sim/*.c host_sim/stats/*.c)
 # the board drivers, built for the host against fake register files
 # (tests/board); the board's startup, port and main only run on the board
 SRC_board_drivers := $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,\
                      $(wildcard hal/stm32f4/*.c))
 SRC_qemu      := $(filter-out hal/qemu/main.c,$(wildcard hal/qemu/*.c))
-LAYERS   := model firmware hal hal_linux hostio sim board_drivers qemu
+LAYERS   := model firmware hal hal_linux hostio replay sim board_drivers qemu
 # link order of all host layers (a library before those it uses)
-HOST_LIBS := sim hal_linux hostio firmware hal model
+HOST_LIBS := sim replay hal_linux hostio firmware hal model
 
 obj  = $(patsubst %.c,build/$(1)/obj/%.o,$(2))
 lib  = $(foreach l,$(2),build/$(1)/lib/lib$(l).a)
@@ -112,7 +113,7 @@ endef
 
 # ---- host tools ---------------------------------------------------------
 TOOL_NAMES := msisim msimon msistudy ridegen synthride
-LIBS_msisim    := sim hal_linux hostio firmware hal model
+LIBS_msisim    := sim replay hal_linux hostio firmware hal model
 LIBS_msimon    := hal_linux hostio firmware hal model
 LIBS_msistudy  := sim hostio
 LIBS_ridegen   := sim hostio model

@@ -8,9 +8,11 @@ headers) and must point at a layer the including layer may use:
   model/             model                      (depends on nothing)
   hal/*.{c,h}        hal                        (hal.h, candump_line)
   firmware/          firmware, model, hal
-  hal/linux/         its own folder, hal, firmware headers, model, host_sim/io
-  hal/<board port>/  its own folder, hal, firmware headers, model
+  hal/<port>/        its own folder, hal, firmware headers, model (no
+                     host_sim code at all: ports point down)
   host_sim/io/       io, model, hal
+  host_sim/replay/   replay, io, model, hal, firmware headers, hal/linux
+                     (the host simulation's port over recorded files)
   host_sim/stats/    stats
   host_sim/ref/      ref, io, model
   host_sim/sim/      sim, ref, io, model
@@ -27,10 +29,11 @@ ALLOWED = {
     'model': {'model'},
     'hal': {'hal'},
     'firmware': {'firmware', 'model', 'hal'},
-    'port:linux': {'hal', 'firmware', 'model', 'io'},
+    'port:linux': {'hal', 'firmware', 'model'},
     'port:stm32f4': {'hal', 'firmware', 'model'},
     'port:qemu': {'hal', 'firmware', 'model'},
     'io': {'io', 'model', 'hal'},
+    'replay': {'io', 'model', 'hal', 'firmware', 'port:linux'},
     'stats': {'stats'},
     'ref': {'ref', 'io', 'model'},
     'sim': {'sim', 'ref', 'io', 'model'},
@@ -50,7 +53,7 @@ def layer(path):
     if top == 'hal':
         return 'hal' if len(parts) == 2 else 'port:' + parts[1]
     if top == 'host_sim' and len(parts) > 2:
-        return {'io': 'io', 'ref': 'ref', 'sim': 'sim', 'stats': 'stats',
+        return {'io': 'io', 'ref': 'ref', 'sim': 'sim', 'stats': 'stats', 'replay': 'replay',
                 'tools': 'tools', 'bench': 'tools'}.get(parts[1])
     if top == 'tests':
         return 'tests'
@@ -71,11 +74,11 @@ def check(src, target):
     allowed = ALLOWED[ls]
     if allowed is None:
         return None if (ls == 'tests' or lt != 'tests') else 'a tool includes tests/'
-    if lt.startswith('port:'):
+    if lt.startswith('port:') and lt not in allowed:
         return 'includes another port (%s)' % lt[5:]
     if lt not in allowed:
         return '%s may not include %s (%s)' % (ls, lt, target)
-    if ls.startswith('port:') and lt == 'firmware' and not target.endswith('.h'):
+    if (ls.startswith('port:') or ls == 'replay') and lt == 'firmware' and not target.endswith('.h'):
         return 'a port may use only firmware/ headers'
     return None
 
@@ -99,8 +102,13 @@ def main():
                  ('hal/stm32f4/loop.c', 'hal/qemu/semihost.h', False),
                  ('hal/stm32f4/main.c', 'firmware/app.h', True),
                  ('hal/stm32f4/main.c', 'firmware/app.c', False),
-                 ('hal/linux/replay.c', 'host_sim/io/imu_csv.h', True),
-                 ('hal/linux/replay.c', 'host_sim/ref/engine.h', False),
+                 ('hal/linux/can_socket.c', 'host_sim/io/errmsg.h', False),
+                 ('hal/linux/can_socket.c', 'hal/hal.h', True),
+                 ('host_sim/replay/replay.c', 'host_sim/io/imu_csv.h', True),
+                 ('host_sim/replay/replay.h', 'hal/linux/can_socket.h', True),
+                 ('host_sim/replay/replay.c', 'host_sim/ref/engine.h', False),
+                 ('host_sim/replay/replay.h', 'hal/stm32f4/port.h', False),
+                 ('host_sim/io/camsrc.c', 'host_sim/replay/replay.h', False),
                  ('hal/qemu/main.c', 'host_sim/io/imu_csv.h', False),
                  ('host_sim/io/candump_parse.h', 'firmware/can_msi.h', False),
                  ('host_sim/io/candump_parse.h', 'hal/candump_line.h', True),

@@ -22,7 +22,7 @@
 #include <string.h>
 
 #include "../firmware/app.h"
-#include "../hal/linux/replay.h"
+#include "../host_sim/replay/replay.h"
 #include "fault_hal.h"
 #include "harness.h"
 #include "../host_sim/sim/scene.h"

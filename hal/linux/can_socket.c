@@ -1,8 +1,6 @@
 /* SocketCAN sender for the Linux port: see can_socket.h. */
 #include "can_socket.h"
 
-#include "../../host_sim/io/errmsg.h"
-
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
@@ -15,7 +13,23 @@
 #include <net/if.h>
 #include <sys/socket.h>
 
-#define set_err errmsg_set
+/* printf into err[errlen], truncating; nothing when err is NULL or errlen
+ * is 0 (the port keeps no dependency on the host tools' errmsg). */
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (err == NULL || errlen == 0) {
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
 
 /* rx = 0: send-only (empty receive filter); rx = 1: receive every frame. */
 static int open_socket(can_socket_t *s, const char *ifname, int rx, char *err, size_t errlen)

@@ -1,7 +1,7 @@
 /*
  * The head camera of a replay (host only): one interface over the two
  * video readers, with each frame's time on the IMU's clock. Used by the
- * linux HAL (hal/linux/replay.c, the firmware loop) and by msisim's double
+ * replay port (host_sim/replay/replay.c, the firmware loop) and by msisim's double
  * engine, so both hold theta_vv from the same frame times.
  *
  *   YUV4MPEG2 (y4m.h): standard input ("-"), a name ending in .y4m, or a

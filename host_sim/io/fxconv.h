@@ -2,7 +2,7 @@
  * SI <-> fixed-point conversions for recorded values on the host: a double
  * in SI units to the model's Q formats (model/fx.h: FX_ACC_FRAC for m/s^2,
  * FX_RATE_FRAC for rad/s, FX_DEG_FRAC for degrees ...) and back. Used by
- * the linux port (hal/linux/replay.c), the emulator's replay generator and
+ * the replay port (host_sim/replay/replay.c), the emulator's replay generator and
  * the engine, so that every path rounds a recording the same way.
  */
 #ifndef HOST_SIM_IO_FXCONV_H

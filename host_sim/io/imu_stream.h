@@ -1,7 +1,7 @@
 /*
  * IMU sample stream (host only): puts the rows of one IMU CSV, or of an
  * accelerometer CSV and a gyroscope CSV, onto the model's 10 ms grid.
- * Sits between the importer (imu_csv.h) and its users (hal/linux/replay.c,
+ * Sits between the importer (imu_csv.h) and its users (host_sim/replay/replay.c,
  * msisim's double engine). Method and reasons: docs/msisim.md, "Resampling".
  *
  *  - Grid: t0 + k * 0.01 s from the first usable sample (with two files, the

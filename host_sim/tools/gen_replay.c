@@ -1,7 +1,7 @@
 /*
  * gen_replay: host program writing the flash data of the emulated target
  * (hal/qemu/replay_flash.h) from an IMU CSV and a YUV4MPEG2 video, with
- * the conversions of hal/linux/replay.c: t_us = llround(t * 1e6), f and w
+ * the conversions of host_sim/replay/replay.c: t_us = llround(t * 1e6), f and w
  * through host_sim/io/fxconv.c's fxc_from (round to nearest, clamped), frame
  * stamps llround(y4m_frame_time(i, t0) * 1e6), frames limited to
  * VVP_MAX_W x VVP_MAX_H (160 x 120 on the target).

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "../../firmware/app.h"
-#include "../../hal/linux/replay.h"
+#include "../replay/replay.h"
 #include "../../model/vvp.h"
 #include "../io/candump_parse.h"
 #include "../io/cli.h"

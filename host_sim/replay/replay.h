@@ -1,20 +1,23 @@
 /*
- * hal/linux: the host port. Replays an IMU recording (CSV, docs/interfaces.md
- * section 2) and optionally a camera recording (YUV4MPEG2, section 3), and
- * sends CAN frames to a candump -L log and/or a SocketCAN interface.
- * Used by msisim; the firmware loop (firmware/app.c) sees only the hal_t.
+ * The host simulation's port: a hal_t that replays an IMU recording (CSV,
+ * docs/interfaces.md section 2, put onto the 10 ms grid by imu_stream) and
+ * optionally a camera recording (any video, section 3, through camsrc), and
+ * sends CAN frames to a candump -L log and/or a SocketCAN interface (the
+ * Linux port's hal/linux/can_socket). It lives in host_sim, not hal/, since
+ * it reads the host tools' file formats (docs/architecture.md). Used by
+ * msisim; the firmware loop (firmware/app.c) sees only the hal_t.
  */
-#ifndef HAL_LINUX_REPLAY_H
-#define HAL_LINUX_REPLAY_H
+#ifndef HOST_SIM_REPLAY_H
+#define HOST_SIM_REPLAY_H
 
 #include <stdio.h>
 
-#include "../../host_sim/io/imu_csv.h"
-#include "../../host_sim/io/camsrc.h"
-#include "../../host_sim/io/imu_stream.h"
+#include "../io/imu_csv.h"
+#include "../io/camsrc.h"
+#include "../io/imu_stream.h"
 #include "../../model/vvp.h"
-#include "../hal.h"
-#include "can_socket.h"
+#include "../../hal/hal.h"
+#include "../../hal/linux/can_socket.h"
 
 typedef struct {
     imu_stream_t imu;       /* the rows on the 10 ms grid */

@@ -1,13 +1,13 @@
 /*
- * hal/linux replay port; see replay.h.
+ * The host simulation's replay port; see replay.h.
  */
 #include "replay.h"
 
 #include <math.h>
 #include <string.h>
 
-#include "../../host_sim/io/candump_parse.h"
-#include "../../host_sim/io/fxconv.h" /* fxc_from: SI -> Q, rounded, clamped */
+#include "../io/candump_parse.h"
+#include "../io/fxconv.h" /* fxc_from: SI -> Q, rounded, clamped */
 #include "../../model/fx.h"
 
 void hal_linux_init(hal_linux_t *p)
