@@ -3,38 +3,6 @@
  */
 #include "fx.h"
 
-uint32_t fx_isqrt64(uint64_t x)
-{
-    /* Bit-by-bit floor square root (32 iterations), then round to nearest:
-     * sqrt(x) >= r + 1/2  <=>  x >= r^2 + r + 1/4  <=>  x - r^2 > r. */
-    uint64_t rem = x, root = 0, bit = (uint64_t)1 << 62;
-    if (x == 0) {
-        return 0;
-    }
-#if defined(__GNUC__)
-    /* highest power of 4 <= x, from the leading-zero count (CLZ) */
-    bit = (uint64_t)1 << ((unsigned)(63 - __builtin_clzll(x)) & ~1u);
-#else
-    while (bit > rem) {
-        bit >>= 2;
-    }
-#endif
-    while (bit != 0) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    /* now root = floor(sqrt(x)), rem = x - root^2 */
-    if (rem > root && root < UINT32_MAX) {
-        root++;
-    }
-    return (uint32_t)root;
-}
-
 /* floor(16 sqrt(t)) for t = 64..255: the first estimate of fx_isqrt32. */
 static const uint8_t fx_sqrt_tab[192] = {
     128, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142,
@@ -85,6 +53,139 @@ uint16_t fx_isqrt32(uint32_t x)
         r++;
     }
     return (uint16_t)r;
+}
+
+/* floor(sqrt(x)) for x > 0 in 32-bit arithmetic: fx_isqrt32's table and
+ * Newton steps without its rounding. */
+static uint32_t isqrt32_floor(uint32_t x)
+{
+    uint32_t r;
+    int s;
+#if defined(__GNUC__)
+    s = __builtin_clz(x) & ~1;
+#else
+    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
+    }
+#endif
+    r = ((uint32_t)fx_sqrt_tab[((x << s) >> 24) - 64] << 8) >> (s / 2);
+    r = (r + x / r) >> 1;
+    r = (r + x / r) >> 1;
+    if (r > 65535u) {
+        r = 65535u;
+    }
+    while (r * r > x) {
+        r--;
+    }
+    return r;
+}
+
+/* round(sqrt(x)) for 64-bit x without a 64-bit division or a bit-by-bit
+ * loop. Below 2^32 the 32-bit floor above. Otherwise x is shifted left by
+ * an even 2t into n in [2^62, 2^64) and the floor root of n comes from one
+ * step of the "Karatsuba" square root (Zimmermann 1999): the 16-bit root s1
+ * of n's top 32 bits and its remainder r1 <= 2 s1, then the next 16 root
+ * bits q = floor((r1 2^16 + a1) / (2 s1)) (a1 = bits 16..31 of n), done as
+ * two 8-bit long-division steps so each UDIV stays within 32 bits
+ * (2 s1 < 2^17, partial remainders < 2^25); S = s1 2^16 + q is floor(sqrt n)
+ * or one above it. floor(S / 2^t) is then floor(sqrt(x)) or within one of
+ * it, and the exact correction by r^2 > x and (r + 1)^2 <= x (one 32 x 32
+ * -> 64 multiply each) makes it exact whatever the estimate's error.
+ * Rounding as before: up when x - r^2 > r, i.e. sqrt(x) >= r + 1/2.
+ * tests/test_fx.c compares it with the bit-by-bit method. */
+uint32_t fx_isqrt64(uint64_t x)
+{
+    uint32_t r;
+    uint64_t rem;
+    if (x == 0) {
+        return 0;
+    }
+    if ((x >> 32) == 0) {
+        r = isqrt32_floor((uint32_t)x);
+    } else {
+        unsigned s = 0;
+        uint64_t n;
+        uint32_t nh, s1, r1, d, num, qh, ql, u;
+#if defined(__GNUC__)
+        s = (unsigned)__builtin_clzll(x) & ~1u;
+#else
+        while (((x << s) >> 62) == 0) {
+            s += 2;
+        }
+#endif
+        n = x << s;
+        nh = (uint32_t)(n >> 32);        /* [2^30, 2^32) */
+        s1 = isqrt32_floor(nh);          /* [2^15, 2^16) */
+        r1 = nh - s1 * s1;               /* <= 2 s1 < 2^17 */
+        d = 2 * s1;                      /* [2^16, 2^17) */
+        num = (r1 << 8) | (uint32_t)((n >> 24) & 0xFFu);
+        qh = num / d;
+        u = num - qh * d;
+        num = (u << 8) | (uint32_t)((n >> 16) & 0xFFu);
+        ql = num / d;
+        /* S = s1 2^16 + q, q = 256 qh + ql <= 2^16 + 1: below 2^33 */
+        rem = (((uint64_t)s1 << 16) + ((uint64_t)qh << 8) + ql) >> (s / 2);
+        r = rem > UINT32_MAX ? UINT32_MAX : (uint32_t)rem;
+    }
+    while ((uint64_t)r * r > x) {
+        r--;
+    }
+    while (r < UINT32_MAX && (uint64_t)(r + 1) * (r + 1) <= x) {
+        r++;
+    }
+    rem = x - (uint64_t)r * r; /* floor root: 0 <= rem <= 2 r */
+    if (rem > r && r < UINT32_MAX) {
+        r++;
+    }
+    return r;
+}
+
+uint64_t fx_udiv64(uint64_t n, uint64_t d)
+{
+    uint32_t dn, d1, d0, nh, n1, n0, q1, q0, rhat, mid;
+    uint64_t nn;
+    unsigned s;
+    if ((d >> 32) != 0 || (n >> 32) >= d) {
+        return n / d; /* divisor or quotient beyond 32 bits */
+    }
+    if ((n >> 32) == 0) {
+        return (uint32_t)n / (uint32_t)d;
+    }
+    /* Normalise: the divisor's top bit set, dn = d1 2^16 + d0; n shifted
+     * alike stays below dn 2^32. Each step estimates a 16-bit quotient
+     * digit from the top digit d1 and corrects it (at most twice) with d0. */
+#if defined(__GNUC__)
+    s = (unsigned)__builtin_clz((uint32_t)d);
+#else
+    for (s = 0; ((uint32_t)d << s) < 0x80000000u; s++) {
+    }
+#endif
+    dn = (uint32_t)d << s;
+    d1 = dn >> 16;
+    d0 = dn & 0xFFFFu;
+    nn = n << s;
+    nh = (uint32_t)(nn >> 32); /* < dn */
+    n1 = (uint32_t)(nn >> 16) & 0xFFFFu;
+    n0 = (uint32_t)nn & 0xFFFFu;
+    q1 = nh / d1;
+    rhat = nh - q1 * d1;
+    while (q1 > 0xFFFFu || q1 * d0 > ((rhat << 16) | n1)) {
+        q1--;
+        rhat += d1;
+        if (rhat > 0xFFFFu) {
+            break;
+        }
+    }
+    mid = ((nh << 16) | n1) - q1 * dn; /* the partial remainder, < dn (mod 2^32) */
+    q0 = mid / d1;
+    rhat = mid - q0 * d1;
+    while (q0 > 0xFFFFu || q0 * d0 > ((rhat << 16) | n0)) {
+        q0--;
+        rhat += d1;
+        if (rhat > 0xFFFFu) {
+            break;
+        }
+    }
+    return ((uint64_t)q1 << 16) | q0;
 }
 
 #define CORDIC_N 30

@@ -86,8 +86,22 @@ static inline int32_t fx_sat32(int64_t v, uint32_t *sat)
     return (int32_t)v;
 }
 
+/* Saturating 64-bit add and subtract. With GCC or Clang the overflow test
+ * is the add's own overflow flag (__builtin_*_overflow: two instructions
+ * and a branch on a 32-bit core instead of two 64-bit compares); an
+ * overflow only happens when the true result is beyond the range on the
+ * side of b's sign (add) or opposite to it (subtract), so the clamp is the
+ * same as the portable form's. */
 static inline int64_t fx_add64(int64_t a, int64_t b, uint32_t *sat)
 {
+#if defined(__GNUC__)
+    int64_t r;
+    if (__builtin_add_overflow(a, b, &r)) {
+        fx_count(sat);
+        return b > 0 ? INT64_MAX : INT64_MIN;
+    }
+    return r;
+#else
     if (b > 0 && a > INT64_MAX - b) {
         fx_count(sat);
         return INT64_MAX;
@@ -97,10 +111,19 @@ static inline int64_t fx_add64(int64_t a, int64_t b, uint32_t *sat)
         return INT64_MIN;
     }
     return a + b;
+#endif
 }
 
 static inline int64_t fx_sub64(int64_t a, int64_t b, uint32_t *sat)
 {
+#if defined(__GNUC__)
+    int64_t r;
+    if (__builtin_sub_overflow(a, b, &r)) {
+        fx_count(sat);
+        return b < 0 ? INT64_MAX : INT64_MIN;
+    }
+    return r;
+#else
     if (b < 0 && a > INT64_MAX + b) {
         fx_count(sat);
         return INT64_MAX;
@@ -110,6 +133,7 @@ static inline int64_t fx_sub64(int64_t a, int64_t b, uint32_t *sat)
         return INT64_MIN;
     }
     return a - b;
+#endif
 }
 
 /* a * 2^n with saturation, n in 0..62. */
@@ -132,14 +156,33 @@ static inline int32_t fx_mul(int32_t a, int32_t b, unsigned n, uint32_t *sat)
     return fx_sat32(fx_rshr64((int64_t)a * b, n), sat);
 }
 
-/* a + b and a - b saturated to int32. */
+/* a + b and a - b saturated to int32 (the overflow flag with GCC/Clang,
+ * as fx_add64). */
 static inline int32_t fx_add(int32_t a, int32_t b, uint32_t *sat)
 {
+#if defined(__GNUC__)
+    int32_t r;
+    if (__builtin_add_overflow(a, b, &r)) {
+        fx_count(sat);
+        return b > 0 ? INT32_MAX : INT32_MIN;
+    }
+    return r;
+#else
     return fx_sat32((int64_t)a + b, sat);
+#endif
 }
 static inline int32_t fx_sub(int32_t a, int32_t b, uint32_t *sat)
 {
+#if defined(__GNUC__)
+    int32_t r;
+    if (__builtin_sub_overflow(a, b, &r)) {
+        fx_count(sat);
+        return b < 0 ? INT32_MAX : INT32_MIN;
+    }
+    return r;
+#else
     return fx_sat32((int64_t)a - b, sat);
+#endif
 }
 
 /* The int32 signal held in a wide state: round(x / 2^32), saturated. */
@@ -161,10 +204,19 @@ static inline int64_t fx_winc(int32_t e, uint32_t k)
     return (int64_t)e * (int64_t)k;
 }
 
+/* floor(n / d) for d > 0, exactly as the C operator. When d < 2^32 and
+ * the quotient fits in 32 bits it is done with two 32-bit divisions (the
+ * long division of Knuth's algorithm D on 16-bit digits) instead of the
+ * compiler's generic 64-bit division helper, which costs a few hundred
+ * instructions on a 32-bit core; otherwise with the C operator.
+ * tests/test_fx.c compares both paths with the operator. */
+uint64_t fx_udiv64(uint64_t n, uint64_t d);
+
 /* round(n / d) for d > 0, halves away from zero; |n| < 2^62. */
 static inline int64_t fx_divr64(int64_t n, int64_t d)
 {
-    return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+    uint64_t q = fx_udiv64((uint64_t)(n >= 0 ? n : -n) + (uint64_t)(d / 2), (uint64_t)d);
+    return n >= 0 ? (int64_t)q : -(int64_t)q;
 }
 
 /* round(sqrt(x)), exact to the nearest integer. */

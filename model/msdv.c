@@ -116,5 +116,5 @@ uint32_t msdv_value(const msdv_t *m)
     r = fx_isqrt64(x);
     h = e / 2;
     den = (uint64_t)5 << h;
-    return (uint32_t)((4 * r + den / 2) / den); /* <= 4 x 2^32 / 5 < 2^32 */
+    return (uint32_t)fx_udiv64(4 * r + den / 2, den); /* <= 4 x 2^32 / 5 < 2^32 */
 }

@@ -158,9 +158,9 @@ static int32_t hill(uint32_t mag, int32_t b, unsigned n)
     unsigned i;
     int small = mag <= (uint32_t)b;
     if (small) {
-        t = (((uint64_t)mag << 30) + (uint32_t)b / 2) / (uint32_t)b;
+        t = fx_udiv64(((uint64_t)mag << 30) + (uint32_t)b / 2, (uint32_t)b);
     } else {
-        t = (((uint64_t)(uint32_t)b << 30) + mag / 2) / mag;
+        t = fx_udiv64(((uint64_t)(uint32_t)b << 30) + mag / 2, mag);
     }
     p = t;
     for (i = 1; i < n; i++) {
@@ -168,9 +168,9 @@ static int32_t hill(uint32_t mag, int32_t b, unsigned n)
     }
     d = ((uint64_t)1 << 30) + p;
     if (small) {
-        return (int32_t)(((p << 30) + d / 2) / d);
+        return (int32_t)fx_udiv64((p << 30) + d / 2, d);
     }
-    return (int32_t)((((uint64_t)1 << 60) + d / 2) / d);
+    return (int32_t)fx_udiv64(((uint64_t)1 << 60) + d / 2, d);
 }
 
 /* LP and LP-bar: x += (u - x) dt/tau + x x (w dt); xh = hi(x), a = w dt. */

@@ -131,6 +131,22 @@ static void test_encoder(void)
     int i;
     unsigned crc = msi_can_crc8_update(0xFF, chk, 9) ^ 0xFFu;
     CHECK(crc == 0x4Bu, "CRC-8/SAE-J1850 check value: %02X", crc);
+    { /* the table-driven update against the bitwise definition */
+        unsigned c0, b, bad = 0;
+        for (c0 = 0; c0 < 256; c0++) {
+            for (b = 0; b < 256; b++) {
+                uint8_t byte = (uint8_t)b, r = (uint8_t)(c0 ^ b);
+                int k;
+                for (k = 0; k < 8; k++) {
+                    r = (uint8_t)((r & 0x80u) ? (uint8_t)(r << 1) ^ 0x1Du : (uint8_t)(r << 1));
+                }
+                if (msi_can_crc8_update((uint8_t)c0, &byte, 1) != r) {
+                    bad++;
+                }
+            }
+        }
+        CHECK(bad == 0, "CRC-8 table differs from the bitwise update in %u of 65536 cases", bad);
+    }
     CHECK(msi_can_init(&tx, 0x7FD) == -1 && msi_can_init(&tx, 0x7FC) == 0 &&
           msi_can_init(&tx, MSI_CAN_BASE_DEFAULT) == 0, "base range");
     memset(&s, 0, sizeof s);

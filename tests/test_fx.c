@@ -55,6 +55,173 @@ static void test_shifts(void)
     CHECK(FX_G0 == 20573061, "9.81 in Q10.21 is %d", FX_G0);
 }
 
+/* The bit-by-bit round(sqrt(x)) that fx_isqrt64 replaced (32 iterations),
+ * kept here as the reference the fast forms must equal bit for bit. */
+static uint32_t isqrt_bitwise(uint64_t x)
+{
+    uint64_t rem = x, root = 0, bit = (uint64_t)1 << 62;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    if (rem > root && root < UINT32_MAX) {
+        root++;
+    }
+    return (uint32_t)root;
+}
+
+/* fx_isqrt64 (32-bit path below 2^32, one Karatsuba step above) equals the
+ * bit-by-bit method: every x below 2^22, both sides of every rounding and
+ * floor threshold (k^2 - 1, k^2, k^2 + k, k^2 + k + 1) for 3,000,000 random
+ * k of every bit length, 5,000,000 random x of every bit length, and the
+ * ends of the range. */
+static void test_isqrt64_fast(void)
+{
+    long bad = 0, n = 0;
+    uint64_t x;
+    int i, j;
+    for (x = 0; x < ((uint64_t)1 << 22); x++, n++) {
+        if (fx_isqrt64(x) != isqrt_bitwise(x)) {
+            bad++;
+        }
+    }
+    for (i = 0; i < 3000000; i++) {
+        uint64_t k = rnd() >> (32 + rnd() % 33), c[6];
+        c[0] = k * k;
+        c[1] = c[0] - 1;
+        c[2] = c[0] + k;
+        c[3] = c[2] + 1;
+        c[4] = c[0] + 1;
+        c[5] = c[2] - 1;
+        for (j = 0; j < 6; j++, n++) {
+            if (fx_isqrt64(c[j]) != isqrt_bitwise(c[j])) {
+                bad++;
+            }
+        }
+    }
+    for (i = 0; i < 5000000; i++, n++) {
+        x = rnd() >> (rnd() % 64);
+        if (fx_isqrt64(x) != isqrt_bitwise(x)) {
+            bad++;
+        }
+    }
+    {
+        const uint64_t e[] = {UINT64_MAX, UINT64_MAX - 1, (uint64_t)1 << 62, ((uint64_t)1 << 62) - 1,
+                              ((uint64_t)1 << 32), ((uint64_t)1 << 32) - 1, ((uint64_t)1 << 32) + 1,
+                              (uint64_t)UINT32_MAX * UINT32_MAX, (uint64_t)UINT32_MAX * UINT32_MAX + UINT32_MAX,
+                              (uint64_t)UINT32_MAX * UINT32_MAX + UINT32_MAX + 1};
+        for (j = 0; j < (int)(sizeof e / sizeof e[0]); j++, n++) {
+            if (fx_isqrt64(e[j]) != isqrt_bitwise(e[j])) {
+                bad++;
+            }
+        }
+    }
+    CHECK(bad == 0, "isqrt64 differs from the bit-by-bit method in %ld of %ld cases", bad, n);
+}
+
+/* fx_udiv64 equals the C operator on both of its paths: random n and d of
+ * every bit length (quotients below and above 2^32), divisors with their
+ * top bit set and just below a power of two, n = q d + r at the ends of
+ * the remainder range, and quotients at 2^32 - 1. */
+static void test_udiv64(void)
+{
+    long bad = 0, n = 0;
+    int i;
+    for (i = 0; i < 4000000; i++, n++) {
+        uint64_t a = rnd() >> (rnd() % 64), d = rnd() >> (rnd() % 64);
+        if (d == 0) {
+            d = 1;
+        }
+        if (fx_udiv64(a, d) != a / d) {
+            bad++;
+        }
+    }
+    for (i = 0; i < 2000000; i++) {
+        uint64_t d = rnd() >> (32 + rnd() % 32), q, r, a;
+        int j;
+        if (d == 0) {
+            d = 1;
+        }
+        q = rnd() >> (32 + rnd() % 33);
+        for (j = 0; j < 3; j++, n++) {
+            r = j == 0 ? 0 : (j == 1 ? d - 1 : rnd() % d);
+            a = q * d + r;
+            if (fx_udiv64(a, d) != a / d) {
+                bad++;
+            }
+        }
+    }
+    {
+        const uint64_t dd[] = {1, 2, 3, 0xFFFFu, 0x10000u, 0x10001u, 0x7FFFFFFFu, 0x80000000u,
+                               0x80000001u, 0xFFFFFFFFu, 0x100000000ULL};
+        int j;
+        for (j = 0; j < (int)(sizeof dd / sizeof dd[0]); j++) {
+            uint64_t d = dd[j], a[4];
+            int m;
+            a[0] = d * 0xFFFFFFFFu;
+            a[1] = a[0] + d - 1;
+            a[2] = a[0] / 2;
+            a[3] = UINT64_MAX;
+            for (m = 0; m < 4; m++, n++) {
+                if (fx_udiv64(a[m], d) != a[m] / d) {
+                    bad++;
+                }
+            }
+        }
+    }
+    CHECK(bad == 0, "fx_udiv64 differs from the C operator in %ld of %ld cases", bad, n);
+}
+
+/* The saturating adds (overflow-flag forms under GCC) against the exact
+ * sum clamped, with the count: random operands of every size and the ends
+ * of the range. */
+__extension__ typedef __int128 i128_t; /* exact sums, host compilers only */
+
+static void test_sat_add(void)
+{
+    long bad = 0, n = 0;
+    int i, j;
+    const int64_t e64[] = {INT64_MAX, INT64_MAX - 1, INT64_MIN, INT64_MIN + 1, 0, 1, -1};
+    const int32_t e32[] = {INT32_MAX, INT32_MAX - 1, INT32_MIN, INT32_MIN + 1, 0, 1, -1};
+    for (i = 0; i < 2000000 + 49; i++) {
+        int64_t a, b;
+        int32_t a32, b32;
+        if (i < 49) {
+            a = e64[i / 7];
+            b = e64[i % 7];
+            a32 = e32[i / 7];
+            b32 = e32[i % 7];
+        } else {
+            a = (int64_t)(rnd() >> (rnd() % 64)) * ((rnd() & 1) ? -1 : 1);
+            b = (int64_t)(rnd() >> (rnd() % 64)) * ((rnd() & 1) ? -1 : 1);
+            a32 = (int32_t)(a >> 32);
+            b32 = (int32_t)(b >> 32);
+        }
+        for (j = 0; j < 4; j++, n++) {
+            uint32_t sat = 0, want_sat;
+            i128_t x = j == 0 ? (i128_t)a + b : (j == 1 ? (i128_t)a - b
+                         : (j == 2 ? (i128_t)a32 + b32 : (i128_t)a32 - b32));
+            i128_t lo = j < 2 ? INT64_MIN : INT32_MIN, hi = j < 2 ? INT64_MAX : INT32_MAX;
+            i128_t want = x > hi ? hi : (x < lo ? lo : x), got;
+            want_sat = x > hi || x < lo;
+            got = j == 0 ? fx_add64(a, b, &sat) : (j == 1 ? fx_sub64(a, b, &sat)
+                  : (j == 2 ? fx_add(a32, b32, &sat) : fx_sub(a32, b32, &sat)));
+            if (got != want || sat != want_sat) {
+                bad++;
+            }
+        }
+    }
+    CHECK(bad == 0, "saturating add/sub wrong in %ld of %ld cases", bad, n);
+}
+
 static void test_isqrt(void)
 {
     int i, bad = 0;
@@ -75,7 +242,7 @@ static void test_isqrt(void)
 }
 
 /* fx_isqrt32 (table, Newton, exact correction) = round(sqrt(x)) capped at
- * 65535, i.e. the bit-by-bit fx_isqrt64: at both sides of every place the
+ * 65535, i.e. the bit-by-bit method: at both sides of every place the
  * result changes (x = k^2 + k and k^2 + k + 1 for every k), at every
  * square, at 2^32 - 1, and on 2,000,000 random inputs. */
 static void test_isqrt32(void)
@@ -83,7 +250,7 @@ static void test_isqrt32(void)
     long bad = 0, n = 0;
     uint32_t k, d;
     int i;
-#define ISQ_REF(x) (fx_isqrt64(x) > 65535u ? 65535u : fx_isqrt64(x))
+#define ISQ_REF(x) (isqrt_bitwise(x) > 65535u ? 65535u : isqrt_bitwise(x))
     for (k = 0; k <= 65535u; k++) {
         uint64_t c[4];
         int j;
@@ -160,5 +327,8 @@ int main(void)
     test_isqrt();
     test_isqrt32();
     test_cordic();
+    test_isqrt64_fast();
+    test_udiv64();
+    test_sat_add();
     return th_done("test_fx");
 }
