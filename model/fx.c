@@ -33,7 +33,7 @@ uint16_t fx_isqrt32(uint32_t x)
     if (x == 0) {
         return 0;
     }
-#if defined(__GNUC__)
+#if FX_GNUC
     s = __builtin_clz(x) & ~1; /* even shift: x << s in [2^30, 2^32) */
 #else
     for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
@@ -61,7 +61,7 @@ static uint32_t isqrt32_floor(uint32_t x)
 {
     uint32_t r;
     int s;
-#if defined(__GNUC__)
+#if FX_GNUC
     s = __builtin_clz(x) & ~1;
 #else
     for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
@@ -105,7 +105,7 @@ uint32_t fx_isqrt64(uint64_t x)
         unsigned s = 0;
         uint64_t n;
         uint32_t nh, s1, r1, d, num, qh, ql, u;
-#if defined(__GNUC__)
+#if FX_GNUC
         s = (unsigned)__builtin_clzll(x) & ~1u;
 #else
         while (((x << s) >> 62) == 0) {
@@ -153,7 +153,7 @@ uint64_t fx_udiv64(uint64_t n, uint64_t d)
     /* Normalise: the divisor's top bit set, dn = d1 2^16 + d0; n shifted
      * alike stays below dn 2^32. Each step estimates a 16-bit quotient
      * digit from the top digit d1 and corrects it (at most twice) with d0. */
-#if defined(__GNUC__)
+#if FX_GNUC
     s = (unsigned)__builtin_clz((uint32_t)d);
 #else
     for (s = 0; ((uint32_t)d << s) < 0x80000000u; s++) {
@@ -207,7 +207,7 @@ int32_t fx_atan2(int32_t y, int32_t x)
     int32_t z = 0;
     int32_t xi, yi;
     uint64_t m;
-    int i, sh = 0;
+    int sh = 0;
 
     if (x == 0 && y == 0) {
         return 0;
@@ -221,6 +221,9 @@ int32_t fx_atan2(int32_t y, int32_t x)
     /* Normalise so that max(|x|, |y|) lies in [2^28, 2^29): the CORDIC gain
      * (1.647) and the rotation keep every intermediate below 2^31. */
     m = (uint64_t)(xl > (yl < 0 ? -yl : yl) ? xl : (yl < 0 ? -yl : yl));
+#if FX_GNUC
+    sh = __builtin_clzll(m) - 35; /* 29 - bit length of m (m > 0) */
+#else
     while (m >= ((uint64_t)1 << 29)) {
         m >>= 1;
         sh--;
@@ -229,6 +232,7 @@ int32_t fx_atan2(int32_t y, int32_t x)
         m <<= 1;
         sh++;
     }
+#endif
     if (sh >= 0) {
         xi = (int32_t)(xl * ((int64_t)1 << sh));
         yi = (int32_t)(yl * ((int64_t)1 << sh));
@@ -236,21 +240,33 @@ int32_t fx_atan2(int32_t y, int32_t x)
         xi = (int32_t)fx_asr64(xl, (unsigned)-sh);
         yi = (int32_t)fx_asr64(yl, (unsigned)-sh);
     }
-    for (i = 0; i < CORDIC_N; i++) {
-        int32_t dx = fx_asr32(yi, (unsigned)i);
-        int32_t dy = fx_asr32(xi, (unsigned)i);
-        if (yi > 0) {
-            xi += dx;
-            yi -= dy;
-            z += cordic_atan[i];
-        } else if (yi < 0) {
-            xi -= dx;
-            yi += dy;
-            z -= cordic_atan[i];
-        } else {
-            break; /* exactly on the axis: done, no dithering */
-        }
-    }
+    /* The 30 vectoring steps, unrolled so that each shift is a constant
+ * (on ARM the shifted operand of the add itself); the same arithmetic as
+ * the loop it replaced: both shifts from the step's inputs, and done when
+ * y is exactly 0 (on the axis: no dithering). */
+#define CORDIC_VEC(i)                                                         \
+    do {                                                                      \
+        int32_t dx_ = fx_asr32(yi, (i)), dy_ = fx_asr32(xi, (i));             \
+        if (yi > 0) {                                                         \
+            xi += dx_;                                                        \
+            yi -= dy_;                                                        \
+            z += cordic_atan[(i)];                                            \
+        } else if (yi < 0) {                                                  \
+            xi -= dx_;                                                        \
+            yi += dy_;                                                        \
+            z -= cordic_atan[(i)];                                            \
+        } else {                                                              \
+            goto on_axis;                                                     \
+        }                                                                     \
+    } while (0)
+    CORDIC_VEC(0); CORDIC_VEC(1); CORDIC_VEC(2); CORDIC_VEC(3); CORDIC_VEC(4);
+    CORDIC_VEC(5); CORDIC_VEC(6); CORDIC_VEC(7); CORDIC_VEC(8); CORDIC_VEC(9);
+    CORDIC_VEC(10); CORDIC_VEC(11); CORDIC_VEC(12); CORDIC_VEC(13); CORDIC_VEC(14);
+    CORDIC_VEC(15); CORDIC_VEC(16); CORDIC_VEC(17); CORDIC_VEC(18); CORDIC_VEC(19);
+    CORDIC_VEC(20); CORDIC_VEC(21); CORDIC_VEC(22); CORDIC_VEC(23); CORDIC_VEC(24);
+    CORDIC_VEC(25); CORDIC_VEC(26); CORDIC_VEC(27); CORDIC_VEC(28); CORDIC_VEC(29);
+#undef CORDIC_VEC
+on_axis:
     /* Map -pi to +pi so that the range is (-pi, pi]. */
     if (z <= -FX_PI_ANG) {
         z = (int32_t)((int64_t)z + 2 * (int64_t)FX_PI_ANG);

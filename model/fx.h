@@ -25,6 +25,16 @@
 
 #include <stdint.h>
 
+/* GCC and Clang forms (leading-zero counts, overflow flags, arithmetic >>)
+ * of helpers that have a portable C99 form beside them, with the same
+ * results. -DFX_PORTABLE selects the portable forms anyway, so that
+ * tests/check_model.sh can test them on the host. */
+#if defined(__GNUC__) && !defined(FX_PORTABLE)
+#define FX_GNUC 1
+#else
+#define FX_GNUC 0
+#endif
+
 /* Q formats used across the model (fraction bits). */
 #define FX_ACC_FRAC 21  /* Q10.21 m/s^2: specific force, g, v_s, ... */
 #define FX_RATE_FRAC 23 /* Q8.23 rad/s: angular velocity */
@@ -75,6 +85,16 @@ static inline int64_t fx_rshr64(int64_t x, unsigned n)
 
 static inline int32_t fx_sat32(int64_t v, uint32_t *sat)
 {
+#if FX_GNUC
+    /* In range iff the low word sign-extends to v: one compare of the high
+     * word with the low word's sign on a 32-bit core. (GCC and Clang define
+     * the narrowing conversion as modulo 2^32.) */
+    if ((int64_t)(int32_t)v != v) {
+        fx_count(sat);
+        return v > 0 ? INT32_MAX : INT32_MIN;
+    }
+    return (int32_t)v;
+#else
     if (v > INT32_MAX) {
         fx_count(sat);
         return INT32_MAX;
@@ -84,6 +104,7 @@ static inline int32_t fx_sat32(int64_t v, uint32_t *sat)
         return INT32_MIN;
     }
     return (int32_t)v;
+#endif
 }
 
 /* Saturating 64-bit add and subtract. With GCC or Clang the overflow test
@@ -94,7 +115,7 @@ static inline int32_t fx_sat32(int64_t v, uint32_t *sat)
  * same as the portable form's. */
 static inline int64_t fx_add64(int64_t a, int64_t b, uint32_t *sat)
 {
-#if defined(__GNUC__)
+#if FX_GNUC
     int64_t r;
     if (__builtin_add_overflow(a, b, &r)) {
         fx_count(sat);
@@ -116,7 +137,7 @@ static inline int64_t fx_add64(int64_t a, int64_t b, uint32_t *sat)
 
 static inline int64_t fx_sub64(int64_t a, int64_t b, uint32_t *sat)
 {
-#if defined(__GNUC__)
+#if FX_GNUC
     int64_t r;
     if (__builtin_sub_overflow(a, b, &r)) {
         fx_count(sat);
@@ -160,7 +181,7 @@ static inline int32_t fx_mul(int32_t a, int32_t b, unsigned n, uint32_t *sat)
  * as fx_add64). */
 static inline int32_t fx_add(int32_t a, int32_t b, uint32_t *sat)
 {
-#if defined(__GNUC__)
+#if FX_GNUC
     int32_t r;
     if (__builtin_add_overflow(a, b, &r)) {
         fx_count(sat);
@@ -173,7 +194,7 @@ static inline int32_t fx_add(int32_t a, int32_t b, uint32_t *sat)
 }
 static inline int32_t fx_sub(int32_t a, int32_t b, uint32_t *sat)
 {
-#if defined(__GNUC__)
+#if FX_GNUC
     int32_t r;
     if (__builtin_sub_overflow(a, b, &r)) {
         fx_count(sat);
@@ -185,10 +206,23 @@ static inline int32_t fx_sub(int32_t a, int32_t b, uint32_t *sat)
 #endif
 }
 
-/* The int32 signal held in a wide state: round(x / 2^32), saturated. */
+/* The int32 signal held in a wide state: round(x / 2^32), saturated.
+ * round(x / 2^32) only leaves the int32 range upwards, at 2^31, for
+ * x >= 2^63 - 2^31, exactly when x + 2^31 overflows; otherwise it is the
+ * high word of x + 2^31. With GCC/Clang that is the add's overflow flag and
+ * the high word (their >> of a negative value is arithmetic). */
 static inline int32_t fx_hi(int64_t x, uint32_t *sat)
 {
+#if FX_GNUC
+    int64_t r;
+    if (__builtin_add_overflow(x, (int64_t)1 << 31, &r)) {
+        fx_count(sat);
+        return INT32_MAX;
+    }
+    return (int32_t)(r >> 32);
+#else
     return fx_sat32(fx_rshr64(x, 32), sat);
+#endif
 }
 
 /* A wide state holding the int32 signal v exactly. */

@@ -35,4 +35,12 @@ for f in model/*.c model/*.h; do   # comments stripped by the preprocessor
     gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null | grep -qE '\b(float|double|long double)\b' && fp="$fp $f"
 done
 if [ -z "$fp" ]; then ok; else bad "float/double in the code of:$fp"; fi
+# the portable C99 forms of the fx helpers (model/fx.h: FX_PORTABLE) pass
+# the same exactness tests as the GCC forms the builds use
+if cc -std=c99 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -DFX_PORTABLE -o "$tmp/test_fx_portable" \
+        tests/test_fx.c model/fx.c -lm >"$tmp/pcc" 2>&1; then
+    "$tmp/test_fx_portable" >"$tmp/pfx" 2>&1
+    if grep -qE '^test_fx: [0-9]+ passed, 0 failed' "$tmp/pfx"; then ok
+    else bad "test_fx with FX_PORTABLE: $(tail -n 5 "$tmp/pfx")"; fi
+else bad "test_fx with FX_PORTABLE does not build: $(tail -n 5 "$tmp/pcc")"; fi
 finish check_model

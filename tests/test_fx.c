@@ -222,6 +222,137 @@ static void test_sat_add(void)
     CHECK(bad == 0, "saturating add/sub wrong in %ld of %ld cases", bad, n);
 }
 
+/* fx_sat32, fx_hi and fx_mul (their GCC forms) against the portable
+ * definitions written out here: round half up by floor + the first dropped
+ * bit, clamp with a count. */
+static int64_t ref_rshr(int64_t x, unsigned n)
+{
+    int64_t f = x >= 0 ? (x >> n) : ~((~x) >> n);
+    return f + (int64_t)(((uint64_t)x >> (n - 1)) & 1u);
+}
+static int32_t ref_sat(int64_t v, uint32_t *sat)
+{
+    if (v > INT32_MAX || v < INT32_MIN) {
+        (*sat)++;
+        return v > 0 ? INT32_MAX : INT32_MIN;
+    }
+    return (int32_t)v;
+}
+static void test_sat_forms(void)
+{
+    long bad = 0, n = 0;
+    int i;
+    const int64_t e[] = {INT64_MAX, INT64_MAX - ((int64_t)1 << 31), INT64_MAX - ((int64_t)1 << 31) + 1,
+                         INT64_MAX - ((int64_t)1 << 31) - 1, INT64_MIN, INT64_MIN + 1,
+                         (int64_t)INT32_MAX, (int64_t)INT32_MAX + 1, (int64_t)INT32_MIN,
+                         (int64_t)INT32_MIN - 1, 0, -1, 1, ((int64_t)1 << 31) - 1, -((int64_t)1 << 31)};
+    for (i = 0; i < 3000000 + 15; i++, n += 3) {
+        int64_t v = i < 15 ? e[i] : (int64_t)(rnd() >> (rnd() % 64)) * ((rnd() & 1) ? -1 : 1);
+        int32_t a = (int32_t)(rnd() >> 32) >> (rnd() % 32), b = (int32_t)(rnd() >> 32) >> (rnd() % 32);
+        unsigned sh = 1 + (unsigned)(rnd() % 40);
+        uint32_t s1 = 0, s2 = 0;
+        if (fx_sat32(v, &s1) != ref_sat(v, &s2) || s1 != s2) {
+            bad++;
+        }
+        if (fx_hi(v, &s1) != ref_sat(ref_rshr(v, 32), &s2) || s1 != s2) {
+            bad++;
+        }
+        if (fx_mul(a, b, sh, &s1) != ref_sat(ref_rshr((int64_t)a * b, sh), &s2) || s1 != s2) {
+            bad++;
+        }
+    }
+    CHECK(bad == 0, "fx_sat32 / fx_hi / fx_mul differ from their definitions in %ld of %ld cases", bad, n);
+}
+
+/* The loop form of fx_atan2 before its steps were unrolled and its
+ * normalisation took the leading-zero count: the unrolled one must equal
+ * it bit for bit. */
+static const int32_t ref_cordic_atan[30] = {
+    421657428, 248918915, 131521918, 66762579, 33510843, 16771758,
+    8387925,   4194219,   2097141,   1048575,  524288,   262144,
+    131072,    65536,     32768,     16384,    8192,     4096,
+    2048,      1024,      512,       256,      128,      64,
+    32,        16,        8,         4,        2,        1};
+
+static int32_t ref_atan2(int32_t y, int32_t x)
+{
+    int64_t xl = x, yl = y;
+    int32_t z = 0;
+    int32_t xi, yi;
+    uint64_t m;
+    int i, sh = 0;
+
+    if (x == 0 && y == 0) {
+        return 0;
+    }
+    /* Rotate into the right half plane (x >= 0), remembering +-pi. */
+    if (xl < 0) {
+        xl = -xl;
+        yl = -yl;
+        z = (y >= 0) ? FX_PI_ANG : -FX_PI_ANG;
+    }
+    /* Normalise so that max(|x|, |y|) lies in [2^28, 2^29): the CORDIC gain
+     * (1.647) and the rotation keep every intermediate below 2^31. */
+    m = (uint64_t)(xl > (yl < 0 ? -yl : yl) ? xl : (yl < 0 ? -yl : yl));
+    while (m >= ((uint64_t)1 << 29)) {
+        m >>= 1;
+        sh--;
+    }
+    while (m < ((uint64_t)1 << 28)) {
+        m <<= 1;
+        sh++;
+    }
+    if (sh >= 0) {
+        xi = (int32_t)(xl * ((int64_t)1 << sh));
+        yi = (int32_t)(yl * ((int64_t)1 << sh));
+    } else {
+        xi = (int32_t)fx_asr64(xl, (unsigned)-sh);
+        yi = (int32_t)fx_asr64(yl, (unsigned)-sh);
+    }
+    for (i = 0; i < 30; i++) {
+        int32_t dx = fx_asr32(yi, (unsigned)i);
+        int32_t dy = fx_asr32(xi, (unsigned)i);
+        if (yi > 0) {
+            xi += dx;
+            yi -= dy;
+            z += ref_cordic_atan[i];
+        } else if (yi < 0) {
+            xi -= dx;
+            yi += dy;
+            z -= ref_cordic_atan[i];
+        } else {
+            break; /* exactly on the axis: done, no dithering */
+        }
+    }
+    /* Map -pi to +pi so that the range is (-pi, pi]. */
+    if (z <= -FX_PI_ANG) {
+        z = (int32_t)((int64_t)z + 2 * (int64_t)FX_PI_ANG);
+    } else if (z > FX_PI_ANG) {
+        z = (int32_t)((int64_t)z - 2 * (int64_t)FX_PI_ANG);
+    }
+    return z;
+}
+
+static void test_atan2_same(void)
+{
+    long bad = 0, n = 0;
+    int i;
+    const int32_t e[] = {0, 1, -1, INT32_MAX, INT32_MIN, 1 << 28, (1 << 28) - 1, 1 << 29, (1 << 29) - 1};
+    for (i = 0; i < 81; i++, n++) {
+        if (fx_atan2(e[i / 9], e[i % 9]) != ref_atan2(e[i / 9], e[i % 9])) {
+            bad++;
+        }
+    }
+    for (i = 0; i < 1000000; i++, n++) {
+        int32_t x = (int32_t)(rnd() >> 32) >> (rnd() % 32);
+        int32_t y = (int32_t)(rnd() >> 32) >> (rnd() % 32);
+        if (fx_atan2(y, x) != ref_atan2(y, x)) {
+            bad++;
+        }
+    }
+    CHECK(bad == 0, "fx_atan2 differs from its loop form in %ld of %ld cases", bad, n);
+}
+
 static void test_isqrt(void)
 {
     int i, bad = 0;
@@ -330,5 +461,7 @@ int main(void)
     test_isqrt64_fast();
     test_udiv64();
     test_sat_add();
+    test_sat_forms();
+    test_atan2_same();
     return th_done("test_fx");
 }
