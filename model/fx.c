@@ -55,28 +55,12 @@ uint16_t fx_isqrt32(uint32_t x)
     return (uint16_t)r;
 }
 
-/* floor(sqrt(x)) for x > 0 in 32-bit arithmetic: fx_isqrt32's table and
- * Newton steps without its rounding. */
+/* floor(sqrt(x)) in 32-bit arithmetic: the rounded root, one lower when
+ * it rounded up (r^2 > x; r <= 65535, so r^2 does not wrap). */
 static uint32_t isqrt32_floor(uint32_t x)
 {
-    uint32_t r;
-    int s;
-#if FX_GNUC
-    s = __builtin_clz(x) & ~1;
-#else
-    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
-    }
-#endif
-    r = ((uint32_t)fx_sqrt_tab[((x << s) >> 24) - 64] << 8) >> (s / 2);
-    r = (r + x / r) >> 1;
-    r = (r + x / r) >> 1;
-    if (r > 65535u) {
-        r = 65535u;
-    }
-    while (r * r > x) {
-        r--;
-    }
-    return r;
+    uint32_t r = fx_isqrt32(x);
+    return r - (r * r > x);
 }
 
 /* round(sqrt(x)) for 64-bit x without a 64-bit division or a bit-by-bit
