@@ -31,6 +31,7 @@ void svc_params_default(svc_params_t *p)
     p->cf_alpha = FX_RATIO(1, 100, FX_GAIN_FRAC);
     p->hill_n = 2;
     p->gravity = SVC_GRAVITY_CF;
+    p->vv_scale = SVC_VV_PAPER;
 }
 
 static int gain_ok(int32_t k) { return k >= 0 && k < Q24_MAX; }
@@ -73,7 +74,8 @@ int svc_init(svc_t *m, const svc_params_t *p)
         p->tau_I < TAU_MIN || p->b <= 0 || p->P <= 0 || p->P > P_MAX ||
         p->cf_alpha < 0 || p->cf_alpha > (int32_t)Q24_ONE || p->hill_n < 1 ||
         p->hill_n > 4 ||
-        (p->gravity != SVC_GRAVITY_CF && p->gravity != SVC_GRAVITY_GYRO_ONLY)) {
+        (p->gravity != SVC_GRAVITY_CF && p->gravity != SVC_GRAVITY_GYRO_ONLY) ||
+        (p->vv_scale != SVC_VV_PAPER && p->vv_scale != SVC_VV_PROJECTED)) {
         return SVC_EPARAM;
     }
     c = &m->c;
@@ -95,6 +97,7 @@ int svc_init(svc_t *m, const svc_params_t *p)
     c->cf_alpha = p->cf_alpha;
     c->hill_n = p->hill_n;
     c->gravity = p->gravity;
+    c->vv_scale = p->vv_scale;
     m->sat = 0;
     m->started = 0;
     return SVC_OK;
@@ -282,20 +285,59 @@ static inline void im_estimate(const svc_coef_t *c, const svc_input_t *in, const
     }
 }
 
+/* vv_scale PROJECTED (docs/model.md, "vv_scale"): the visual vertical of
+ * length |T g_hat|, vp = vv |T g_hat| / 9.81, from the paper's vv (length
+ * 9.81). |T g_hat| is taken at 2^-11 m/s^2 with 32-bit arithmetic only:
+ * gh_x, gh_y rounded to Q10.11 and clamped to +-46340 (22.6 m/s^2; counted)
+ * so that gx^2 + gy^2 < 2^32, n = round(sqrt) by fx_isqrt32. The ratio is
+ * r = 1 + (n - G11) / G11 in Q3.29 (G11 = round(9.81 2^11) = 20091,
+ * 1/G11 as the constant VV_INV_G11 = round(2^45 / G11)), so r is exactly
+ * 1 when n = G11 and vp is then vv bit for bit: at zero pitch, PROJECTED
+ * is PAPER exactly. Max r = 65535 / 20091 < 4 fits Q3.29. */
+#define VV_G11 20091                   /* round(9.81 * 2^11) */
+#define VV_INV_G11 ((int64_t)1751250415) /* round(2^45 / VV_G11) */
+#define VV_C11 46340                   /* 2 * 46340^2 < 2^32 */
+static int32_t vv_clamp11(int32_t v, uint32_t *sat)
+{
+    int32_t r = (int32_t)fx_rshr64(v, FX_ACC_FRAC - 11);
+    if (r > VV_C11 || r < -VV_C11) {
+        fx_count(sat);
+        return r > 0 ? VV_C11 : -VV_C11;
+    }
+    return r;
+}
+static inline void vv_project(const int32_t vv[2], const int32_t gh[3], int32_t vp[2],
+                              uint32_t *sat)
+{
+    int32_t gx = vv_clamp11(gh[0], sat), gy = vv_clamp11(gh[1], sat);
+    uint32_t n = fx_isqrt32((uint32_t)(gx * gx) + (uint32_t)(gy * gy)); /* Q.11 */
+    /* (n - G11) / G11 in Q3.29: (n - G11) 2^45 / G11 / 2^16, rounded */
+    int32_t r = ((int32_t)1 << 29) +
+                (int32_t)fx_rshr64(((int64_t)n - VV_G11) * VV_INV_G11, 16);
+    vp[0] = fx_mul(vv[0], r, 29, sat);
+    vp[1] = fx_mul(vv[1], r, 29, sat);
+}
+
 /* Advance model j's SCC-bar and g_hat states to x_{k+1}. */
 static inline void im_advance(const svc_t *m, int j, svc_im_t *im, const svc_sense_t *s,
                               const svc_im_sig_t *x, const int32_t whs[3], uint32_t *sat)
 {
     const svc_coef_t *c = &m->c;
+    const int32_t *vv = m->vv;
+    int32_t vp[2];
     int i;
+    if (c->vv_scale == SVC_VV_PROJECTED && c->k_vvc[j] != 0) {
+        vv_project(m->vv, x->gh, vp, sat);
+        vv = vp;
+    }
     for (i = 0; i < 3; i++) {
         int64_t inc;
         im->x_hd[i] = fx_add64(im->x_hd[i], fx_winc(whs[i], c->k_d), sat);
         /* dg_hat/dt = K_vvc (vv_s - T g_hat) + K_vc (v_s - v_hat_s),
-         * T = diag(1, 1, 0), vv_s = (vv_x, vv_y, 0). */
+         * T = diag(1, 1, 0), vv_s = (vv_x, vv_y, 0) (projected: vp). */
         inc = fx_winc(fx_sub(s->vs[i], x->vhs[i], sat), c->k_vc[j]);
         if (i < 2) {
-            inc = fx_add64(inc, fx_winc(fx_sub(m->vv[i], x->gh[i], sat), c->k_vvc[j]), sat);
+            inc = fx_add64(inc, fx_winc(fx_sub(vv[i], x->gh[i], sat), c->k_vvc[j]), sat);
         }
         im->g_hat[i] = fx_add64(im->g_hat[i], inc, sat);
     }

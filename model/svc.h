@@ -44,6 +44,15 @@ enum {
     SVC_GRAVITY_GYRO_ONLY = 1 /* dg/dt = -w x g, |g| renormalised to 9.81 */
 };
 
+/* Length of the visual vertical vv_s (docs/model.md, "vv_scale"). */
+enum {
+    SVC_VV_PAPER = 0,    /* vv_s = 9.81 (cos, sin, 0) of theta_vv (default) */
+    SVC_VV_PROJECTED = 1 /* vv_s = |T g_hat| (cos, sin, 0): the camera gives a
+                          * direction only, the length is the internal model's
+                          * projected vertical, so a pitched head whose visual
+                          * vertical agrees has Delta vv = 0 */
+};
+
 /* Physical parameters. Defaults are the paper's table (svc_params_default).
  * Ranges are checked by svc_init(); out of range -> SVC_EPARAM. */
 typedef struct {
@@ -63,6 +72,7 @@ typedef struct {
                                     corrected per step (0.01) */
     uint8_t hill_n;              /* 1..4: Hill exponent (default 2) */
     uint8_t gravity;             /* SVC_GRAVITY_* (default CF) */
+    uint8_t vv_scale;            /* SVC_VV_* (default PAPER) */
 } svc_params_t;
 
 /* One IMU sample in the head frame, and the visual vertical held for it. */
@@ -91,7 +101,7 @@ typedef struct {
     uint32_t k_vc[SVC_NMODELS];    /* Q0.32: K_vc * dt */
     uint32_t k_vvc[SVC_NMODELS];   /* Q0.32: K_vvc * dt */
     int32_t b, P, cf_alpha;        /* as in svc_params_t */
-    uint8_t hill_n, gravity;
+    uint8_t hill_n, gravity, vv_scale;
 } svc_coef_t;
 
 /* Internal-model state of one model (wide states: see fx.h). */
@@ -120,7 +130,8 @@ typedef struct {
     uint8_t started;
 } svc_t;
 
-/* The paper's parameter table, hill_n = 2, CF gravity, cf_alpha = 0.01. */
+/* The paper's parameter table, hill_n = 2, CF gravity, cf_alpha = 0.01,
+ * vv_scale PAPER. */
 void svc_params_default(svc_params_t *p);
 
 /* Check p and derive per-step coefficients. The model is not started.

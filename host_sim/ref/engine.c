@@ -8,6 +8,7 @@ void engine_opts_default(engine_opts_t *o)
     o->hill_n = 2;
     o->gravity = SVC_GRAVITY_CF;
     o->cf_alpha = 0.01;
+    o->vv_scale = SVC_VV_PAPER;
 }
 
 int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o)
@@ -18,7 +19,8 @@ int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o)
     msdv_ref_init(&e->msdv_ref);
     if (o->hill_n < 1 || o->hill_n > 4 || !(o->cf_alpha >= 0.0) ||
         o->cf_alpha > 1.0 ||
-        (o->gravity != SVC_GRAVITY_CF && o->gravity != SVC_GRAVITY_GYRO_ONLY)) {
+        (o->gravity != SVC_GRAVITY_CF && o->gravity != SVC_GRAVITY_GYRO_ONLY) ||
+        (o->vv_scale != SVC_VV_PAPER && o->vv_scale != SVC_VV_PROJECTED)) {
         return -1;
     }
     if (kind == ENGINE_FIXED) {
@@ -27,6 +29,7 @@ int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o)
         p.hill_n = (uint8_t)o->hill_n;
         p.gravity = (uint8_t)o->gravity;
         p.cf_alpha = fxc_from(o->cf_alpha, FX_GAIN_FRAC, &e->conv_sat);
+        p.vv_scale = (uint8_t)o->vv_scale;
         return svc_init(&e->fx, &p) == SVC_OK ? 0 : -1;
     } else {
         svc_ref_params_t p;
@@ -34,6 +37,7 @@ int engine_init(engine_t *e, engine_kind_t kind, const engine_opts_t *o)
         p.hill_n = o->hill_n;
         p.gravity = o->gravity;
         p.cf_alpha = o->cf_alpha;
+        p.vv_scale = o->vv_scale;
         svc_ref_init(&e->ref, &p);
         return 0;
     }

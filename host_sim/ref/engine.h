@@ -20,6 +20,7 @@ typedef struct {
     int hill_n;      /* 1..4, default 2 */
     int gravity;     /* SVC_GRAVITY_CF (default) or SVC_GRAVITY_GYRO_ONLY */
     double cf_alpha; /* [0, 1], default 0.01 */
+    int vv_scale;    /* SVC_VV_PAPER (default) or SVC_VV_PROJECTED */
 } engine_opts_t;
 
 typedef struct {

@@ -30,6 +30,7 @@ void svc_ref_params_default(svc_ref_params_t *p)
     p->cf_alpha = 0.01;
     p->hill_n = 2;
     p->gravity = 0;
+    p->vv_scale = 0;
     p->dt = 0.01;
 }
 
@@ -203,7 +204,7 @@ void svc_ref_step(svc_ref_t *m, const double f[3], const double w[3],
 
     for (j = 0; j < SVC_REF_NMODELS; j++) {
         svc_ref_im_t *im = &m->im[j];
-        double vhs[3], gh[3], whs[3], fh[3], dv[3], h, m1 = im->m1, m2 = im->m2;
+        double vhs[3], gh[3], whs[3], fh[3], dv[3], h, sc, m1 = im->m1, m2 = im->m2;
         memcpy(vhs, im->v_hat_s, sizeof vhs);
         memcpy(gh, im->g_hat, sizeof gh);
         for (i = 0; i < 3; i++) {
@@ -219,10 +220,12 @@ void svc_ref_step(svc_ref_t *m, const double f[3], const double w[3],
         h = hill(out->dv_norm[j] / p->b, p->hill_n);
         out->msi[j] = p->P * m2;
         cross(vhs, whs, rot); /* -w_hat_s x v_hat_s */
+        /* projected: vv_s = |T g_hat| (cos, sin, 0) */
+        sc = p->vv_scale ? sqrt(gh[0] * gh[0] + gh[1] * gh[1]) / G0 : 1.0;
         for (i = 0; i < 3; i++) {
             double dgh = p->K_vc[j] * (vs[i] - vhs[i]);
             if (i < 2) {
-                dgh += p->K_vvc[j] * (vv[i] - gh[i]);
+                dgh += p->K_vvc[j] * (sc * vv[i] - gh[i]);
             }
             im->x_hd[i] += dt * whs[i] / p->tau_d;
             im->v_hat_s[i] += dt * ((fh[i] - vhs[i]) / p->tau + rot[i]);

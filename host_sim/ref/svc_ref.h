@@ -20,6 +20,8 @@ typedef struct {
     double cf_alpha;   /* fraction of the tilt error corrected per step */
     int hill_n;        /* 1..4 */
     int gravity;       /* 0 = complementary filter, 1 = gyro-only */
+    int vv_scale;      /* 0 = paper (|vv_s| = 9.81), 1 = projected
+                          (|vv_s| = |T g_hat|), as SVC_VV_* */
     double dt;         /* s, 0.01 */
 } svc_ref_params_t;
 
