@@ -12,6 +12,8 @@
  *   SATURATED    the model counted a saturation, or an IMU value was
  *                clamped to its Q format, since start
  *   NO_TILT      |f| < 1 m/s^2 at this step
+ * SVC-VV not available (svcvv_na, CAN MSI_SVCVV 0xFFFF): no camera, no
+ * frame yet, or none for more than 1 s (unless no_camera_vv is UPRIGHT).
  * Faults (docs/hal.md, "Faults"): a sample stamped at or before the previous
  * one is discarded (APP_DISCARDED, imu_errors), up to APP_IMU_RESYNC_N in a
  * row; the next is a new time base. A gap > APP_IMU_GAP_US counts one
@@ -35,6 +37,7 @@ void app_config_default(app_config_t *c)
     c->can_base = MSI_CAN_BASE_DEFAULT;
     c->can_period_ms = 100;
     c->hb_period_ms = 1000;
+    c->no_camera_vv = APP_NOCAM_VV_NA;
 }
 
 int app_init(app_t *a, const app_config_t *c)
@@ -49,12 +52,14 @@ int app_init(app_t *a, const app_config_t *c)
         a->err = "CAN base identifier leaves no room for 4 frames below 0x800";
         return -1;
     }
-    if (c->vvp_k < 1 || c->vvp_k > VVP_MAX_K || c->can_period_ms == 0 || c->hb_period_ms == 0) {
+    if (c->vvp_k < 1 || c->vvp_k > VVP_MAX_K || c->can_period_ms == 0 || c->hb_period_ms == 0 ||
+        (c->no_camera_vv != APP_NOCAM_VV_NA && c->no_camera_vv != APP_NOCAM_VV_UPRIGHT)) {
         a->err = "loop configuration out of range";
         return -1;
     }
     a->theta_vv = (int32_t)90 << FX_DEG_FRAC;
     a->status = 0;
+    a->svcvv_na = 0;
     a->st_latched = 0;
     a->vvp_no_edges = 0;
     a->started = 0;
@@ -250,6 +255,7 @@ static void can_schedule(app_t *a, const hal_t *h, int64_t t)
         s.dv[1] = a->out.dv_norm[1];
         s.msdv = msdv_value(&a->msdv);
         s.status = (uint8_t)(a->status | a->st_latched);
+        s.svcvv_na = a->svcvv_na;
         /* MSI last: a receiver acting on it has this cycle's other two */
         send(a, h, MSI_CAN_ANGLES, &s, 0, t);
         send(a, h, MSI_CAN_CONFLICT, &s, 0, t);
@@ -409,6 +415,17 @@ static inline uint8_t step_status(app_t *a, int64_t t, uint8_t st)
     return st;
 }
 
+/* The SVC-VV MSI of the step at sample time t is not available: no live
+ * camera (no frame yet, or the newest more than APP_CAM_VV_US old). */
+static inline uint8_t svcvv_na(app_t *a, int64_t t)
+{
+    if (a->cfg.no_camera_vv == APP_NOCAM_VV_UPRIGHT) {
+        return 0;
+    }
+    return !a->cfg.camera || a->frames == 0 ||
+           fx_sub64(t, a->t_cam_us, &a->time_sat) > APP_CAM_VV_US;
+}
+
 int app_poll(app_t *a, const hal_t *h)
 {
     hal_imu_sample_t s;
@@ -445,6 +462,7 @@ int app_poll(app_t *a, const hal_t *h)
     }
     models_step(a, &s);
     a->status = step_status(a, s.t_us, st);
+    a->svcvv_na = svcvv_na(a, s.t_us);
     a->st_latched |= (uint8_t)(a->status & (MSI_ST_IMU_STALE | MSI_ST_NO_TILT));
     can_schedule(a, h, a->t_us);
     return APP_STEPPED;

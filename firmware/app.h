@@ -31,7 +31,18 @@ typedef struct {
     uint16_t can_base;    /* first of the 4 identifiers (default 0x4D0) */
     uint16_t can_period_ms; /* MSI/ANGLES/CONFLICT period (default 100) */
     uint16_t hb_period_ms;  /* HEARTBEAT period (default 1000) */
+    uint8_t no_camera_vv;   /* APP_NOCAM_VV_* (default NA) */
 } app_config_t;
+
+/* The SVC-VV MSI without a live camera (no frame yet, none for more than
+ * APP_CAM_VV_US, or no camera configured): the model keeps running on the
+ * held theta_vv (90 deg before the first frame), only its report changes. */
+enum {
+    APP_NOCAM_VV_NA = 0,     /* not available (CSV empty, CAN 0xFFFF; default) */
+    APP_NOCAM_VV_UPRIGHT = 1 /* reported as computed with the held theta_vv
+                              * (upright room without a camera): the paper's
+                              * offline runs, and the loop before issue 15 */
+};
 
 enum {
     APP_STEPPED = 0, /* one sample consumed, outputs in app_t.out */
@@ -52,6 +63,8 @@ typedef struct {
     svc_output_t out;
     int32_t theta_vv;       /* Q9.22 deg, held camera value (90 without) */
     uint8_t status;         /* MSI_ST_* of the last step */
+    uint8_t svcvv_na;       /* 1: the last step's SVC-VV MSI is not available
+                             * (app_config_t.no_camera_vv) */
     uint8_t st_latched;     /* IMU_STALE / NO_TILT seen at any step since the
                              * last MSI frame: sent in the next one, so a
                              * one-step event is never lost between frames */
@@ -85,9 +98,10 @@ typedef struct {
                                   * 11th is taken as a new time base */
 #define APP_IMU_STUCK_N 20       /* bit-identical f and w for 20 samples (200 ms) */
 #define APP_CAM_STALE_US 200000  /* no frame for > 200 ms: MSI_ST_CAM_STALE */
+#define APP_CAM_VV_US 1000000    /* no frame for > 1 s: SVC-VV not available */
 
 /* Defaults: paper parameters, no camera, k = 2, interior, base 0x4D0,
- * 100 ms / 1000 ms. */
+ * 100 ms / 1000 ms, SVC-VV not available without a live camera. */
 void app_config_default(app_config_t *c);
 
 /* Check the configuration (model parameters, CAN base). 0 or -1. */

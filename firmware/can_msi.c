@@ -75,7 +75,8 @@ void msi_can_encode(msi_can_tx_t *tx, int kind, const msi_can_signals_t *s,
     switch (kind) {
     case MSI_CAN_MSI: /* Q8.23 % -> 0.002 %: x 500 / 2^23 */
         put16(&f->data[0], (uint32_t)scale(s->msi[0], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
-        put16(&f->data[2], (uint32_t)scale(s->msi[1], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
+        put16(&f->data[2], s->svcvv_na ? MSI_CAN_NA_RAW
+                                       : (uint32_t)scale(s->msi[1], 500, FX_PCT_FRAC, 0, MSI_RAW_MAX));
         f->data[4] = s->status;
         break;
     case MSI_CAN_ANGLES: /* Q9.22 deg -> 0.01 deg, two's complement */
@@ -133,7 +134,8 @@ int msi_can_decode(const can_frame_t *f, uint16_t base, msi_can_decoded_t *d)
         d->msi_raw[1] = (uint16_t)get16(&p[2]);
         d->status = p[4];
         d->range_ok = d->range_ok && d->msi_raw[0] <= MSI_RAW_MAX &&
-                      d->msi_raw[1] <= MSI_RAW_MAX && p[5] == 0;
+                      (d->msi_raw[1] <= MSI_RAW_MAX || d->msi_raw[1] == MSI_CAN_NA_RAW) &&
+                      p[5] == 0;
         break;
     case MSI_CAN_ANGLES:
         d->theta_raw[0] = (int16_t)(uint16_t)get16(&p[0]);

@@ -10,7 +10,8 @@
  * final XOR 0xFF, no reflection; check value 0x4B for "123456789") over the
  * identifier's two bytes (low byte, then high byte) followed by bytes 0..6.
  *
- *   base + 0  MSI        100 ms  MSI_SVC u16 0.002 %, MSI_SVCVV u16 0.002 %,
+ *   base + 0  MSI        100 ms  MSI_SVC u16 0.002 %, MSI_SVCVV u16 0.002 %
+ *                                (0xFFFF: not available, no camera),
  *                                status flags (byte 4)
  *   base + 1  ANGLES     100 ms  THETA_VV s16 0.01 deg, THETA_G s16 0.01 deg
  *   base + 2  CONFLICT   100 ms  DV_SVC u16 0.001 m/s^2, DV_SVCVV u16 0.001 m/s^2,
@@ -45,6 +46,10 @@ enum { MSI_CAN_MSI = 0, MSI_CAN_ANGLES = 1, MSI_CAN_CONFLICT = 2, MSI_CAN_HEARTB
 #define MSI_ST_NO_TILT 0x40u    /* |f| < 1 m/s^2 at the last step */
 #define MSI_ST_IMU_STUCK 0x80u  /* IMU values bit-identical for >= 20 samples */
 
+/* MSI_SVCVV raw value "not available" (the DBC's VAL_ entry): no camera
+ * frame yet, or none for more than 1 s (firmware/app.h, APP_CAM_VV_US). */
+#define MSI_CAN_NA_RAW 0xFFFFu
+
 /* HEARTBEAT byte 6 bit 4 (above the counter): the board came up from a
  * watchdog reset (RCC_CSR.IWDGRSTF at boot), for the whole run. */
 #define MSI_HB_WDG_RESET 0x10u
@@ -57,6 +62,7 @@ typedef struct {
     int32_t dv[2];    /* Q10.21 m/s^2 */
     uint32_t msdv;    /* Q20.12 m/s^1.5: ISO 2631-1 MSDV_z (model/msdv.h) */
     uint8_t status;   /* MSI_ST_* */
+    uint8_t svcvv_na; /* 1: MSI_SVCVV not available, sent as MSI_CAN_NA_RAW */
 } msi_can_signals_t;
 
 typedef struct {
@@ -90,14 +96,18 @@ typedef struct {
     uint8_t counter;      /* 0..15 */
     uint8_t crc_ok;       /* 1 if byte 7 matches */
     uint8_t range_ok;     /* 1 if every signal is inside its DBC range */
-    uint16_t msi_raw[2];  /* 0.002 % */
+    uint16_t msi_raw[2];  /* 0.002 %; msi_raw[1] == MSI_CAN_NA_RAW: not available */
     int16_t theta_raw[2]; /* 0.01 deg: theta_vv, theta_g */
     uint16_t dv_raw[2];   /* 0.001 m/s^2 */
     uint16_t msdv_raw;    /* 0.01 m/s^1.5 (MSDV_Z, CONFLICT bytes 4-5) */
     uint8_t status;
     uint32_t uptime_s;
     uint8_t tx_dropped, imu_errors, cam_errors;
-    uint8_t wdg_reset;    /* HEARTBEAT byte 6 bit 4 */
+    uint8_t wdg_reset;    /* MSI_SVCVV raw value "not available" (the DBC's VAL_ entry): no camera
+ * frame yet, or none for more than 1 s (firmware/app.h, APP_CAM_VV_US). */
+#define MSI_CAN_NA_RAW 0xFFFFu
+
+/* HEARTBEAT byte 6 bit 4 */
 } msi_can_decoded_t;
 
 /* Decode f against base. Returns kind (>= 0) or -1 (not ours, or DLC != 8). */

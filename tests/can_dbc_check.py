@@ -10,7 +10,8 @@ of the C code: the CRC-8/SAE-J1850 of every frame, the 4-bit counters (no
 gap, per identifier), the schedule (MSI/ANGLES/CONFLICT every 100 ms,
 HEARTBEAT every 1000 ms), every status bit against the CSV's status column,
 the heartbeat (uptime from the recording's time; no errors in a clean
-run), and MSDV_Z (never decreasing, above 0 at the end when the CSV's
+run), MSI_SVCVV's not-available raw value 0xFFFF (VAL_ "not available")
+exactly where the CSV's msi_svcvv field is empty, and MSDV_Z (never decreasing, above 0 at the end when the CSV's
 dose reaches one CAN step).
 Prints "can_dbc_check: N passed, N failed".
 """
@@ -52,6 +53,7 @@ def main():
 
     last_counter, last_time, counts = {}, {}, {}
     msdv_last = 0.0
+    na_frames = 0
     msdv_csv_last = 0.0
     t_first = min(rows) if rows else 0
     step = {"MSI_SVC": 0.002, "MSI_SVCVV": 0.002, "THETA_VV": 0.01, "THETA_G": 0.01,
@@ -84,6 +86,16 @@ def main():
             if row is None:
                 continue
             for name, v in sig.items():
+                if name == "MSI_SVCVV" and row[col[name]] == "":
+                    # not available in the CSV (empty field): the DBC's
+                    # not-available raw value, named by its VAL_ table
+                    check(int(v.raw_value) == 0xFFFF and
+                          fr.signal_by_name(name).values.get(0xFFFF) == "not available",
+                          f"line {n}: {name} raw {v.raw_value}, CSV not available")
+                    na_frames += 1
+                    continue
+                if name == "MSI_SVCVV":
+                    check(int(v.raw_value) != 0xFFFF, f"line {n}: {name} not available, CSV {row[col[name]]}")
                 if name in col:
                     want = float(row[col[name]])
                     got = float(v.phys_value)
@@ -119,7 +131,8 @@ def main():
     print(f"  MSDV_Z at the end: {msdv_last:.2f} m/s^1.5")
     for m in fails:
         print("FAIL:", m, file=sys.stderr)
-    print(f"  decoded {sum(counts.values())} frames ({counts}) with canmatrix")
+    print(f"  decoded {sum(counts.values())} frames ({counts}) with canmatrix, "
+          f"{na_frames} with MSI_SVCVV not available")
     print(f"can_dbc_check: {passed} passed, {failed} failed")
     return 1 if failed else 0
 

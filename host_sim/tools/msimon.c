@@ -88,11 +88,13 @@ static void usage(FILE *o)
         "  otherwise one line of KEY=VALUE fields, '-' for not yet received, e.g.\n"
         "    t=1700000000.100000 msi_svc=12.346 msi_svcvv=10.000 theta_vv=90.00\n"
         "    theta_g=89.50 flags=INIT,CAM_NONE             (one line; flags '-': none)\n"
+        "    msi_svcvv=n/a: not available (raw 0xFFFF: no camera frame for > 1 s)\n"
         "    flag names: INIT IMU_STALE CAM_NONE CAM_STALE CAM_NO_EDGES SATURATED\n"
         "    NO_TILT IMU_STUCK\n"
         "  --csv: header t,msi_svc,msi_svcvv,theta_vv,theta_g,dv_svc,dv_svcvv,status,msdv_z\n"
         "    t in s, status the flag byte in decimal, msdv_z (ISO 2631-1 MSDV_z,\n"
         "    CONFLICT frame) in m/s^1.5 with 2 decimals, empty field: not yet received\n"
+        "    (msi_svcvv: or not available)\n"
         "\n"
         "Problems go to stderr as 'msimon: T: MESSAGE', T the frame time in s:\n"
         "  counter gap on 0x4D1 ANGLES: 2 frames missing (counter 5 after 2)\n"
@@ -273,7 +275,11 @@ static void print_record(const mon_t *m, uint64_t t_us)
 
     fmt_t(ts, sizeof ts, t_us);
     fmt_dec(v[0], sizeof v[0], 2L * s->msi_raw[0], 3);
-    fmt_dec(v[1], sizeof v[1], 2L * s->msi_raw[1], 3);
+    if (s->msi_raw[1] == MSI_CAN_NA_RAW) { /* no camera: not available */
+        snprintf(v[1], sizeof v[1], "%s", m->csv ? "" : "n/a");
+    } else {
+        fmt_dec(v[1], sizeof v[1], 2L * s->msi_raw[1], 3);
+    }
     if (ha) {
         fmt_dec(v[2], sizeof v[2], a->theta_raw[0], 2);
         fmt_dec(v[3], sizeof v[3], a->theta_raw[1], 2);
@@ -317,7 +323,7 @@ static void sparkline(char *buf, const mon_t *m, int model)
     for (i = 0; i < m->nhist; i++) {
         unsigned r = m->hist[model][i];
         int k = (int)((r * 9u + MSI_RAW_MAX / 2) / MSI_RAW_MAX);
-        buf[i] = ramp[k > 9 ? 9 : k];
+        buf[i] = r == MSI_CAN_NA_RAW ? '?' : ramp[k > 9 ? 9 : k]; /* ?: not available */
     }
     buf[m->nhist] = '\0';
 }
@@ -337,7 +343,10 @@ static void draw(mon_t *m, int silent_now)
            m->t_last ? fmt_t(ts, sizeof ts, m->t_last) : "-",
            silent_now ? "  ** SENDER SILENT **" : "");
     for (i = 0; i < 2; i++) {
-        if (m->have[MSI_CAN_MSI]) {
+        if (m->have[MSI_CAN_MSI] && s->msi_raw[i] == MSI_CAN_NA_RAW) {
+            sparkline(sp[i], m, i);
+            printf("MSI %s      n/a    [ no camera (0xFFFF)]  %s" EOL, model[i], sp[i]);
+        } else if (m->have[MSI_CAN_MSI]) {
             bar(b[i], 20, s->msi_raw[i]);
             sparkline(sp[i], m, i);
             printf("MSI %s %8s %%  [%s]  %s" EOL, model[i],
@@ -478,8 +487,13 @@ static void frame(mon_t *m, uint64_t t, const can_frame_t *f)
     if (kind == MSI_CAN_MSI) {
         int i;
         for (i = 0; i < 2; i++) {
-            uint16_t r = d.msi_raw[i] > MSI_RAW_MAX ? (uint16_t)MSI_RAW_MAX : d.msi_raw[i];
-            if (m->nblock == 0 || r > m->blockmax[i]) {
+            /* not available (MSI_CAN_NA_RAW) only when the whole block is */
+            uint16_t r = d.msi_raw[i];
+            if (r != MSI_CAN_NA_RAW && r > MSI_RAW_MAX) {
+                r = (uint16_t)MSI_RAW_MAX;
+            }
+            if (m->nblock == 0 || m->blockmax[i] == MSI_CAN_NA_RAW ||
+                (r != MSI_CAN_NA_RAW && r > m->blockmax[i])) {
                 m->blockmax[i] = r;
             }
         }

@@ -82,6 +82,15 @@ static void usage(FILE *o)
         "  --hill-n N           Hill exponent 1..4 (default 2; the paper prints 1)\n"
         "  --cf-gain A          tilt-error fraction corrected per 10 ms step,\n"
         "                       0..1 (default 0.01, about a 1 s time constant)\n"
+        "  --vv-scale S         paper (default: |vv_s| = 9.81) or projected\n"
+        "                       (|vv_s| = |T g_hat|: the camera gives a direction\n"
+        "                       only; docs/model.md, \"vv_scale\")\n"
+        "  --no-camera-vv M     na (default): the SVC-VV MSI is not available (empty\n"
+        "                       CSV field, CAN 0xFFFF) before the first frame and\n"
+        "                       more than 1 s after the last; upright: reported as\n"
+        "                       computed with theta_vv held (90 deg without --video)\n",
+        o);
+    fputs(
         "IMU import (for other loggers' files):\n"
         "  --imu-format F       csv (default), xio, euroc, sensorlogger (folder),\n"
         "                       phyphox (folder): a logger's preset of the options below\n"
@@ -114,6 +123,7 @@ typedef struct {
     long can_base;
     double video_t0;
     int decimate, border;
+    int no_camera_vv; /* APP_NOCAM_VV_* */
     engine_kind_t engine;
     engine_opts_t eo;
     imu_csv_opts_t io;
@@ -250,6 +260,22 @@ static int parse_args(int argc, char **argv, args_t *a)
                 a->eo.gravity = SVC_GRAVITY_GYRO_ONLY;
             } else {
                 return usage_error("--gravity: '%s' is not cf or gyro-only", v);
+            }
+        } else if (!strcmp(o, "--vv-scale")) {
+            if (!strcmp(v, "paper")) {
+                a->eo.vv_scale = SVC_VV_PAPER;
+            } else if (!strcmp(v, "projected")) {
+                a->eo.vv_scale = SVC_VV_PROJECTED;
+            } else {
+                return usage_error("--vv-scale: '%s' is not paper or projected", v);
+            }
+        } else if (!strcmp(o, "--no-camera-vv")) {
+            if (!strcmp(v, "na")) {
+                a->no_camera_vv = APP_NOCAM_VV_NA;
+            } else if (!strcmp(v, "upright")) {
+                a->no_camera_vv = APP_NOCAM_VV_UPRIGHT;
+            } else {
+                return usage_error("--no-camera-vv: '%s' is not na or upright", v);
             }
         } else if (!strcmp(o, "--hill-n")) {
             if (!parse_double(v, &d) || d != floor(d) || d < 1 || d > 4) {
@@ -442,6 +468,7 @@ typedef struct {
     unsigned status; /* MSI_ST_* of this step (docs/can.md; CAN latches IMU_STALE, NO_TILT) */
     double msdv;     /* m/s^1.5, ISO 2631-1 MSDV_z since start (docs/msdv.md) */
     unsigned imu_flags; /* IMU_FLAG_* of the input sample (interpolated, held) */
+    int svcvv_na;       /* the SVC-VV MSI is not available (no live camera) */
 } row_t;
 
 /* The simulation: the firmware loop on the Linux HAL (fixed engine), or the
@@ -457,6 +484,7 @@ typedef struct {
     long n;
     double t_prev;
     const char *imu_name;
+    int no_camera_vv; /* APP_NOCAM_VV_* (double engine; the loop has its own) */
 } sim_t;
 
 static sim_t sim;
@@ -468,12 +496,15 @@ static int sim_open(sim_t *m, const args_t *a)
     m->fixed = a->engine == ENGINE_FIXED;
     m->n = 0;
     m->imu_name = a->imu ? a->imu : a->acc;
+    m->no_camera_vv = a->no_camera_vv;
     if (m->fixed) {
         app_config_t c;
         app_config_default(&c);
         c.model.hill_n = (uint8_t)a->eo.hill_n;
         c.model.gravity = (uint8_t)a->eo.gravity;
         c.model.cf_alpha = (int32_t)llround(a->eo.cf_alpha * (1 << FX_GAIN_FRAC));
+        c.model.vv_scale = (uint8_t)a->eo.vv_scale;
+        c.no_camera_vv = (uint8_t)a->no_camera_vv;
         c.camera = a->video != NULL;
         c.vvp_k = (uint8_t)a->decimate;
         c.vvp_border = (uint8_t)a->border;
@@ -565,6 +596,7 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         }
         y->flags = a->out.flags | ((unsigned)a->vvp_no_edges << 1);
         y->status = a->status;
+        y->svcvv_na = a->svcvv_na;
         y->msdv = ldexp((double)msdv_value(&a->msdv), -MSDV_VALUE_FRAC);
         y->imu_flags = m->hal.last_flags;
     } else {
@@ -614,6 +646,10 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
         }
         if (m->vid.flags) y->status |= MSI_ST_CAM_NO_EDGES;
         if (o.flags & SVC_FLAG_NO_TILT) y->status |= MSI_ST_NO_TILT;
+        /* and its SVC-VV availability rule (app.c, svcvv_na) */
+        y->svcvv_na = m->no_camera_vv == APP_NOCAM_VV_NA &&
+                      (!m->vid.on || m->vid.used == 0 ||
+                       llround(s.t * 1e6) - llround(m->vid.c.last_t * 1e6) > APP_CAM_VV_US);
         m->t_prev = s.t;
     }
     m->n++;
@@ -634,6 +670,8 @@ static void sim_close(sim_t *m)
 typedef struct {
     double t0, t_prev, max_msi[2], last_msi[2], dt_max, last_msdv;
     long n, gaps, no_tilt;
+    long vv_na;  /* rows whose SVC-VV MSI is not available */
+    int last_na; /* the last row's is not */
 } run_t;
 
 /* Open --out and --candump as OUT.partial, hand the log to the HAL and
@@ -673,14 +711,25 @@ static int run(outfile_t *out, run_t *s, char *err, size_t errlen)
         }
         s->t_prev = y.t;
         for (j = 0; j < 2; j++) {
+            if (j == 1 && y.svcvv_na) {
+                continue;
+            }
             if (y.msi[j] > s->max_msi[j]) s->max_msi[j] = y.msi[j];
             s->last_msi[j] = y.msi[j];
         }
+        s->last_na = y.svcvv_na;
+        if (y.svcvv_na) s->vv_na++;
         s->last_msdv = y.msdv;
         if (y.flags & SVC_FLAG_NO_TILT) s->no_tilt++;
         if (out->fp) {
-            fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f,%u\n",
-                    y.t, y.theta_vv, y.theta_g, y.msi[0], y.msi[1], y.dv[0], y.dv[1],
+            /* a not available SVC-VV MSI is an empty field, which pandas
+             * and numpy.genfromtxt read as missing (docs/interfaces.md) */
+            char vv[32] = "";
+            if (!y.svcvv_na) {
+                snprintf(vv, sizeof vv, "%.6f", y.msi[1]);
+            }
+            fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f,%u\n",
+                    y.t, y.theta_vv, y.theta_g, y.msi[0], vv, y.dv[0], y.dv[1],
                     y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv, y.imu_flags);
         }
         s->n++;
@@ -733,12 +782,21 @@ static void print_summary(const args_t *a, const run_t *s)
                                    (uint32_t)sim.hal.clamped : 0;
     app_stats_t st;
     app_get_stats(&sim.app, &st); /* read only with the fixed engine */
-    fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d\n",
+    fprintf(summary, "msisim: %ld samples, %.2f s, %.2f Hz mean, engine %s, gravity %s, hill-n %d%s\n",
             s->n, dur, rate, sim.fixed ? "fixed" : "double",
-            a->eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a->eo.hill_n);
+            a->eo.gravity == SVC_GRAVITY_CF ? "cf" : "gyro-only", a->eo.hill_n,
+            a->eo.vv_scale == SVC_VV_PROJECTED ? ", vv-scale projected" : "");
     fprintf(summary, "  model     MSI final   MSI max\n");
     fprintf(summary, "  SVC     %9.3f %% %9.3f %%\n", s->last_msi[0], s->max_msi[0]);
-    fprintf(summary, "  SVC-VV  %9.3f %% %9.3f %%\n", s->last_msi[1], s->max_msi[1]);
+    if (s->vv_na == s->n) {
+        fprintf(summary, "  SVC-VV        n/a         n/a   (SVC-VV needs a camera: --video; "
+                "--no-camera-vv upright\n"
+                "                                   computes it against an upright room)\n");
+    } else {
+        char fin[32];
+        snprintf(fin, sizeof fin, "%9.3f %%", s->last_msi[1]);
+        fprintf(summary, "  SVC-VV  %11s %9.3f %%\n", s->last_na ? "n/a" : fin, s->max_msi[1]);
+    }
     fprintf(summary, "  MSDV_z  %9.3f m/s^1.5 (ISO 2631-1 Wf, vertical)\n", s->last_msdv);
     print_imu_summary(summary, a, sim.fixed ? &sim.hal.imu : &sim.r);
     if (a->video) {
@@ -761,6 +819,10 @@ static void print_summary(const args_t *a, const run_t *s)
         if (eof && last < s->t_prev - 0.5) {
             fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
                     "recording (%.3f s); theta_vv held its last value\n", last, s->t_prev);
+        }
+        if (s->vv_na > 0 && s->vv_na < s->n) {
+            fprintf(summary, "  SVC-VV not available in %ld of %ld steps (no camera frame yet, "
+                    "or none for more than 1 s)\n", s->vv_na, s->n);
         }
     }
     if (sim.fixed && (a->candump || a->can)) {

@@ -1,7 +1,7 @@
 /*
  * msistudy: the paper's evaluation over a cohort of recorded rides.
  *
- *   msistudy [-j N] [--msisim PATH] [--decimate K] MANIFEST.csv
+ *   msistudy [-j N] [--msisim PATH] [--decimate K] [--vv-scale S] MANIFEST.csv
  *
  * MANIFEST.csv (header, columns by name, paths relative to the manifest):
  *   participant,group,condition,imu,video,misc
@@ -13,6 +13,9 @@
  * firmware loop) as a child process, up to N at a time, with a progress
  * bar on stderr. Results on stdout:
  *   per trial: mean and max MSI of both models, Pearson r(theta_vv, theta_g);
+ *   the SVC-VV's over the steps where it is available (msisim: a camera
+ *   frame at most 1 s old), NaN without video; its ANOVAs and confusion
+ *   matrices need it in every trial;
  *   2x2 mixed ANOVA (within: condition; between: order group) for mean and
  *   max MSI of each model: SS, DF1, DF2, MS, F, p, np2;
  *   paired two-sided t-test of r under LAD vs WAD;
@@ -229,6 +232,7 @@ static int read_result(trial_t *t)
     long n = 0;
     int i, nf;
     double s[2] = {0, 0};
+    long nv[2] = {0, 0}; /* rows with a value: SVC-VV is empty when not available */
     FILE *fp = fopen(t->out, "r");
     if (!fp || !fgets(line, sizeof line, fp)) { if (fp) fclose(fp); return -1; }
     t->msi_max[0] = t->msi_max[1] = 0;
@@ -236,8 +240,13 @@ static int read_result(trial_t *t)
         nf = split(line, f, 32);
         if (nf < 5) { fclose(fp); return -1; }
         for (i = 0; i < 2; i++) {
-            double v = atof(f[3 + i]);
+            double v;
+            if (!*f[3 + i]) { /* not available (no live camera) */
+                continue;
+            }
+            v = atof(f[3 + i]);
             s[i] += v;
+            nv[i]++;
             if (v > t->msi_max[i]) t->msi_max[i] = v;
         }
         if (n < 200000) {
@@ -248,7 +257,11 @@ static int read_result(trial_t *t)
     }
     fclose(fp);
     if (n == 0) return -1;
-    for (i = 0; i < 2; i++) t->msi_mean[i] = s[i] / (double)n;
+    /* mean and max over the rows with a value; none: NaN (n/a) */
+    for (i = 0; i < 2; i++) {
+        t->msi_mean[i] = nv[i] ? s[i] / (double)nv[i] : NAN;
+        if (!nv[i]) t->msi_max[i] = NAN;
+    }
     if (stats_pearson(th_vv, th_g, (size_t)(n < 200000 ? n : 200000), &t->r) != 0) t->r = NAN;
     return 0;
 }
@@ -286,6 +299,7 @@ typedef struct {
     const char *manifest, *msisim;
     char self[1024]; /* default msisim: next to this program */
     char kbuf[8];    /* --decimate, passed on as given */
+    const char *vv_scale; /* --vv-scale, passed on (paper or projected) */
     int jobs;
 } opts_t;
 
@@ -296,9 +310,11 @@ static int parse_args(int argc, char **argv, opts_t *o)
     memset(o, 0, sizeof *o);
     o->jobs = 2;
     snprintf(o->kbuf, sizeof o->kbuf, "2");
+    o->vv_scale = "paper";
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
-            puts("usage: msistudy [-j N] [--msisim PATH] [--decimate K] MANIFEST.csv\n"
+            puts("usage: msistudy [-j N] [--msisim PATH] [--decimate K] [--vv-scale paper|projected]\n"
+                 "       MANIFEST.csv (SVC-VV per trial: over the steps with camera frames)\n"
                  "MANIFEST: participant,group,condition,imu,video,misc (see the source header\n"
                  "or docs/study.md). Exit: 0 ok, 1 a trial failed, 2 usage, 3 bad manifest.");
             exit(0);
@@ -307,6 +323,10 @@ static int parse_args(int argc, char **argv, opts_t *o)
             if (o->jobs < 1 || o->jobs > 64) return fail(2, "-j %s: need 1..64%s", argv[i], "");
         } else if (!strcmp(argv[i], "--msisim") && i + 1 < argc) {
             o->msisim = argv[++i];
+        } else if (!strcmp(argv[i], "--vv-scale") && i + 1 < argc) {
+            o->vv_scale = argv[++i];
+            if (strcmp(o->vv_scale, "paper") && strcmp(o->vv_scale, "projected"))
+                return fail(2, "--vv-scale %s: need paper or projected%s", o->vv_scale, "");
         } else if (!strcmp(argv[i], "--decimate") && i + 1 < argc) {
             snprintf(o->kbuf, sizeof o->kbuf, "%s", argv[++i]);
         } else if (argv[i][0] == '-') {
@@ -346,10 +366,11 @@ static int start_trial(const opts_t *o, trial_t *t)
 {
     pid_t p = fork();
     if (p == 0) {
-        const char *av[12];
+        const char *av[16];
         int k = 0;
         av[k++] = o->msisim; av[k++] = "--imu"; av[k++] = t->imu;
         if (*t->video) { av[k++] = "--video"; av[k++] = t->video; av[k++] = "--decimate"; av[k++] = o->kbuf; }
+        av[k++] = "--vv-scale"; av[k++] = o->vv_scale;
         av[k++] = "--out"; av[k++] = t->out; av[k] = NULL;
         freopen("/dev/null", "w", stdout);
         execv(o->msisim, (char *const *)av);
@@ -422,6 +443,16 @@ static void print_trials(void)
     }
 }
 
+/* SVC-VV has a value in every trial (each had camera frames). */
+static int vv_available(void)
+{
+    int i;
+    for (i = 0; i < ntr; i++) {
+        if (isnan(tr[i].msi_mean[1])) return 0;
+    }
+    return 1;
+}
+
 /* The four ANOVAs: mean and max MSI of each model. */
 static void print_anovas(void)
 {
@@ -435,6 +466,11 @@ static void print_anovas(void)
         for (i = 0; i < np; i++) {
             lad[i] = mx ? tr[pl[i]].msi_max[model] : tr[pl[i]].msi_mean[model];
             wad[i] = mx ? tr[pw[i]].msi_max[model] : tr[pw[i]].msi_mean[model];
+        }
+        if (model == 1 && !vv_available()) {
+            printf("\n2x2 mixed ANOVA, %s: not available (SVC-VV needs video in every trial)\n",
+                   what[w]);
+            continue;
         }
         print_anova(what[w], lad, wad, grp);
     }
@@ -468,6 +504,11 @@ static void print_misc(void)
     for (k = 0; k < 2; k++) {
         for (model = 0; model < 2; model++) {
             stats_confusion_t c;
+            if (model == 1 && !vv_available()) {
+                printf("MSI vs MISC (%s, SVC-VV): not available (SVC-VV needs video in every "
+                       "trial)\n", k ? "max" : "mean");
+                continue;
+            }
             for (i = 0; i < np; i++) {
                 const trial_t *a = &tr[pl[i]], *b = &tr[pw[i]];
                 ml[i] = k ? a->misc_max : a->misc_mean;
