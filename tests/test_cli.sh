@@ -28,17 +28,31 @@ if $M --imu "$tmp/ride.csv" --out "$tmp/msi.csv" >"$tmp/sum" 2>"$tmp/err"; then 
 head -n 1 "$tmp/msi.csv" | grep -q '^t,theta_vv,theta_g,msi_svc,msi_svcvv' && ok || bad "output header: $(head -n 1 "$tmp/msi.csv")"
 [ "$(wc -l <"$tmp/msi.csv")" = "$(wc -l <"$tmp/ride.csv")" ] && ok || bad "row count differs from input"
 awk -F, 'NR>1 && $2!=90 {exit 1}' "$tmp/msi.csv" && ok || bad "theta_vv is not 90 without video"
-awk -F, 'NR>1 && ($4<0 || $4>85 || $5<0 || $5>85) {exit 1}' "$tmp/msi.csv" && ok || bad "MSI outside [0, 85]"
-grep -q 'SVC-VV' "$tmp/sum" && ok || bad "summary missing: $(cat "$tmp/sum")"
+awk -F, 'NR>1 && ($4<0 || $4>85) {exit 1}' "$tmp/msi.csv" && ok || bad "MSI outside [0, 85]"
+# no camera: the SVC-VV MSI is not available (empty field) in every row, and
+# the summary says why (issue 15)
+awk -F, 'NR>1 && $5!="" {exit 1}' "$tmp/msi.csv" && ok || bad "SVC-VV has a value without a camera"
+grep -q 'SVC-VV  *n/a  *n/a .*SVC-VV needs a camera' "$tmp/sum" && ok || bad "summary missing: $(cat "$tmp/sum")"
+# --no-camera-vv upright: the old report (against an upright room); every
+# other column is the same as without it, byte for byte
+$M --imu "$tmp/ride.csv" --out "$tmp/msi_u.csv" --no-camera-vv upright >"$tmp/sum_u" 2>&1 && ok || bad "--no-camera-vv upright: $(cat "$tmp/sum_u")"
+awk -F, 'NR>1 && ($5=="" || $5<0 || $5>85) {exit 1}' "$tmp/msi_u.csv" && ok || bad "upright: SVC-VV MSI missing or outside [0, 85]"
+cmp -s <(cut -d, -f1-4,6- "$tmp/msi.csv") <(cut -d, -f1-4,6- "$tmp/msi_u.csv") && ok || bad "upright changed a column other than msi_svcvv"
+grep -q 'SVC-VV  *[0-9.]* %' "$tmp/sum_u" && ok || bad "upright summary: $(cat "$tmp/sum_u")"
+expect 2 'no-camera-vv' -- $M --imu x.csv --no-camera-vv maybe
+expect 2 'vv-scale' -- $M --imu x.csv --vv-scale long
 [ ! -e "$tmp/msi.csv.partial" ] && ok || bad "partial file left after success"
 # --out - writes CSV to stdout and the summary to stderr
 $M --imu "$tmp/ride.csv" --out - >"$tmp/stdout.csv" 2>"$tmp/err"
 cmp -s "$tmp/stdout.csv" "$tmp/msi.csv" && grep -q 'SVC-VV' "$tmp/err" && ok || bad "--out - differs from --out FILE"
 
-# double engine agrees with fixed point within 0.05 percentage points
+# double engine agrees with fixed point within 0.05 percentage points (SVC-VV
+# against the upright room), and has the same not-available rows
 $M --imu "$tmp/ride.csv" --out "$tmp/msi_d.csv" --engine double >/dev/null 2>&1
+cmp -s <(cut -d, -f5 "$tmp/msi.csv") <(cut -d, -f5 "$tmp/msi_d.csv") && ok || bad "double engine: other SVC-VV availability"
+$M --imu "$tmp/ride.csv" --out "$tmp/msi_ud.csv" --engine double --no-camera-vv upright >/dev/null 2>&1
 o=$(head -n 1 "$tmp/msi.csv" | awk -F, '{print NF}')   # columns of the first file
-paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, -v o="$o" 'NR>1 {d=$4-$(o+4); if(d<0)d=-d; if(d>m)m=d; d=$5-$(o+5); if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
+paste -d, "$tmp/msi_u.csv" "$tmp/msi_ud.csv" | awk -F, -v o="$o" 'NR>1 {d=$4-$(o+4); if(d<0)d=-d; if(d>m)m=d; d=$5-$(o+5); if(d<0)d=-d; if(d>m)m=d} END {print "test_cli: fixed vs double on a 2 min ride: max |dMSI| = " m " pp"; exit !(m<=0.05 && NR>100)}' && ok || bad "fixed vs double differ"
 # MSDV_z (column found by name): fixed vs double within the Q20.12 output's
 # 0.9 LSB (2.2e-4) + 2e-5 relative (tests/test_msdv.c), and not 0
 paste -d, "$tmp/msi.csv" "$tmp/msi_d.csv" | awk -F, -v o="$o" 'NR==1 {for (i = 1; i <= o; i++) if ($i == "msdv_z") c = i; next}
@@ -89,13 +103,13 @@ $M --imu "$tmp/xdown.csv" --axis-remap x=y,y=-x,z=z 2>&1 >/dev/null | grep -q 's
 
 # the third-party x-io Fusion recording (tests/data, MIT), replayed with import options
 F=tests/data/fusion_sensor_data_slice.csv
-if $M --imu $F --out "$tmp/fusion.csv" --imu-col 't=Time (s)' \
+if $M --imu $F --no-camera-vv upright --out "$tmp/fusion.csv" --imu-col 't=Time (s)' \
       --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)' --imu-col 'az=Accelerometer Z (g)' \
       --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)' \
       --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y --resample off >"$tmp/sum" 2>"$tmp/err"; then ok; else bad "fusion replay: $(cat "$tmp/err")"; fi
 [ "$(wc -l <"$tmp/fusion.csv")" = 6001 ] && ok || bad "fusion: $(wc -l <"$tmp/fusion.csv") lines, want 6001"
 # resampled (the default): its 99.8 Hz with jitter onto the grid, 60.10 s = 6011 steps
-$M --imu $F --out "$tmp/fusion_rs.csv" --imu-col 't=Time (s)' \
+$M --imu $F --no-camera-vv upright --out "$tmp/fusion_rs.csv" --imu-col 't=Time (s)' \
       --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)' --imu-col 'az=Accelerometer Z (g)' \
       --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)' \
       --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y >"$tmp/sum_rs" 2>"$tmp/err" && ok || bad "fusion resampled: $(cat "$tmp/err")"
@@ -120,7 +134,7 @@ paste -d, $F "$tmp/fusion.csv" | awk -F, 'NR>1 {
 expect 3 'missing column "t"' -- $M --imu $F
 
 # --imu-format presets (tests/data/*.README.md): one line per format
-$M --imu-format xio --imu $F --out "$tmp/fusion_fmt.csv" >/dev/null 2>&1 && cmp -s "$tmp/fusion_rs.csv" "$tmp/fusion_fmt.csv" \
+$M --imu-format xio --imu $F --no-camera-vv upright --out "$tmp/fusion_fmt.csv" >/dev/null 2>&1 && cmp -s "$tmp/fusion_rs.csv" "$tmp/fusion_fmt.csv" \
     && ok || bad "--imu-format xio differs from the seven options"
 # 400 rows at 200 Hz over 1.995 s: 200 steps on the 10 ms grid (0 .. 1.99 s)
 $M --imu-format euroc --imu tests/data/euroc_imu0_data.csv --out "$tmp/euroc.csv" >/dev/null 2>&1 \

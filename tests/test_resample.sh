@@ -44,8 +44,9 @@ awk -F, 'NR > 1 { n++; t[n] = $1; x[n] = $2; y[n] = $3; z[n] = $4 }
               printf "%.6f,%.9f,%.9f,%.9f\n", tt, x[i] + u * (x[i+1] - x[i]), y[i] + u * (y[i+1] - y[i]), z[i] + u * (z[i+1] - z[i]) } }' \
     "$tmp/ride.csv" >"$tmp/acc.csv"
 awk -F, 'NR == 1 { print "t,wx,wy,wz"; next } NR > 3 { print $1 "," $5 "," $6 "," $7 }' "$tmp/ride.csv" >"$tmp/gyro.csv"
-$M --imu "$tmp/ride.csv" --out "$tmp/one.csv" >/dev/null 2>&1 && ok || bad "single-file run"
-$M --acc "$tmp/acc.csv" --gyro "$tmp/gyro.csv" --out "$tmp/two.csv" >"$tmp/sum" 2>"$tmp/err" && ok || bad "split run: $(cat "$tmp/err")"
+# (SVC-VV against the upright room: no camera here)
+$M --imu "$tmp/ride.csv" --no-camera-vv upright --out "$tmp/one.csv" >/dev/null 2>&1 && ok || bad "single-file run"
+"$M" --acc "$tmp/acc.csv" --gyro "$tmp/gyro.csv" --no-camera-vv upright --out "$tmp/two.csv" >"$tmp/sum" 2>"$tmp/err" && ok || bad "split run: $(cat "$tmp/err")"
 grep -q 'IMU acc: .*acc.csv: .* 59.40 Hz .*linear interpolation' "$tmp/sum" && grep -q 'cut 0.020 s at the start' "$tmp/sum" && ok || bad "split summary: $(cat "$tmp/sum")"
 awk -F, 'NR == FNR { if (FNR > 1) { a[$1] = $4; b[$1] = $5; if ($5 > p) p = $5; if ($4 > p) p = $4 } next }
     FNR > 1 && ($1 in a) { n++; d = $4 - a[$1]; if (d < 0) d = -d; if (d > m) m = d; d = $5 - b[$1]; if (d < 0) d = -d; if (d > m) m = d }
@@ -66,6 +67,6 @@ head -n 1 "$tmp/m.csv" | grep -q ',msdv_z,imu_flags$' && ok || bad "imu_flags co
 [ "$(wc -l <"$tmp/m.csv")" = "$(wc -l <"$tmp/ride.csv")" ] && ok || bad "messy: one row per grid step of the ride"
 expect 3 'messy.csv:102: time not increasing' -- $M --imu "$tmp/messy.csv" --strict --engine double
 # a file on the grid passes untouched: --resample off gives the same bytes
-$M --imu "$tmp/ride.csv" --resample off --out "$tmp/off.csv" >/dev/null 2>&1 && cmp -s "$tmp/off.csv" "$tmp/one.csv" && ok || bad "on the grid: auto and off differ"
+$M --imu "$tmp/ride.csv" --resample off --no-camera-vv upright --out "$tmp/off.csv" >/dev/null 2>&1 && cmp -s "$tmp/off.csv" "$tmp/one.csv" && ok || bad "on the grid: auto and off differ"
 
 finish test_resample

@@ -57,14 +57,15 @@ sys.stdout.write("\n".join(out) + "\n")
 EOF
 }
 
-$M --imu "$tmp/ride.csv" --out "$tmp/ref.csv" >"$tmp/ref.sum" 2>&1 && ok || bad "100 Hz run: $(cat "$tmp/ref.sum")"
+# no camera: SVC-VV computed against the upright room (--no-camera-vv upright)
+$M --imu "$tmp/ride.csv" --no-camera-vv upright --out "$tmp/ref.csv" >"$tmp/ref.sum" 2>&1 && ok || bad "100 Hz run: $(cat "$tmp/ref.sum")"
 peak=$(awk -F, 'NR > 1 { if ($4 > p) p = $4; if ($5 > p) p = $5 } END { printf "%.6f", p }' "$tmp/ref.csv")
 echo "  LAD ride, 3 min, seed 4: 100 Hz on the grid, peak MSI $peak % (bound: 1 % of it)"
 for c in "200 0" "400 0" "1000 0" "100 0.003" "50 0"; do
     set -- $c
     label="$1 Hz$(awk -v j="$2" 'BEGIN { if (j > 0) printf " +-%g ms", j * 1000 }')"
     resample "$1" "$2" >"$tmp/r.csv" || { bad "$label: resampling script failed"; continue; }
-    $M --imu "$tmp/r.csv" --out "$tmp/r_msi.csv" >"$tmp/r.sum" 2>"$tmp/r.err" || { bad "$label: msisim failed: $(cat "$tmp/r.err")"; continue; }
+    $M --imu "$tmp/r.csv" --no-camera-vv upright --out "$tmp/r_msi.csv" >"$tmp/r.sum" 2>"$tmp/r.err" || { bad "$label: msisim failed: $(cat "$tmp/r.err")"; continue; }
     # 50 Hz rows lie on the grid: they pass through, the steps between are interpolated
     [ "$1" = 50 ] || ! grep -q "passed through" "$tmp/r.sum" && ok || bad "$label: passed through, not resampled: $(cat "$tmp/r.sum")"
     grep "IMU:" "$tmp/r.sum" | sed "s|$tmp/||"
