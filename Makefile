@@ -41,6 +41,9 @@ SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 # the camera limits of the board (model/vvp.h VVP_MAX_W/H default to the
 # host's 1280 x 720)
 ARM_VVP  := -DVVP_MAX_W=160 -DVVP_MAX_H=120
+# FW_DEFS: extra -D options for the board images, e.g. the SVC-VV options
+# FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED (hal/stm32f4/main.c; default none)
+FW_DEFS ?=
 
 # ---- the one home of each flavour's compiler and flags ------------------
 CC_host      = $(CC)
@@ -63,7 +66,7 @@ CC_nofp      = $(CC)
 CFLAGS_nofp  = $(CSTD) $(WARN) -O2 -mgeneral-regs-only
 CC_arm-m4    = $(ARM_CC)
 CFLAGS_arm-m4 = $(CSTD) $(WARN) -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -g \
-                -ffunction-sections -fdata-sections $(ARM_VVP)
+                -ffunction-sections -fdata-sections $(ARM_VVP) $(FW_DEFS)
 LDFLAGS_arm-m4 = -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -nostartfiles --specs=nano.specs -Wl,--gc-sections
 CC_arm-m0    = $(ARM_CC)
 CFLAGS_arm-m0 = $(CSTD) $(WARN) -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 -ffreestanding

@@ -143,6 +143,16 @@ static void test_encoder(void)
           f.data[6] == 0, "MSI frame bytes");
     CHECK(msi_can_decode(&f, 0x4D0, &d) == MSI_CAN_MSI && d.crc_ok && d.range_ok &&
           d.msi_raw[0] == 42500 && d.msi_raw[1] == 50000, "decode MSI");
+    s.svcvv_na = 1; /* not available: 0xFFFF, in range for the decoder */
+    msi_can_encode(&tx, MSI_CAN_MSI, &s, 0, &f);
+    CHECK(f.data[2] == 0xFF && f.data[3] == 0xFF && f.data[0] == (42500 & 0xFF) &&
+              msi_can_decode(&f, 0x4D0, &d) == MSI_CAN_MSI && d.range_ok &&
+              d.msi_raw[1] == MSI_CAN_NA_RAW && d.msi_raw[0] == 42500,
+          "MSI_SVCVV not available: raw %u", d.msi_raw[1]);
+    f.data[2] = 0xFE; /* 0xFFFE is neither a value nor "not available" */
+    f.data[7] = msi_can_crc(f.id, f.data);
+    CHECK(msi_can_decode(&f, 0x4D0, &d) == MSI_CAN_MSI && !d.range_ok, "0xFFFE in range");
+    s.svcvv_na = 0;
     s.theta_vv = (int32_t)(-(1234LL << FX_DEG_FRAC) / 10); /* -123.4 deg */
     s.theta_g = 200 << FX_DEG_FRAC;                    /* clamped to 180 */
     msi_can_encode(&tx, MSI_CAN_ANGLES, &s, 0, &f);

@@ -51,13 +51,15 @@ int main(int argc, char **argv)
         s.msi[0] = (int32_t)llround(msi[0] * 8388608.0 / 500.0);
         s.msi[1] = (int32_t)llround(msi[1] * 8388608.0 / 500.0);
         s.status = (uint8_t)(k & 0x7F);
+        s.svcvv_na = k == 5 || k == 6; /* MSI_SVCVV 0xFFFF: not available */
         msi_can_encode(&tx, MSI_CAN_MSI, &s, &h, &f);
         if (range && k == 7) {
             f.data[0] = 60000 & 0xFF; f.data[1] = 60000 >> 8;
             f.data[7] = msi_can_crc(f.id, f.data);
         }
         out(t, &f);
-        fprintf(e, "%llu.%06llu,%.3f,%.3f,", t / 1000000u, t % 1000000u, msi[0] * 0.002, msi[1] * 0.002);
+        if (s.svcvv_na) fprintf(e, "%llu.%06llu,%.3f,,", t / 1000000u, t % 1000000u, msi[0] * 0.002);
+        else fprintf(e, "%llu.%06llu,%.3f,%.3f,", t / 1000000u, t % 1000000u, msi[0] * 0.002, msi[1] * 0.002);
         if (have) fprintf(e, "%.2f,%.2f,%.3f,%.3f,%d,%.2f\n", th[0] * 0.01, th[1] * 0.01, dv[0] * 0.001, dv[1] * 0.001, k & 0x7F, md * 0.01);
         else fprintf(e, ",,,,%d,\n", k & 0x7F);
         th[0] = (k * 3571L) % 36001 - 18000;
@@ -113,6 +115,8 @@ grep -qx 't=1700000000.000000 msi_svc=0.000 msi_svcvv=0.034 theta_vv=- theta_g=-
     && ok || bad "first plain line: $(head -n 1 "$tmp/plain.txt")"
 grep -qx 't=1700000000.300000 msi_svc=100.000 msi_svcvv=28.396 theta_vv=-108.58 theta_g=89.26 flags=INIT,IMU_STALE' "$tmp/plain.txt" \
     && ok || bad "4th plain line: $(sed -n 4p "$tmp/plain.txt")"
+grep -q '^t=1700000000.500000 msi_svc=79.190 msi_svcvv=n/a theta_vv=' "$tmp/plain.txt" \
+    && ok || bad "not available SVC-VV (0xFFFF) not shown as n/a: $(sed -n 6p "$tmp/plain.txt")"
 # stdin, as '-', as no argument and through a pipe
 expect 0 '' -- $M - <"$tmp/clean.log"
 cmp -s "$tmp/out" "$tmp/plain.txt" && ok || bad "'-' differs from FILE"

@@ -14,6 +14,16 @@
 #include "semihost.h"
 #include "systick.h"
 
+/* The SVC-VV options of issue 15 (docs/model.md "vv_scale", docs/can.md):
+ * the defaults are app_config_default()'s; a build may choose others, e.g.
+ * make firmware FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED */
+#ifndef FW_VV_SCALE
+#define FW_VV_SCALE SVC_VV_PAPER
+#endif
+#ifndef FW_NO_CAMERA_VV
+#define FW_NO_CAMERA_VV APP_NOCAM_VV_NA
+#endif
+
 static app_t app;
 static hal_qemu_t port;
 
@@ -75,6 +85,8 @@ int main(void)
     app_config_default(&c);
     c.camera = 1;
     c.vvp_k = QEMU_VVP_K;
+    c.model.vv_scale = FW_VV_SCALE;
+    c.no_camera_vv = FW_NO_CAMERA_VV;
     if (app_init(&app, &c) != 0) {
         sh_write0("qemu: app_init: ");
         sh_write0(app_error(&app) ? app_error(&app) : "?");

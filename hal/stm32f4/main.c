@@ -32,6 +32,16 @@
 #include "ov7670.h" /* camera sensor bring-up (ov7670.c, sccb.c) */
 #include "port.h"
 
+/* The SVC-VV options of issue 15 (docs/model.md "vv_scale", docs/can.md):
+ * the defaults are app_config_default()'s; a build may choose others, e.g.
+ * make firmware FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED */
+#ifndef FW_VV_SCALE
+#define FW_VV_SCALE SVC_VV_PAPER
+#endif
+#ifndef FW_NO_CAMERA_VV
+#define FW_NO_CAMERA_VV APP_NOCAM_VV_NA
+#endif
+
 #define IMU_RETRY_US 1000000
 #define HSI_HZ 16000000u
 
@@ -84,6 +94,8 @@ static void start_app(const board_boot_t *boot)
     app_config_default(&c);
     c.camera = 1;
     c.vvp_k = 2;
+    c.model.vv_scale = FW_VV_SCALE;
+    c.no_camera_vv = FW_NO_CAMERA_VV;
     if (app_init(&app, &c) != 0) {
         for (;;) { /* configuration refused: constant, cannot recover */
         }

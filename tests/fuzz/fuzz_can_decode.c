@@ -90,6 +90,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (mask == 0) {
         mask = 1;
     }
+    s.svcvv_na = fz_u8(&in) & 1u;
     rc = msi_can_init(&tx, base);
     FZ_ASSERT((rc == 0) == (base <= 0x7FCu), "msi_can_init(%X) = %d", base, rc);
     if (rc != 0) {
@@ -108,8 +109,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     switch (kind) {
     case MSI_CAN_MSI:
         for (i = 0; i < 2; i++) {
-            FZ_ASSERT(d.msi_raw[i] == expect_raw(s.msi[i], 500, 23, 0, 50000), "msi[%d] %d -> %u",
-                      i, s.msi[i], d.msi_raw[i]);
+            unsigned want = i == 1 && s.svcvv_na ? MSI_CAN_NA_RAW
+                                                 : (unsigned)expect_raw(s.msi[i], 500, 23, 0, 50000);
+            FZ_ASSERT(d.msi_raw[i] == want, "msi[%d] %d (na %u) -> %u", i, s.msi[i], s.svcvv_na,
+                      d.msi_raw[i]);
         }
         FZ_ASSERT((d.status & 0x7Fu) == (s.status & 0x7Fu), "status %02X -> %02X", s.status,
                   d.status);
