@@ -24,10 +24,12 @@ for c in LAD WAD; do
     l=$(echo $c | tr A-Z a-z)
     awk -F, -v c=$c -v fr="$(grep -c '' "$D/${l}_can.log")" 'NR==1 { for (i = 1; i <= NF; i++) if ($i == "msdv_z") col = i }
       NR>1 {
-        n++; s1+=$4; s2+=$5; if($4>m1)m1=$4; if($5>m2)m2=$5; msdv=$col
+        n++; s1+=$4; if($4>m1)m1=$4; msdv=$col
+        if ($5 != "") { n2++; s2+=$5; if($5>m2)m2=$5 }   # empty: SVC-VV not available (no camera frame)
         x=$3; y=$2; sx+=x; sy+=y; sxx+=x*x; syy+=y*y; sxy+=x*y }
       END { r=(n*sxy-sx*sy)/sqrt((n*sxx-sx*sx)*(n*syy-sy*sy));
-        printf "  %-4s %11.4f%% %11.4f%% %11.4f%% %11.4f%% %10.3f %12.3f %12d\n", c, s1/n, m1, s2/n, m2, r, msdv, fr }' "$D/${l}_msi.csv"
+        vm = n2 ? sprintf("%11.4f%%", s2/n2) : "        n/a"; vx = n2 ? sprintf("%11.4f%%", m2) : "        n/a"
+        printf "  %-4s %11.4f%% %11.4f%% %s %s %10.3f %12.3f %12d\n", c, s1/n, m1, vm, vx, r, msdv, fr }' "$D/${l}_msi.csv"
 done
 echo
 echo "demo: MSDV_z is the ISO 2631-1 motion sickness dose value at the end, m/s^1.5 (docs/msdv.md)"
