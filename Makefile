@@ -154,7 +154,7 @@ $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LI
 # Debian packages the tests need (installed by host_sim/scripts/deps.sh
 # when missing), and the demo's
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
-             python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
+             python3 python3-canmatrix python3-pandas can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \

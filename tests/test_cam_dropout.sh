@@ -8,7 +8,7 @@
 # canmatrix from docs/msi.dbc; every other column, the SVC's above all, is
 # byte for byte the run with --no-camera-vv upright, whose SVC-VV values
 # are the ones reported whenever they are available (the model never
-# stops).
+# stops). pandas and numpy.genfromtxt read the empty field as missing.
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib.sh
@@ -60,6 +60,22 @@ paste -d, <(cut -d, -f5 "$tmp/na.csv") <(cut -d, -f5 "$tmp/up.csv") | awk -F, 'N
     && ok || bad "available SVC-VV values differ from the running model's"
 awk -F, 'NR > 1 && $1 > 14 && $5 > 0 {n++} END {exit !(n > 1000)}' "$tmp/na.csv" && ok || bad "SVC-VV not back after the dropout"
 grep -q 'SVC-VV not available in 249 of 3000 steps' "$tmp/sum" && ok || bad "summary: $(cat "$tmp/sum")"
+
+# the CSV's not-available field is what pandas and NumPy read as missing
+# (docs/interfaces.md section 4): pandas NaN, numpy.genfromtxt NaN and masked
+/usr/bin/python3 - "$tmp/na.csv" >"$tmp/py" 2>&1 <<'EOF' && ok || bad "pandas/numpy: $(cat "$tmp/py")"
+import sys
+import numpy as np
+import pandas as pd
+d = pd.read_csv(sys.argv[1])
+g = np.genfromtxt(sys.argv[1], delimiter=",", names=True, usemask=True)
+na_pd = int(d["msi_svcvv"].isna().sum())
+na_np = int(np.ma.getmaskarray(g["msi_svcvv"]).sum())
+na_svc = int(d["msi_svc"].isna().sum()) + int(np.ma.getmaskarray(g["msi_svc"]).sum())
+print(f"  pandas {pd.__version__}: {na_pd} NaN; numpy {np.__version__} genfromtxt: {na_np} masked; msi_svc: {na_svc}")
+sys.exit(0 if na_pd == 249 and na_np == 249 and na_svc == 0 else 1)
+EOF
+cat "$tmp/py"
 
 # CAN: canmatrix decodes 0xFFFF with the DBC's VAL_ name exactly where the CSV is empty
 /usr/bin/python3 tests/can_dbc_check.py docs/msi.dbc "$tmp/na.log" "$tmp/na.csv" --video >"$tmp/dbc" 2>&1 \
