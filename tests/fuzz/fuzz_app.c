@@ -19,7 +19,8 @@
  * while imu_read has nothing), on an idle poll: HEARTBEAT before the first
  * sample, after it frames whose MSI status has IMU_STALE;
  * every frame sent decodes (msi_can_decode) as one of ours with crc_ok = 1,
- * range_ok = 1, MSI within [0, P], and the counter of its kind advancing by
+ * range_ok = 1, MSI within [0, P] (MSI_SVCVV: or 0xFFFF, not available, only
+ * with CAM_NONE or CAM_STALE), and the counter of its kind advancing by
  * one each time; the loop's MSI in [0, P]; no memory error, leak or UB.
  */
 #include "../../firmware/app.h"
@@ -223,8 +224,12 @@ static int f_send(void *c, const can_frame_t *fr, int64_t t)
     if (kind == MSI_CAN_MSI) {
         /* P in 0.002 %: round(P * 500 / 2^23) */
         int64_t pmax = ((int64_t)f->P * 500 + (1 << 22)) >> 23;
-        FZ_ASSERT(d.msi_raw[0] <= pmax && d.msi_raw[1] <= pmax, "MSI %u %u above P", d.msi_raw[0],
-                  d.msi_raw[1]);
+        FZ_ASSERT(d.msi_raw[0] <= pmax && (d.msi_raw[1] <= pmax || d.msi_raw[1] == MSI_CAN_NA_RAW),
+                  "MSI %u %u above P", d.msi_raw[0], d.msi_raw[1]);
+        /* not available only without a live camera, which the status says */
+        FZ_ASSERT(d.msi_raw[1] != MSI_CAN_NA_RAW ||
+                      (d.status & (MSI_ST_CAM_NONE | MSI_ST_CAM_STALE)) != 0,
+                  "MSI_SVCVV not available with a live camera (status %02X)", d.status);
     }
     if (f->have_counter[kind]) {
         FZ_ASSERT(d.counter == ((f->counter[kind] + 1u) & 15u), "counter of kind %d: %u after %u",
