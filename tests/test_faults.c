@@ -200,7 +200,15 @@ static void run_checks(const char *name)
             continue;
         }
         if (msi_can_decode(&at->f, BASE, &d) != k || !d.crc_ok || !d.range_ok) bad_bus++;
-        if (k == MSI_CAN_MSI && (d.msi_raw[0] > 42500 || d.msi_raw[1] > 42500)) bad_bus++;
+        if (k == MSI_CAN_MSI && (d.msi_raw[0] > 42500 ||
+                                 (d.msi_raw[1] > 42500 && d.msi_raw[1] != MSI_CAN_NA_RAW)))
+            bad_bus++;
+        /* SVC-VV not available: always without a camera, else only while
+         * the status says the camera is stale */
+        if (k == MSI_CAN_MSI) {
+            int na = d.msi_raw[1] == MSI_CAN_NA_RAW;
+            if (fh.camera ? na && !(d.status & MSI_ST_CAM_STALE) : !na) bad_bus++;
+        }
         /* the receiver's view: counter gap = frames dropped since the last one */
         if (seen[k] && d.counter != ((last_cnt[k] + 1 + gap_drops[k]) & 15)) bad_gap++;
         seen[k] = 1;
@@ -222,7 +230,8 @@ static void run_checks(const char *name)
     }
     CHECK(bad_cnt == 0, "%s: %ld frames with the wrong rolling counter", name, bad_cnt);
     CHECK(bad_gap == 0, "%s: %d counter gaps differ from the frames dropped", name, bad_gap);
-    CHECK(bad_bus == 0, "%s: %ld frames on the bus bad (CRC, range, MSI > 85 %%)", name, bad_bus);
+    CHECK(bad_bus == 0, "%s: %ld frames on the bus bad (CRC, range, MSI > 85 %%, SVC-VV "
+          "availability)", name, bad_bus);
     CHECK(bad_hb == 0, "%s: %ld heartbeat fields wrong", name, bad_hb);
     CHECK(app.time_sat == 0, "%s: time arithmetic saturated %u times", name, (unsigned)app.time_sat);
     CHECK(app.tx_dropped == (uint32_t)dropped && app.tx_sent == (uint32_t)(fh.natt - dropped),

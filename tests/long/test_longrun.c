@@ -284,6 +284,10 @@ static void run_loop(mem_t *m, run_t *r)
     r->th_min = 1e9;
     r->th_max = -1e9;
     app_config_default(&c);
+    /* no camera here: the SVC-VV is reported against the upright room, so
+     * that its CAN values stay checked over the long run (without this they
+     * would all be "not available", 0xFFFF) */
+    c.no_camera_vv = APP_NOCAM_VV_UPRIGHT;
     CHECK(app_init(&app, &c) == 0, "app_init");
     P = app.cfg.model.P;
     bind(m, &h);
