@@ -41,6 +41,9 @@ SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 # the camera limits of the board (model/vvp.h VVP_MAX_W/H default to the
 # host's 1280 x 720)
 ARM_VVP  := -DVVP_MAX_W=160 -DVVP_MAX_H=120
+# FW_DEFS: extra -D options for the board images, e.g. the SVC-VV options
+# FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED (hal/stm32f4/main.c; default none)
+FW_DEFS ?=
 
 # ---- the one home of each flavour's compiler and flags ------------------
 CC_host      = $(CC)
@@ -63,7 +66,7 @@ CC_nofp      = $(CC)
 CFLAGS_nofp  = $(CSTD) $(WARN) -O2 -mgeneral-regs-only
 CC_arm-m4    = $(ARM_CC)
 CFLAGS_arm-m4 = $(CSTD) $(WARN) -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -g \
-                -ffunction-sections -fdata-sections $(ARM_VVP)
+                -ffunction-sections -fdata-sections $(ARM_VVP) $(FW_DEFS)
 LDFLAGS_arm-m4 = -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -nostartfiles --specs=nano.specs -Wl,--gc-sections
 CC_arm-m0    = $(ARM_CC)
 CFLAGS_arm-m0 = $(CSTD) $(WARN) -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 -ffreestanding
@@ -151,7 +154,7 @@ $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LI
 # Debian packages the tests need (installed by host_sim/scripts/deps.sh
 # when missing), and the demo's
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
-             python3 python3-canmatrix can-utils user-mode-linux kmod iproute2 \
+             python3 python3-canmatrix python3-pandas can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
@@ -164,7 +167,8 @@ SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_f
                 tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_socket.sh \
                 tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
-                tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh
+                tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
+                tests/test_cam_dropout.sh
 SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
                 tests/test_bad_input.sh build/asan/tests/test_model
