@@ -68,6 +68,11 @@ void camsrc_set_imu_epoch(camsrc_t *c, double epoch_s)
     c->imu_epoch_s = epoch_s;
 }
 
+void camsrc_set_offset(camsrc_t *c, double offset_s)
+{
+    c->offset = offset_s;
+}
+
 int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
 {
     if (!c->on || c->eof) {
@@ -80,6 +85,9 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
     }
     if (c->kind == CAMSRC_Y4M) {
         *t = y4m_frame_time(&c->y, c->next, c->t0);
+        if (c->offset != 0.0) { /* not added at 0: the times stay bit-identical */
+            *t += c->offset;
+        }
         return 1;
     }
     if (!c->pending) {
@@ -92,6 +100,9 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
     }
     *t = c->absolute ? (c->f.t_first - (c->imu_epoch ? c->imu_epoch_s : 0.0)) + c->f.t
                      : c->t0 + c->f.t;
+    if (c->offset != 0.0) {
+        *t += c->offset;
+    }
     return 1;
 }
 

@@ -56,6 +56,7 @@ typedef struct {
     double first_t;     /* time of frame 0, s, once started */
     int imu_epoch;      /* 1: the IMU's time 0 is imu_epoch_s (epoch s) */
     double imu_epoch_s;
+    double offset;      /* s: added to every frame time (camsrc_set_offset) */
     int on;
 } camsrc_t;
 
@@ -78,6 +79,11 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen);
  * epoch time minus epoch_s on the IMU's clock, whatever the IMU's first
  * sample time. */
 void camsrc_set_imu_epoch(camsrc_t *c, double epoch_s);
+
+/* Add offset_s to every frame time, on top of the clock chosen (the
+ * correction of msisim --video-sync, docs/msisim.md "Video sync"). Call
+ * before the first camsrc_peek(). */
+void camsrc_set_offset(camsrc_t *c, double offset_s);
 
 /* Start the frame camsrc_peek() told of: 1, 0 at the end, -1 with err. */
 int camsrc_begin(camsrc_t *c, char *err, size_t errlen);

@@ -24,6 +24,7 @@
 #include "../io/outfile.h"
 #include "../ref/vvp_ref.h"
 #include "../io/camsrc.h"
+#include "../io/vsync.h"
 
 #define EXIT_WRITE 1
 #define EXIT_USAGE CLI_EXIT_USAGE
@@ -62,9 +63,15 @@ static void usage(FILE *o)
         "                       (<ns> <s> lines, images/<ns>.png|jpg)\n"
         "  --video-t0 S         IMU time of video frame 0 (default 0; without it,\n"
         "                       absolute video and IMU times are aligned as they are)\n"
+        "  --video-sync M       off (default); auto: estimate the camera clock's offset\n"
+        "                       (+-1 s) from the visual vertical's rate and the roll\n"
+        "                       rate, applied only when confident; or an offset in ms\n"
+        "                       added to every frame time (on top of --video-t0)\n"
         "  --decimate K         visual vertical on K x K block means, 1..8\n"
         "                       (default 2: 1000x400 -> 500x200; see docs/vvp.md)\n"
-        "  --vvp-border B       interior (default) or reflect101 Sobel border\n"
+        "  --vvp-border B       interior (default) or reflect101 Sobel border\n",
+        o);
+    fputs( /* two strings: C99 compilers need support only 4095 characters */
         "CAN output (the firmware's frames, docs/can.md and docs/msi.dbc):\n"
         "  --candump FILE|-     write them as a candump -L log, time stamps from\n"
         "                       the recording\n"
@@ -107,10 +114,14 @@ static int parse_double(const char *s, double *v)
     return errno == 0 && end != s && *end == '\0' && isfinite(*v);
 }
 
+enum { SYNC_OFF = 0, SYNC_AUTO, SYNC_MANUAL };
+
 typedef struct {
     const char *imu, *acc, *gyro, *out, *video, *candump, *can, *can_name;
     int video_list;  /* --video-frames: video is an image list */
     int video_t0_set;
+    int sync;          /* SYNC_OFF, SYNC_AUTO, SYNC_MANUAL (--video-sync) */
+    double sync_ms;    /* ms: the SYNC_MANUAL offset */
     long can_base;
     double video_t0;
     int decimate, border;
@@ -222,6 +233,17 @@ static int parse_args(int argc, char **argv, args_t *a)
                 return usage_error("--video-t0: '%s' is not a number", v);
             }
             a->video_t0_set = 1;
+        } else if (!strcmp(o, "--video-sync")) {
+            if (!strcmp(v, "off")) {
+                a->sync = SYNC_OFF;
+            } else if (!strcmp(v, "auto")) {
+                a->sync = SYNC_AUTO;
+            } else if (parse_double(v, &a->sync_ms) && fabs(a->sync_ms) <= 3.6e6) {
+                a->sync = SYNC_MANUAL;
+            } else {
+                return usage_error("--video-sync: '%s' is not off, auto or an offset in ms "
+                                   "(|ms| <= 3600000)", v);
+            }
         } else if (!strcmp(o, "--decimate")) {
             if (!parse_double(v, &d) || d != floor(d) || d < 1 || d > VVP_MAX_K) {
                 return usage_error("--decimate: '%s' is not an integer 1..8", v);
@@ -320,6 +342,16 @@ static int parse_args(int argc, char **argv, args_t *a)
         a->gyro = a->ff.gyro_path;
         a->io = a->ff.acc_opts;
         a->so.gyro_csv = &a->ff.gyro_opts;
+    }
+    if (a->sync != SYNC_OFF && !a->video) {
+        return usage_error("--video-sync needs --video or --video-frames");
+    }
+    if (a->sync == SYNC_AUTO &&
+        (!strcmp(a->video, "-") || (a->imu && !strcmp(a->imu, "-")) ||
+         (a->acc && !strcmp(a->acc, "-")) || (a->gyro && !strcmp(a->gyro, "-")))) {
+        return usage_error("--video-sync auto reads the IMU and the video twice (once to "
+                           "estimate the offset, once to run): give files, not '-' "
+                           "(or give the offset: --video-sync MS)");
     }
     if ((a->candump || a->can) && a->engine != ENGINE_FIXED) {
         return usage_error("--candump and --can send the firmware's frames: they need "
@@ -630,6 +662,83 @@ static void sim_close(sim_t *m)
     }
 }
 
+/* --video-sync (docs/msisim.md "Video sync"): the estimate of auto, and
+ * the offset added to every frame time. */
+static vsync_result_t vsync_res;
+static double vsync_applied; /* s */
+
+/* Estimate (auto: the IMU and video passes of vsync.h) or take the
+ * offset, and hand it to the run's camera before its first frame: 0, or
+ * EXIT_INPUT with the message printed. */
+static int video_sync(const args_t *a)
+{
+    vsync_series_t roll = {0}, frames = {0};
+    camsrc_t *cam = sim.fixed ? &sim.hal.cam : &sim.vid.c;
+    char err[512];
+    int epoch, rc = 0;
+    double epoch_s;
+    vsync_applied = 0.0;
+    if (a->sync == SYNC_MANUAL) {
+        vsync_applied = a->sync_ms * 1e-3;
+    } else if (a->sync == SYNC_AUTO) {
+        if (vsync_imu_pass(sim.imu_name, a->gyro, &a->io, &a->so, &roll, &epoch, &epoch_s, err,
+                           sizeof err) != 0 ||
+            (roll.n > 0 && vsync_video_pass(a->video, a->video_list, a->video_t0, video_clock(a),
+                                            roll.t[0], epoch, epoch_s, a->decimate, a->border,
+                                            &frames, err, sizeof err) != 0)) {
+            fprintf(stderr, "msisim: --video-sync auto: %s\n", err);
+            rc = EXIT_INPUT;
+        } else {
+            vsync_estimate(&frames, &roll, VSYNC_WINDOW_S, &vsync_res);
+            if (vsync_res.confident) {
+                vsync_applied = vsync_res.offset_s;
+            } else {
+                fprintf(stderr, "msisim: warning: --video-sync auto: no offset applied: %s\n",
+                        vsync_res.why);
+            }
+        }
+        vsync_series_free(&roll);
+        vsync_series_free(&frames);
+    }
+    if (vsync_applied != 0.0) {
+        camsrc_set_offset(cam, vsync_applied);
+    }
+    return rc;
+}
+
+/* The summary's --video-sync line. */
+static void print_sync_summary(FILE *o, const args_t *a, const camsrc_t *v)
+{
+    const vsync_result_t *r = &vsync_res;
+    char t0[80] = "";
+    if (a->sync == SYNC_OFF) {
+        return;
+    }
+    if (!v->absolute && vsync_applied != 0.0) {
+        snprintf(t0, sizeof t0, "; the same as --video-t0 %.6f", a->video_t0 + vsync_applied);
+    }
+    if (a->sync == SYNC_MANUAL) {
+        fprintf(o, "  video sync: %+.3f ms added to every frame time (--video-sync)%s\n",
+                vsync_applied * 1e3, t0);
+        return;
+    }
+    if (r->confident) {
+        fprintf(o, "  video sync: auto: offset %+.1f ms applied to every frame time%s\n",
+                r->offset_s * 1e3, t0);
+    } else {
+        fprintf(o, "  video sync: auto: no offset applied: %s\n", r->why);
+    }
+    if (r->pairs >= VSYNC_MIN_PAIRS) {
+        char second[32] = "none";
+        if (r->second > -1) {
+            snprintf(second, sizeof second, "%.3f", r->second);
+        }
+        fprintf(o, "       estimate %+.1f ms: correlation peak %.3f, next peak %s, roll rate "
+                "%.2f deg/s RMS, %ld frame intervals, search +-%.0f ms\n", r->offset_s * 1e3,
+                r->peak, second, r->roll_rms_dps, r->pairs, r->window_s * 1e3);
+    }
+}
+
 /* What the summary reports about a run. */
 typedef struct {
     double t0, t_prev, max_msi[2], last_msi[2], dt_max, last_msdv;
@@ -758,6 +867,7 @@ static void print_summary(const args_t *a, const run_t *s)
                     : "relative (frame 0 at --video-t0)", first,
                     epoch ? " since the epoch" : "", v->first_t);
         }
+        print_sync_summary(summary, a, v);
         if (eof && last < s->t_prev - 0.5) {
             fprintf(stderr, "msisim: warning: the video ended at %.3f s, before the IMU "
                     "recording (%.3f s); theta_vv held its last value\n", last, s->t_prev);
@@ -795,6 +905,10 @@ int main(int argc, char **argv)
         return rc;
     }
     if ((rc = sim_open(&sim, &a)) != 0) {
+        return rc;
+    }
+    if ((rc = video_sync(&a)) != 0) {
+        sim_close(&sim);
         return rc;
     }
     if (open_outputs(&a, &out, &dump) != 0) {
