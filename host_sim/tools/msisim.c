@@ -715,7 +715,7 @@ static void print_sync_summary(FILE *o, const args_t *a, const camsrc_t *v)
         return;
     }
     if (!v->absolute && vsync_applied != 0.0) {
-        snprintf(t0, sizeof t0, "; the same as --video-t0 %.6f", a->video_t0 + vsync_applied);
+        snprintf(t0, sizeof t0, "; the same as --video-t0 %.9f", a->video_t0 + vsync_applied);
     }
     if (a->sync == SYNC_MANUAL) {
         fprintf(o, "  video sync: %+.3f ms added to every frame time (--video-sync)%s\n",
