@@ -5,9 +5,10 @@
 # camera sees the room, theta_vv follows the head's roll) with offsets
 # injected by shifting the video (--video-t0 +40, -73, +150 ms: the
 # correction must be minus that) and by shifting the IMU's times (+73 ms:
-# the correction is plus that), with both engines: each found within one
-# frame period (33.3 ms), confidently, and the run then the same as with
-# the --video-t0 the summary names. A WAD ride (the camera sees the
+# the correction is plus that), with both engines and through FFmpeg (a
+# lossless H.264 MP4 of the frames): each found within one frame period
+# (33.3 ms), confidently, and the run then the same as with the
+# --video-t0 the summary names. A WAD ride (the camera sees the
 # handheld screen, which rolls with the head) must say it cannot tell and
 # apply nothing. Plus the option's errors, the default (off) and a given
 # offset in ms.
@@ -54,6 +55,9 @@ sync "video +40 ms" -40 fixed "${L[@]}" --video-t0 0.040
 sync "video -73 ms" 73 fixed "${L[@]}" --video-t0 -0.073
 sync "video +150 ms" -150 fixed "${L[@]}" --video-t0 0.150
 sync "video +150 ms" -150 double "${L[@]}" --video-t0 0.150
+# an H.264 MP4 (lossless) of the same frames: FFmpeg's reader and time stamps
+ffmpeg -loglevel error -i "$tmp/LAD.y4m" -c:v libx264 -qp 0 -pix_fmt gray "$tmp/LAD.mp4" && ok || bad "ffmpeg LAD.mp4"
+sync "MP4 video +73 ms" -73 fixed --imu "$tmp/LAD.csv" --video "$tmp/LAD.mp4" --video-t0 0.073
 awk -F, -v OFS=, 'NR == 1 { print; next } { $1 = sprintf("%.6f", $1 + 0.073); print }' "$tmp/LAD.csv" >"$tmp/LADi.csv"
 sync "IMU +73 ms" 73 fixed --imu "$tmp/LADi.csv" --video "$tmp/LAD.y4m"
 

@@ -254,7 +254,8 @@ int vsync_estimate(const vsync_series_t *frames, const vsync_series_t *roll, dou
         nfine = sizeof rf / sizeof rf[0];
     }
     for (j = 0; j < nfine; j++) {
-        rf[j] = prob_corr(&p, dbest + (double)(j - nfine / 2) * VSYNC_FINE_S);
+        double d = dbest + (double)(j - nfine / 2) * VSYNC_FINE_S;
+        rf[j] = fabs(d) <= window_s + 1e-12 ? prob_corr(&p, d) : -3; /* not beyond the window */
         if (rf[j] > rf[fbest]) {
             fbest = j;
         }
