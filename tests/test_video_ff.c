@@ -240,6 +240,19 @@ int main(void)
     CHECK(video_ff_next_frame(&v, err, sizeof err) == -1, "error repeats");
     video_ff_close(&v);
 
+    /* creation_time tags: UTC to epoch seconds (calendar.timegm's values) */
+    CHECK(video_ff_parse_utc("2023-11-14T22:13:20.150000Z", &t) == 0 &&
+          fabs(t - 1700000000.15) < 1e-6, "utc with fraction: %.6f", t);
+    CHECK(video_ff_parse_utc("2000-02-29 12:00:00", &t) == 0 && t == 951825600.0,
+          "utc leap day, space, no Z: %.6f", t);
+    CHECK(video_ff_parse_utc("1999-12-31T23:59:59Z", &t) == 0 && t == 946684799.0,
+          "utc 1999: %.6f", t);
+    CHECK(video_ff_parse_utc("1970-01-01T00:00:00.000000Z", &t) == 0 && t == 0.0, "utc 0");
+    CHECK(video_ff_parse_utc("2023-11-14T22:13:20+02:00", &t) == -1, "zone offset refused");
+    CHECK(video_ff_parse_utc("2023-13-01T00:00:00Z", &t) == -1, "month 13 refused");
+    CHECK(video_ff_parse_utc("yesterday", &t) == -1, "words refused");
+    CHECK(video_ff_parse_utc("2023-11-14T22:13", &t) == -1, "no seconds refused");
+
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     if (system(cmd) != 0) {
         fprintf(stderr, "could not remove %s\n", dir);

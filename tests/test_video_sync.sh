@@ -11,7 +11,11 @@
 # --video-t0 the summary names. A WAD ride (the camera sees the
 # handheld screen, which rolls with the head) must say it cannot tell and
 # apply nothing. Plus the option's errors, the default (off) and a given
-# offset in ms.
+# offset in ms. And the coarse clock a container may carry: with an IMU on
+# epoch ns times, an MKV's creation_time (microseconds) places the frames
+# (at the IMU's start, or 150 ms late, then found by --video-sync), an
+# MP4's whole seconds too; the summary names the clock, and says why a
+# creation_time is not used (relative IMU times, --video-t0).
 set -u
 cd "$(dirname "$0")/.."
 M=${TOOLS:-build/host}/msisim; RG=${TOOLS:-build/host}/ridegen
@@ -40,6 +44,10 @@ sync() {
     # the run is the one with the summary's --video-t0 (the IMU-shift case
     # has no --video-t0 of its own: 0)
     local t0; t0=$(same_t0 "$tmp/s.sum")
+    if [ -z "$t0" ]; then # the absolute clock has no --video-t0 to name
+        grep -q "video clock: absolute" "$tmp/s.sum" && ok || bad "$name: no --video-t0 named: $(cat "$tmp/s.sum")"
+        return
+    fi
     local args=() a skip=0
     for a in "$@"; do # drop a --video-t0 and its value
         if [ $skip = 1 ]; then skip=0; continue; fi
@@ -84,6 +92,34 @@ cmp -s "$tmp/a.csv" "$tmp/off.csv" && ok || bad "--video-sync off differs from n
 "$M" "${L[@]}" --video-t0 0.04 --out "$tmp/m0.csv" >/dev/null 2>&1
 cmp -s "$tmp/m.csv" "$tmp/m0.csv" && ok || bad "--video-sync 40 is not --video-t0 0.04"
 grep -q "video sync: +40.000 ms added to every frame time (--video-sync); the same as --video-t0 0.040000000" "$tmp/m.sum" && ok || bad "manual summary: $(cat "$tmp/m.sum")"
+
+# a container's creation_time on an IMU with epoch ns times (the ride's t
+# from 1700000000 s = 2023-11-14T22:13:20Z): the clock used, named
+ns="$tmp/LADns.csv"
+awk -F, -v OFS=, 'NR == 1 { print; next } { $1 = sprintf("1700000%012.0f", $1 * 1e9); print }' "$tmp/LAD.csv" >"$ns"
+enc() { ffmpeg -loglevel error -i "$tmp/LAD.y4m" -c:v libx264 -qp 0 -pix_fmt gray -metadata creation_time="$1" "$2"; }
+enc 2023-11-14T22:13:20.000000Z "$tmp/c0.mkv" && enc 2023-11-14T22:13:20.150000Z "$tmp/c150.mkv" &&
+    enc 2023-11-14T22:13:21Z "$tmp/c1.mp4" && ok || bad "ffmpeg with creation_time"
+"$M" --imu "$ns" --time-unit ns --video "$tmp/c0.mkv" --out "$tmp/c0.csv" >"$tmp/c0.sum" 2>&1
+grep -q "video clock: absolute (the container's creation_time 2023-11-14T22:13:20.000000Z + each frame's time stamp, on the IMU's epoch seconds); first frame stamped 1700000000.000000000 s since the epoch, at IMU time 0.000000 s" "$tmp/c0.sum" && ok || bad "creation_time clock: $(cat "$tmp/c0.sum")"
+"$M" "${L[@]}" --out "$tmp/c0r.csv" >/dev/null 2>&1
+cmp -s "$tmp/c0.csv" "$tmp/c0r.csv" && ok || bad "MKV on its creation_time is not the aligned run"
+# 150 ms late by its creation_time: placed there, then found by --video-sync
+"$M" --imu "$ns" --time-unit ns --video "$tmp/c150.mkv" --out "$tmp/c150.csv" >"$tmp/c150.sum" 2>&1
+grep -q "at IMU time 0.150000 s" "$tmp/c150.sum" && ok || bad "creation_time +150 ms: $(cat "$tmp/c150.sum")"
+"$M" "${L[@]}" --video-t0 0.15 --out "$tmp/c150r.csv" >/dev/null 2>&1
+cmp -s "$tmp/c150.csv" "$tmp/c150r.csv" && ok || bad "creation_time +150 ms is not --video-t0 0.15"
+sync "creation_time +150 ms" -150 fixed --imu "$ns" --time-unit ns --video "$tmp/c150.mkv"
+# MP4 keeps whole seconds
+"$M" --imu "$ns" --time-unit ns --video "$tmp/c1.mp4" --out "$tmp/c1.csv" >"$tmp/c1.sum" 2>&1
+grep -q "creation_time 2023-11-14T22:13:21.000000Z .* at IMU time 1.000000 s" "$tmp/c1.sum" && ok || bad "MP4 creation_time: $(cat "$tmp/c1.sum")"
+# not used, and said so: the IMU's times are relative, or --video-t0 given
+"$M" "${L[@]/LAD.y4m/c150.mkv}" --out "$tmp/x1.csv" >"$tmp/x1.sum" 2>&1
+grep -q "video clock: relative (frame 0 at --video-t0)" "$tmp/x1.sum" &&
+    grep -q "creation_time 2023-11-14T22:13:20.150000Z is not used: the IMU's times are not epoch times" "$tmp/x1.sum" && ok || bad "relative IMU: $(cat "$tmp/x1.sum")"
+"$M" --imu "$ns" --time-unit ns --video "$tmp/c150.mkv" --video-t0 0 --out "$tmp/x2.csv" >"$tmp/x2.sum" 2>&1
+grep -q "is not used: --video-t0 given" "$tmp/x2.sum" && ok || bad "--video-t0 given: $(cat "$tmp/x2.sum")"
+cmp -s "$tmp/x2.csv" "$tmp/c0r.csv" && ok || bad "--video-t0 0 on the epoch IMU is not the aligned run"
 
 # errors
 expect 2 "needs --video" -- "$M" --imu "$tmp/LAD.csv" --video-sync auto --out "$tmp/x.csv"

@@ -81,7 +81,9 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
     if (!c->aligned) {
         c->aligned = 1;
         c->absolute = c->clock == CAMSRC_CLOCK_AUTO && c->kind != CAMSRC_Y4M &&
-                      c->f.t_first_epoch && (imu_t >= CAMSRC_EPOCH_MIN_S || c->imu_epoch);
+                      (c->f.t_first_epoch || c->f.has_creation) &&
+                      (imu_t >= CAMSRC_EPOCH_MIN_S || c->imu_epoch);
+        c->creation = c->absolute && !c->f.t_first_epoch;
     }
     if (c->kind == CAMSRC_Y4M) {
         *t = y4m_frame_time(&c->y, c->next, c->t0);
@@ -98,7 +100,8 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
         }
         c->pending = 1;
     }
-    *t = c->absolute ? (c->f.t_first - (c->imu_epoch ? c->imu_epoch_s : 0.0)) + c->f.t
+    *t = c->absolute ? ((c->creation ? c->f.creation_s + c->f.t_first : c->f.t_first) -
+                        (c->imu_epoch ? c->imu_epoch_s : 0.0)) + c->f.t
                      : c->t0 + c->f.t;
     if (c->offset != 0.0) {
         *t += c->offset;
@@ -149,8 +152,8 @@ double camsrc_fps(const camsrc_t *c)
 
 double camsrc_first_time(const camsrc_t *c, int *epoch)
 {
-    *epoch = c->kind != CAMSRC_Y4M && c->f.t_first_epoch;
-    return c->kind == CAMSRC_Y4M ? 0.0 : c->f.t_first;
+    *epoch = c->kind != CAMSRC_Y4M && (c->f.t_first_epoch || c->creation);
+    return c->kind == CAMSRC_Y4M ? 0.0 : c->creation ? c->f.creation_s + c->f.t_first : c->f.t_first;
 }
 
 void camsrc_close(camsrc_t *c)

@@ -17,7 +17,9 @@
  * image list with epoch ns stamps) and the IMU's first sample time is too
  * (>= 1e9 s, i.e. after 2001-09-09): then every frame is at its absolute
  * time, t0 ignored. The choice is made at the first camsrc_peek(), from
- * the time the caller passes (the first IMU sample's).
+ * the time the caller passes (the first IMU sample's). A container (MP4, MKV)
+ * whose creation_time tag is an epoch time counts as absolute too: frame i
+ * at creation_time + its presentation time (video_ff.h has_creation).
  *
  * Use: camsrc_peek() tells the next frame's time without starting it; when
  * the frame is due, camsrc_begin() starts it and camsrc_read_row() gives
@@ -48,6 +50,7 @@ typedef struct {
     camsrc_clock_t clock;
     int aligned;        /* 1 once the clock is chosen (first peek) */
     int absolute;       /* 1: frames at their absolute times */
+    int creation;       /* 1: ... from the container's creation_time */
     long next;          /* index of the next frame to start */
     long used;          /* frames started */
     int pending;        /* FF: next frame decoded, not started */
@@ -95,7 +98,8 @@ int camsrc_read_row(camsrc_t *c, uint8_t *row, char *err, size_t errlen);
 double camsrc_fps(const camsrc_t *c);
 
 /* The video's first time as the input states it and whether it is epoch
- * seconds (Y4M and containers: 0). */
+ * seconds (Y4M and containers: 0; a container placed by its creation_time:
+ * creation_time + frame 0's time stamp, epoch). */
 double camsrc_first_time(const camsrc_t *c, int *epoch);
 
 void camsrc_close(camsrc_t *c);

@@ -19,6 +19,44 @@
 #define LIMIT_DIM 16384
 #define LIST_LINE_MAX 4096
 #define NS_EPOCH_MIN 1000000000000000000LL /* 2001-09-09 in ns since the epoch */
+#define EPOCH_S_MIN 1e9 /* the same in s */
+
+/* Days from 1970-01-01 to y-m-d (proleptic Gregorian; m 1..12). */
+static long days_from_civil(long y, int m, int d)
+{
+    long era, yoe, doy, doe;
+    y -= m <= 2;
+    era = (y >= 0 ? y : y - 399) / 400;
+    yoe = y - era * 400;
+    doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+    doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    return era * 146097 + doe - 719468;
+}
+
+int video_ff_parse_utc(const char *s, double *t)
+{
+    int y, mo, d, h, mi, sec, n = 0;
+    double frac = 0, scale = 0.1;
+    if (sscanf(s, "%4d-%2d-%2d%*1[T ]%2d:%2d:%2d%n", &y, &mo, &d, &h, &mi, &sec, &n) != 6 ||
+        n != 19 || mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 60) {
+        return -1;
+    }
+    s += n;
+    if (*s == '.') {
+        for (s++; *s >= '0' && *s <= '9'; s++) {
+            frac += (*s - '0') * scale;
+            scale *= 0.1;
+        }
+    }
+    if (*s == 'Z') {
+        s++;
+    }
+    if (*s) {
+        return -1; /* a zone offset or anything else: not read */
+    }
+    *t = (double)days_from_civil(y, mo, d) * 86400.0 + h * 3600.0 + mi * 60.0 + sec + frac;
+    return 0;
+}
 
 /* One opened input: a container, or one image of a list. */
 typedef struct {
@@ -362,6 +400,17 @@ int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, cha
     }
     p->have_pre = 1;
     v->t_first = (double)p->pts0 * av_q2d(p->in.tb);
+    {
+        const AVDictionaryEntry *e = av_dict_get(p->in.fmt->metadata, "creation_time", NULL, 0);
+        if (!e) {
+            e = av_dict_get(p->in.fmt->streams[p->in.idx]->metadata, "creation_time", NULL, 0);
+        }
+        if (e && video_ff_parse_utc(e->value, &v->creation_s) == 0 &&
+            v->creation_s >= EPOCH_S_MIN) {
+            v->has_creation = 1;
+            snprintf(v->creation, sizeof v->creation, "%s", e->value);
+        }
+    }
     return 0;
 }
 

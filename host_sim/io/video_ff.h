@@ -16,6 +16,7 @@
  * image's stamp), and t_first_epoch says whether that is seconds since the
  * Unix epoch (a list's nanosecond stamps of 1e18-class, as in VIO data
  * sets and phone exports). Times must increase from frame to frame.
+ * A container's creation_time tag is kept too (has_creation, below).
  *
  * Image lists (video_ff_open_list), told apart by their lines:
  *   EuRoC cam0/data.csv:  "#timestamp [ns],filename" then "<ns>,<file>"
@@ -72,12 +73,24 @@ typedef struct video_ff {
     double t;              /* the same in s */
     double t_first;        /* frame 0's time as the input states it, s */
     int t_first_epoch;     /* 1: t_first is seconds since the Unix epoch */
+    /* A container's "creation_time" tag (format, else video stream
+     * metadata), when it reads as UTC "YYYY-MM-DD[T ]HH:MM:SS[.frac][Z]"
+     * after 2001-09-09: the moment of the timeline's 0, so frame i was at
+     * creation_s + t_first + t. MP4 (mvhd) holds whole seconds, Matroska
+     * microseconds. */
+    int has_creation;
+    double creation_s;     /* s since the Unix epoch, UTC */
+    char creation[40];     /* the tag as written, for the summary */
     char format[32];       /* "mov,mp4,...: h264", "list: png", for messages */
     char name[VIDEO_FF_NAME_MAX]; /* path, for messages */
     struct video_ff_priv *p; /* private; NULL when closed */
 } video_ff_t;
 
 void video_ff_opts_default(video_ff_opts_t *o);
+
+/* "YYYY-MM-DD[T ]HH:MM:SS[.frac][Z]" (UTC) to s since the Unix epoch: 0,
+ * or -1 when s is not in that form (a zone offset included). */
+int video_ff_parse_utc(const char *s, double *t);
 
 /*
  * Open a video file (any container FFmpeg reads) and its best video

@@ -862,10 +862,19 @@ static void print_summary(const args_t *a, const run_t *s)
         if (v->kind != CAMSRC_Y4M) {
             int epoch;
             double first = camsrc_first_time(v, &epoch);
+            char why[160];
+            snprintf(why, sizeof why, "absolute (the container's creation_time %s + each "
+                     "frame's time stamp, on the IMU's epoch seconds)", v->f.creation);
             fprintf(summary, "  video clock: %s; first frame stamped %.9f s%s, at IMU time "
-                    "%.6f s\n", v->absolute ? "absolute (video and IMU in epoch seconds)"
+                    "%.6f s\n", v->creation ? why : v->absolute
+                    ? "absolute (video and IMU in epoch seconds)"
                     : "relative (frame 0 at --video-t0)", first,
                     epoch ? " since the epoch" : "", v->first_t);
+            if (!v->absolute && v->f.has_creation) {
+                fprintf(summary, "       the container's creation_time %s is not used: %s\n",
+                        v->f.creation, a->video_t0_set ? "--video-t0 given"
+                        : "the IMU's times are not epoch times");
+            }
         }
         print_sync_summary(summary, a, v);
         if (eof && last < s->t_prev - 0.5) {
