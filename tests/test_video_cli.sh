@@ -86,6 +86,21 @@ for e in fixed double; do
     cmp -s "$tmp/jit_$e.csv" "$tmp/r_$e.csv" && ok || bad "jittered MP4 and Y4M differ ($e)"
 done
 grep -q '360 frames of 160 x 64 at 30.0[0-9]* fps (mean, own time stamps)' "$tmp/sum" && ok || bad "mp4 summary: $(cat "$tmp/sum")"
+# any FFmpeg stream on standard input (not starting with the Y4M magic):
+# a Matroska file, an MPEG-TS pipe from ffmpeg, an MP4 with its index
+# first: the same rows as the jittered MP4 read as a file; a plain MP4
+# (index at the end) cannot be read from a pipe, and says why
+ffmpeg -loglevel error -y -i "$tmp/jit.mp4" -c copy "$tmp/jit.mkv" && ffmpeg -loglevel error -y -i "$tmp/jit.mp4" -c copy -movflags +faststart "$tmp/jitfs.mp4" && ok || bad "ffmpeg remux"
+$M --imu "$tmp/r.csv" --video - --out "$tmp/in_mkv.csv" <"$tmp/jit.mkv" >"$tmp/sum" 2>&1 || bad "mkv on stdin: $(cat "$tmp/sum")"
+cmp -s "$tmp/in_mkv.csv" "$tmp/r_fixed.csv" && ok || bad "MKV on stdin differs from the Y4M"
+grep -q "own time stamps" "$tmp/sum" && ok || bad "MKV on stdin not read by FFmpeg: $(cat "$tmp/sum")"
+ffmpeg -loglevel error -i "$tmp/jit.mp4" -c copy -f mpegts - | $M --imu "$tmp/r.csv" --video - --out "$tmp/in_ts.csv" >"$tmp/sum" 2>&1 || bad "ts pipe: $(cat "$tmp/sum")"
+cmp -s "$tmp/in_ts.csv" "$tmp/r_fixed.csv" && ok || bad "MPEG-TS pipe differs from the Y4M"
+$M --imu "$tmp/r.csv" --video - --out "$tmp/in_fs.csv" <"$tmp/jitfs.mp4" >"$tmp/sum" 2>&1 || bad "faststart mp4 on stdin: $(cat "$tmp/sum")"
+cmp -s "$tmp/in_fs.csv" "$tmp/r_fixed.csv" && ok || bad "faststart MP4 on stdin differs from the Y4M"
+expect 3 '<stdin>: .*standard input cannot seek: an MP4 needs its index first' -- sh -c "$M --imu '$tmp/r.csv' --video - --out '$tmp/in_bad.csv' <'$tmp/jit.mp4'"
+[ -e "$tmp/in_bad.csv" ] && bad "output left after a failed stdin MP4" || ok
+expect 3 '<stdin>: not a video FFmpeg can read' -- sh -c "head -c 5000 '$tmp/jit.mp4' | tail -c 3000 | $M --imu '$tmp/r.csv' --video - --out '$tmp/in_bad.csv'"
 # frames dropped (n mod 5 = 2, n mod 7 = 3), the rest at n/30: theta_vv of
 # IMU row k must be that of the newest kept frame with n/30 <= k/100, the
 # kept frames' values taken from the same frames packed into a 100 fps Y4M

@@ -6,7 +6,10 @@
 #include <string.h>
 
 /* Y4M by name or magic; a file that cannot be opened goes to the Y4M
- * reader too, whose "cannot open" message is the documented one. */
+ * reader too, whose "cannot open" message is the documented one. Standard
+ * input: Y4M when its first byte is the magic's 'Y' (or there is none: the
+ * Y4M reader's message), else FFmpeg; the byte is put back (one ungetc is
+ * what C guarantees, and the FFmpeg reader reads through the FILE). */
 static int is_y4m(const char *path)
 {
     static const char magic[] = "YUV4MPEG2 ";
@@ -14,7 +17,14 @@ static int is_y4m(const char *path)
     size_t n = strlen(path);
     FILE *fp;
     int y;
-    if (!strcmp(path, "-") || (n >= 4 && !strcmp(path + n - 4, ".y4m"))) {
+    if (!strcmp(path, "-")) {
+        int ch = getc(stdin);
+        if (ch != EOF) {
+            ungetc(ch, stdin);
+        }
+        return ch == EOF || ch == magic[0];
+    }
+    if (n >= 4 && !strcmp(path + n - 4, ".y4m")) {
         return 1;
     }
     fp = fopen(path, "rb");

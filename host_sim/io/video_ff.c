@@ -66,6 +66,7 @@ typedef struct {
     int idx;          /* the video stream */
     int flushing;     /* demuxer at its end, decoder being drained */
     AVRational tb;    /* the stream's time base */
+    AVIOContext *io;  /* "-": our reader over stdin's FILE (else NULL) */
 } ff_in_t;
 
 struct video_ff_priv {
@@ -130,8 +131,22 @@ static void in_close(ff_in_t *in)
     av_packet_free(&in->pkt);
     avcodec_free_context(&in->dec);
     avformat_close_input(&in->fmt);
+    if (in->io) { /* a custom context is the caller's to free */
+        av_freep(&in->io->buffer);
+        avio_context_free(&in->io);
+    }
     memset(in, 0, sizeof *in);
 }
+
+/* Standard input through its FILE, not fd 0: bytes the caller already
+ * looked at (camsrc's ungetc) are read first. */
+static int read_stdin(void *opaque, uint8_t *buf, int size)
+{
+    size_t n = fread(buf, 1, (size_t)size, (FILE *)opaque);
+    return n > 0 ? (int)n : AVERROR_EOF;
+}
+
+#define STDIN_BUF 65536
 
 /* Open path's best video stream and its decoder. 0, or -1 with a message
  * (without the file name) in msg. */
@@ -143,6 +158,23 @@ static int in_open(ff_in_t *in, const char *path, char *msg, size_t n)
     int r;
 
     memset(in, 0, sizeof *in);
+    if (!strcmp(path, "-")) { /* a stream on stdin: no seeking */
+        uint8_t *buf = av_malloc(STDIN_BUF);
+        in->fmt = avformat_alloc_context();
+        in->io = buf ? avio_alloc_context(buf, STDIN_BUF, 0, stdin, read_stdin, NULL, NULL) : NULL;
+        if (!in->fmt || !in->io) {
+            if (!in->io) {
+                av_free(buf);
+            }
+            avformat_free_context(in->fmt);
+            in->fmt = NULL;
+            in_close(in);
+            snprintf(msg, n, "out of memory");
+            return -1;
+        }
+        in->fmt->pb = in->io;
+        path = "pipe:";
+    }
     r = avformat_open_input(&in->fmt, path, NULL, NULL);
     if (r < 0) {
         ff_msg(r, e, sizeof e);
@@ -151,6 +183,7 @@ static int in_open(ff_in_t *in, const char *path, char *msg, size_t n)
         } else {
             snprintf(msg, n, "not a video FFmpeg can read: %s", e);
         }
+        in_close(in); /* the stdin reader */
         return -1;
     }
     r = avformat_find_stream_info(in->fmt, NULL);
@@ -316,7 +349,7 @@ static int priv_new(video_ff_t *v, const char *path, const video_ff_opts_t *o, c
     video_ff_opts_t d;
     memset(v, 0, sizeof *v);
     v->frame = -1;
-    snprintf(v->name, sizeof v->name, "%s", path);
+    snprintf(v->name, sizeof v->name, "%s", strcmp(path, "-") ? path : "<stdin>");
     if (!o) {
         video_ff_opts_default(&d);
         o = &d;
@@ -367,6 +400,10 @@ static int frame_pts(video_ff_t *v, long i, int64_t *pts, char *err, size_t errl
 int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, char *err,
                   size_t errlen)
 {
+    /* a pipe cannot seek back to an index at the end (a plain MP4's moov) */
+    const char *hint = strcmp(path, "-") ? "" : " (standard input cannot seek: an MP4 needs "
+                                                 "its index first, ffmpeg -movflags +faststart "
+                                                 "or -f matroska/mpegts, or give the file)";
     struct video_ff_priv *p;
     char msg[512];
     int r, averr = 0;
@@ -376,7 +413,7 @@ int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, cha
     }
     p = v->p;
     if (in_open(&p->in, path, msg, sizeof msg) != 0) {
-        fail_at(v, err, errlen, v->name, "%s", msg);
+        fail_at(v, err, errlen, v->name, "%s%s", msg, hint);
         video_ff_close(v);
         return -1;
     }
@@ -386,10 +423,10 @@ int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, cha
     r = in_decode(&p->in, p->fr, &averr);
     if (r <= 0) {
         if (r == 0) {
-            fail_at(v, err, errlen, v->name, "no frames");
+            fail_at(v, err, errlen, v->name, "no frames%s", hint);
         } else {
             ff_msg(averr, msg, sizeof msg);
-            fail_at(v, err, errlen, v->name, "frame 0: cannot decode: %s", msg);
+            fail_at(v, err, errlen, v->name, "frame 0: cannot decode: %s%s", msg, hint);
         }
         video_ff_close(v);
         return -1;

@@ -17,6 +17,9 @@
  * Unix epoch (a list's nanosecond stamps of 1e18-class, as in VIO data
  * sets and phone exports). Times must increase from frame to frame.
  * A container's creation_time tag is kept too (has_creation, below).
+ * video_ff_open(v, "-", ...) reads standard input through its FILE (a
+ * byte put back with ungetc is read first); the stream cannot seek, so an
+ * MP4 needs its index first (+faststart).
  *
  * Image lists (video_ff_open_list), told apart by their lines:
  *   EuRoC cam0/data.csv:  "#timestamp [ns],filename" then "<ns>,<file>"
