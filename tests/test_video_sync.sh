@@ -10,7 +10,8 @@
 # (33.3 ms), confidently, and the run then the same as with the
 # --video-t0 the summary names. A WAD ride (the camera sees the
 # handheld screen, which rolls with the head) must say it cannot tell and
-# apply nothing. Plus the option's errors, the default (off) and a given
+# apply nothing, and a mirrored video must say it turns the wrong way.
+# Plus the option's errors, the default (off) and a given
 # offset in ms. And the coarse clock a container may carry: with an IMU on
 # epoch ns times, an MKV's creation_time (microseconds) places the frames
 # (at the IMU's start, or 150 ms late, then found by --video-sync), an
@@ -84,6 +85,12 @@ grep -q "warning: --video-sync auto: no offset applied" "$tmp/w.err" && ok || ba
 cmp -s "$tmp/w.csv" "$tmp/w0.csv" && ok || bad "WAD: output changed although no offset was applied"
 pk=$(sed -n 's/.*correlation peak \([0-9.]*\),.*/\1/p' "$tmp/w.sum")
 awk -v p="$pk" 'BEGIN { exit !(p < 0.5) }' && ok || bad "WAD: peak '$pk'"
+
+# a mirrored camera (hflip): the visual vertical turns the other way
+ffmpeg -loglevel error -i "$tmp/LAD.y4m" -vf hflip -f yuv4mpegpipe -pix_fmt gray "$tmp/mirror.y4m" && ok || bad "ffmpeg hflip"
+"$M" --imu "$tmp/LAD.csv" --video "$tmp/mirror.y4m" --video-sync auto --out "$tmp/mi.csv" >"$tmp/mi.sum" 2>&1
+grep -q "video sync: auto: no offset applied: the visual vertical turns against the roll rate (a mirrored image" "$tmp/mi.sum" && ok || bad "mirrored: $(cat "$tmp/mi.sum")"
+echo "video sync mirrored: $(grep 'estimate' "$tmp/mi.sum" | tr -s ' ')"
 
 # off is the default; a given offset is --video-t0's
 "$M" "${L[@]}" --video-sync off --out "$tmp/off.csv" >/dev/null 2>&1

@@ -160,7 +160,7 @@ int main(void)
         case_t c = base; /* theta turning the wrong way */
         c.vamp = -5.0;
         c.offset = 0.040;
-        run("wrong sign", &c, 0, NULL);
+        run("wrong sign", &c, 0, "turns against the roll");
     }
     {
         case_t c = base; /* a pure 0.6 s rocking: peaks every 0.6 s */

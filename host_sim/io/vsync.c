@@ -206,7 +206,7 @@ int vsync_estimate(const vsync_series_t *frames, const vsync_series_t *roll, dou
     prob_t p;
     long nc = 2 * (long)floor(window_s / VSYNC_COARSE_S + 1e-9) + 1, j, best = 0, lo, hi;
     long nfine = 2 * (long)llround(VSYNC_COARSE_S / VSYNC_FINE_S) + 1, fbest = 0;
-    double *rc = NULL, rf[128], dbest;
+    double *rc = NULL, rf[128], dbest, rmin = 2;
     int rcode = -1;
 
     memset(r, 0, sizeof *r);
@@ -231,6 +231,9 @@ int vsync_estimate(const vsync_series_t *frames, const vsync_series_t *roll, dou
         rc[j] = prob_corr(&p, (double)(j - nc / 2) * VSYNC_COARSE_S);
         if (rc[j] > rc[best]) {
             best = j;
+        }
+        if (rc[j] > -2 && rc[j] < rmin) {
+            rmin = rc[j];
         }
     }
     if (rc[best] <= -2) {
@@ -270,7 +273,11 @@ int vsync_estimate(const vsync_series_t *frames, const vsync_series_t *roll, dou
     r->peak = prob_corr(&p, r->offset_s);
     r->roll_rms_dps = roll_std(roll, frames->t[0], frames->t[frames->n - 1]);
     rcode = 0;
-    if (best == 0 || best == nc - 1) {
+    r->lowest = rmin;
+    if (rmin <= -VSYNC_MIN_PEAK && -rmin > r->peak) {
+        r->why = "the visual vertical turns against the roll rate (a mirrored image, or a "
+                 "camera not looking along the head's -z?)";
+    } else if (best == 0 || best == nc - 1) {
         r->why = "the peak is at the edge of the search window";
     } else if (r->roll_rms_dps < VSYNC_MIN_ROLL_DPS) {
         r->why = "too little roll to tell (roll rate RMS below 2 deg/s)";

@@ -26,7 +26,8 @@
  * the first local minimum on each side; a window edge counts when r rises
  * toward it) and the RMS roll rate. Confident when peak >= VSYNC_MIN_PEAK,
  * second <= VSYNC_MAX_SECOND * peak and roll RMS >= VSYNC_MIN_ROLL_DPS;
- * otherwise r->why says which test failed.
+ * otherwise r->why says which test failed (first: an anti-correlation
+ * deeper than the peak and below -VSYNC_MIN_PEAK, a mirrored video).
  */
 #ifndef HOST_SIM_VSYNC_H
 #define HOST_SIM_VSYNC_H
@@ -63,6 +64,7 @@ typedef struct {
                            when not confident) */
     double peak;        /* Pearson r at offset_s */
     double second;      /* highest other peak of r(d) in the window (-1: none) */
+    double lowest;      /* lowest r(d) in the window */
     double roll_rms_dps; /* RMS IMU roll rate over the frames' span, deg/s */
     double window_s;    /* search half-width used */
     long pairs;         /* frame intervals correlated */

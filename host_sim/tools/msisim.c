@@ -734,9 +734,10 @@ static void print_sync_summary(FILE *o, const args_t *a, const camsrc_t *v)
         if (r->second > -1) {
             snprintf(second, sizeof second, "%.3f", r->second);
         }
-        fprintf(o, "       estimate %+.1f ms: correlation peak %.3f, next peak %s, roll rate "
-                "%.2f deg/s RMS, %ld frame intervals, search +-%.0f ms\n", r->offset_s * 1e3,
-                r->peak, second, r->roll_rms_dps, r->pairs, r->window_s * 1e3);
+        fprintf(o, "       estimate %+.1f ms: correlation peak %.3f, next peak %s, lowest %.3f, "
+                "roll rate %.2f deg/s RMS, %ld frame intervals, search +-%.0f ms\n",
+                r->offset_s * 1e3, r->peak, second, r->lowest, r->roll_rms_dps, r->pairs,
+                r->window_s * 1e3);
     }
 }
 
