@@ -47,6 +47,10 @@ vg 0 msisim_imu -- $B/tests/msisim_vg --imu "$tmp/ride.csv" --out "$tmp/msi.csv"
 vg 0 msisim_video -- $B/tests/msisim_vg --imu "$tmp/rg.csv" --video "$tmp/rg.y4m" --out "$tmp/msi_v.csv" \
     --candump "$tmp/rg.log"
 [ -s "$tmp/msi_v.csv" ] && [ -s "$tmp/rg.log" ] && ok || bad "msisim under valgrind wrote no CSV or log"
+# --video-sync auto's two passes (a 3 s ride: too short to tell, said so)
+vg 0 msisim_sync -- $B/tests/msisim_vg --imu "$tmp/rg.csv" --video "$tmp/rg.y4m" --video-sync auto \
+    --out "$tmp/msi_s.csv"
+grep -q "video sync: auto: no offset applied: too few" "$tmp/msisim_sync.out" && ok || bad "msisim --video-sync under valgrind: $(cat "$tmp/msisim_sync.out")"
 vg 0 msimon_csv -- $B/msimon --csv "$tmp/rg.log"
 [ "$(grep -c . "$tmp/msimon_csv.out")" -gt 2 ] && ok || bad "msimon --csv printed no records"
 
