@@ -6,7 +6,10 @@
 #include <string.h>
 
 /* Y4M by name or magic; a file that cannot be opened goes to the Y4M
- * reader too, whose "cannot open" message is the documented one. */
+ * reader too, whose "cannot open" message is the documented one. Standard
+ * input: Y4M when its first byte is the magic's 'Y' (or there is none: the
+ * Y4M reader's message), else FFmpeg; the byte is put back (one ungetc is
+ * what C guarantees, and the FFmpeg reader reads through the FILE). */
 static int is_y4m(const char *path)
 {
     static const char magic[] = "YUV4MPEG2 ";
@@ -14,7 +17,14 @@ static int is_y4m(const char *path)
     size_t n = strlen(path);
     FILE *fp;
     int y;
-    if (!strcmp(path, "-") || (n >= 4 && !strcmp(path + n - 4, ".y4m"))) {
+    if (!strcmp(path, "-")) {
+        int ch = getc(stdin);
+        if (ch != EOF) {
+            ungetc(ch, stdin);
+        }
+        return ch == EOF || ch == magic[0];
+    }
+    if (n >= 4 && !strcmp(path + n - 4, ".y4m")) {
         return 1;
     }
     fp = fopen(path, "rb");
@@ -68,6 +78,11 @@ void camsrc_set_imu_epoch(camsrc_t *c, double epoch_s)
     c->imu_epoch_s = epoch_s;
 }
 
+void camsrc_set_offset(camsrc_t *c, double offset_s)
+{
+    c->offset = offset_s;
+}
+
 int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
 {
     if (!c->on || c->eof) {
@@ -76,10 +91,15 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
     if (!c->aligned) {
         c->aligned = 1;
         c->absolute = c->clock == CAMSRC_CLOCK_AUTO && c->kind != CAMSRC_Y4M &&
-                      c->f.t_first_epoch && (imu_t >= CAMSRC_EPOCH_MIN_S || c->imu_epoch);
+                      (c->f.t_first_epoch || c->f.has_creation) &&
+                      (imu_t >= CAMSRC_EPOCH_MIN_S || c->imu_epoch);
+        c->creation = c->absolute && !c->f.t_first_epoch;
     }
     if (c->kind == CAMSRC_Y4M) {
         *t = y4m_frame_time(&c->y, c->next, c->t0);
+        if (c->offset != 0.0) { /* not added at 0: the times stay bit-identical */
+            *t += c->offset;
+        }
         return 1;
     }
     if (!c->pending) {
@@ -90,8 +110,12 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen)
         }
         c->pending = 1;
     }
-    *t = c->absolute ? (c->f.t_first - (c->imu_epoch ? c->imu_epoch_s : 0.0)) + c->f.t
+    *t = c->absolute ? ((c->creation ? c->f.creation_s + c->f.t_first : c->f.t_first) -
+                        (c->imu_epoch ? c->imu_epoch_s : 0.0)) + c->f.t
                      : c->t0 + c->f.t;
+    if (c->offset != 0.0) {
+        *t += c->offset;
+    }
     return 1;
 }
 
@@ -138,8 +162,8 @@ double camsrc_fps(const camsrc_t *c)
 
 double camsrc_first_time(const camsrc_t *c, int *epoch)
 {
-    *epoch = c->kind != CAMSRC_Y4M && c->f.t_first_epoch;
-    return c->kind == CAMSRC_Y4M ? 0.0 : c->f.t_first;
+    *epoch = c->kind != CAMSRC_Y4M && (c->f.t_first_epoch || c->creation);
+    return c->kind == CAMSRC_Y4M ? 0.0 : c->creation ? c->f.creation_s + c->f.t_first : c->f.t_first;
 }
 
 void camsrc_close(camsrc_t *c)

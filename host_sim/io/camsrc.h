@@ -17,7 +17,9 @@
  * image list with epoch ns stamps) and the IMU's first sample time is too
  * (>= 1e9 s, i.e. after 2001-09-09): then every frame is at its absolute
  * time, t0 ignored. The choice is made at the first camsrc_peek(), from
- * the time the caller passes (the first IMU sample's).
+ * the time the caller passes (the first IMU sample's). A container (MP4, MKV)
+ * whose creation_time tag is an epoch time counts as absolute too: frame i
+ * at creation_time + its presentation time (video_ff.h has_creation).
  *
  * Use: camsrc_peek() tells the next frame's time without starting it; when
  * the frame is due, camsrc_begin() starts it and camsrc_read_row() gives
@@ -48,6 +50,7 @@ typedef struct {
     camsrc_clock_t clock;
     int aligned;        /* 1 once the clock is chosen (first peek) */
     int absolute;       /* 1: frames at their absolute times */
+    int creation;       /* 1: ... from the container's creation_time */
     long next;          /* index of the next frame to start */
     long used;          /* frames started */
     int pending;        /* FF: next frame decoded, not started */
@@ -56,6 +59,7 @@ typedef struct {
     double first_t;     /* time of frame 0, s, once started */
     int imu_epoch;      /* 1: the IMU's time 0 is imu_epoch_s (epoch s) */
     double imu_epoch_s;
+    double offset;      /* s: added to every frame time (camsrc_set_offset) */
     int on;
 } camsrc_t;
 
@@ -79,6 +83,11 @@ int camsrc_peek(camsrc_t *c, double imu_t, double *t, char *err, size_t errlen);
  * sample time. */
 void camsrc_set_imu_epoch(camsrc_t *c, double epoch_s);
 
+/* Add offset_s to every frame time, on top of the clock chosen (the
+ * correction of msisim --video-sync, docs/msisim.md "Video sync"). Call
+ * before the first camsrc_peek(). */
+void camsrc_set_offset(camsrc_t *c, double offset_s);
+
 /* Start the frame camsrc_peek() told of: 1, 0 at the end, -1 with err. */
 int camsrc_begin(camsrc_t *c, char *err, size_t errlen);
 
@@ -89,7 +98,8 @@ int camsrc_read_row(camsrc_t *c, uint8_t *row, char *err, size_t errlen);
 double camsrc_fps(const camsrc_t *c);
 
 /* The video's first time as the input states it and whether it is epoch
- * seconds (Y4M and containers: 0). */
+ * seconds (Y4M and containers: 0; a container placed by its creation_time:
+ * creation_time + frame 0's time stamp, epoch). */
 double camsrc_first_time(const camsrc_t *c, int *epoch);
 
 void camsrc_close(camsrc_t *c);

@@ -19,6 +19,44 @@
 #define LIMIT_DIM 16384
 #define LIST_LINE_MAX 4096
 #define NS_EPOCH_MIN 1000000000000000000LL /* 2001-09-09 in ns since the epoch */
+#define EPOCH_S_MIN 1e9 /* the same in s */
+
+/* Days from 1970-01-01 to y-m-d (proleptic Gregorian; m 1..12). */
+static long days_from_civil(long y, int m, int d)
+{
+    long era, yoe, doy, doe;
+    y -= m <= 2;
+    era = (y >= 0 ? y : y - 399) / 400;
+    yoe = y - era * 400;
+    doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+    doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    return era * 146097 + doe - 719468;
+}
+
+int video_ff_parse_utc(const char *s, double *t)
+{
+    int y, mo, d, h, mi, sec, n = 0;
+    double frac = 0, scale = 0.1;
+    if (sscanf(s, "%4d-%2d-%2d%*1[T ]%2d:%2d:%2d%n", &y, &mo, &d, &h, &mi, &sec, &n) != 6 ||
+        n != 19 || mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 60) {
+        return -1;
+    }
+    s += n;
+    if (*s == '.') {
+        for (s++; *s >= '0' && *s <= '9'; s++) {
+            frac += (*s - '0') * scale;
+            scale *= 0.1;
+        }
+    }
+    if (*s == 'Z') {
+        s++;
+    }
+    if (*s) {
+        return -1; /* a zone offset or anything else: not read */
+    }
+    *t = (double)days_from_civil(y, mo, d) * 86400.0 + h * 3600.0 + mi * 60.0 + sec + frac;
+    return 0;
+}
 
 /* One opened input: a container, or one image of a list. */
 typedef struct {
@@ -28,6 +66,7 @@ typedef struct {
     int idx;          /* the video stream */
     int flushing;     /* demuxer at its end, decoder being drained */
     AVRational tb;    /* the stream's time base */
+    AVIOContext *io;  /* "-": our reader over stdin's FILE (else NULL) */
 } ff_in_t;
 
 struct video_ff_priv {
@@ -92,8 +131,22 @@ static void in_close(ff_in_t *in)
     av_packet_free(&in->pkt);
     avcodec_free_context(&in->dec);
     avformat_close_input(&in->fmt);
+    if (in->io) { /* a custom context is the caller's to free */
+        av_freep(&in->io->buffer);
+        avio_context_free(&in->io);
+    }
     memset(in, 0, sizeof *in);
 }
+
+/* Standard input through its FILE, not fd 0: bytes the caller already
+ * looked at (camsrc's ungetc) are read first. */
+static int read_stdin(void *opaque, uint8_t *buf, int size)
+{
+    size_t n = fread(buf, 1, (size_t)size, (FILE *)opaque);
+    return n > 0 ? (int)n : AVERROR_EOF;
+}
+
+#define STDIN_BUF 65536
 
 /* Open path's best video stream and its decoder. 0, or -1 with a message
  * (without the file name) in msg. */
@@ -105,6 +158,23 @@ static int in_open(ff_in_t *in, const char *path, char *msg, size_t n)
     int r;
 
     memset(in, 0, sizeof *in);
+    if (!strcmp(path, "-")) { /* a stream on stdin: no seeking */
+        uint8_t *buf = av_malloc(STDIN_BUF);
+        in->fmt = avformat_alloc_context();
+        in->io = buf ? avio_alloc_context(buf, STDIN_BUF, 0, stdin, read_stdin, NULL, NULL) : NULL;
+        if (!in->fmt || !in->io) {
+            if (!in->io) {
+                av_free(buf);
+            }
+            avformat_free_context(in->fmt);
+            in->fmt = NULL;
+            in_close(in);
+            snprintf(msg, n, "out of memory");
+            return -1;
+        }
+        in->fmt->pb = in->io;
+        path = "pipe:";
+    }
     r = avformat_open_input(&in->fmt, path, NULL, NULL);
     if (r < 0) {
         ff_msg(r, e, sizeof e);
@@ -113,6 +183,7 @@ static int in_open(ff_in_t *in, const char *path, char *msg, size_t n)
         } else {
             snprintf(msg, n, "not a video FFmpeg can read: %s", e);
         }
+        in_close(in); /* the stdin reader */
         return -1;
     }
     r = avformat_find_stream_info(in->fmt, NULL);
@@ -278,7 +349,7 @@ static int priv_new(video_ff_t *v, const char *path, const video_ff_opts_t *o, c
     video_ff_opts_t d;
     memset(v, 0, sizeof *v);
     v->frame = -1;
-    snprintf(v->name, sizeof v->name, "%s", path);
+    snprintf(v->name, sizeof v->name, "%s", strcmp(path, "-") ? path : "<stdin>");
     if (!o) {
         video_ff_opts_default(&d);
         o = &d;
@@ -329,6 +400,10 @@ static int frame_pts(video_ff_t *v, long i, int64_t *pts, char *err, size_t errl
 int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, char *err,
                   size_t errlen)
 {
+    /* a pipe cannot seek back to an index at the end (a plain MP4's moov) */
+    const char *hint = strcmp(path, "-") ? "" : " (standard input cannot seek: an MP4 needs "
+                                                 "its index first, ffmpeg -movflags +faststart "
+                                                 "or -f matroska/mpegts, or give the file)";
     struct video_ff_priv *p;
     char msg[512];
     int r, averr = 0;
@@ -338,7 +413,7 @@ int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, cha
     }
     p = v->p;
     if (in_open(&p->in, path, msg, sizeof msg) != 0) {
-        fail_at(v, err, errlen, v->name, "%s", msg);
+        fail_at(v, err, errlen, v->name, "%s%s", msg, hint);
         video_ff_close(v);
         return -1;
     }
@@ -348,10 +423,10 @@ int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, cha
     r = in_decode(&p->in, p->fr, &averr);
     if (r <= 0) {
         if (r == 0) {
-            fail_at(v, err, errlen, v->name, "no frames");
+            fail_at(v, err, errlen, v->name, "no frames%s", hint);
         } else {
             ff_msg(averr, msg, sizeof msg);
-            fail_at(v, err, errlen, v->name, "frame 0: cannot decode: %s", msg);
+            fail_at(v, err, errlen, v->name, "frame 0: cannot decode: %s%s", msg, hint);
         }
         video_ff_close(v);
         return -1;
@@ -362,6 +437,17 @@ int video_ff_open(video_ff_t *v, const char *path, const video_ff_opts_t *o, cha
     }
     p->have_pre = 1;
     v->t_first = (double)p->pts0 * av_q2d(p->in.tb);
+    {
+        const AVDictionaryEntry *e = av_dict_get(p->in.fmt->metadata, "creation_time", NULL, 0);
+        if (!e) {
+            e = av_dict_get(p->in.fmt->streams[p->in.idx]->metadata, "creation_time", NULL, 0);
+        }
+        if (e && video_ff_parse_utc(e->value, &v->creation_s) == 0 &&
+            v->creation_s >= EPOCH_S_MIN) {
+            v->has_creation = 1;
+            snprintf(v->creation, sizeof v->creation, "%s", e->value);
+        }
+    }
     return 0;
 }
 
