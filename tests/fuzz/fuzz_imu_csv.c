@@ -138,9 +138,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             opt(&o, "imu-col", fusion_cols[i], errlen);
         }
         break;
-    case 2: /* ax's name for t: a duplicate, refused by imu_csv_open */
+    case 2: /* ax's name for t: a duplicate, refused by imu_csv_open, unless
+             * the preset has no accelerometer columns (a Sensor Logger
+             * gyroscope file), where "ax" is just a column name for t */
         opt(&o, "imu-col", "t = ax", errlen);
-        bad_opt = 1;
+        bad_opt = !(o.cols_absent & 0x02u);
         break;
     case 3: opt(&o, "imu-col", colv, errlen); break;
     default: break;
