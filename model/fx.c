@@ -35,32 +35,53 @@ uint32_t fx_isqrt64(uint64_t x)
     return (uint32_t)root;
 }
 
-/* floor(16 sqrt(t)) for t = 64..255: the first estimate of fx_isqrt32. */
-static const uint8_t fx_sqrt_tab[192] = {
-    128, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142,
-    143, 144, 144, 145, 146, 147, 148, 149, 150, 150, 151, 152, 153, 154, 155, 155,
-    156, 157, 158, 159, 160, 160, 161, 162, 163, 163, 164, 165, 166, 167, 167, 168,
-    169, 170, 170, 171, 172, 173, 173, 174, 175, 176, 176, 177, 178, 178, 179, 180,
-    181, 181, 182, 183, 183, 184, 185, 185, 186, 187, 187, 188, 189, 189, 190, 191,
-    192, 192, 193, 193, 194, 195, 195, 196, 197, 197, 198, 199, 199, 200, 201, 201,
-    202, 203, 203, 204, 204, 205, 206, 206, 207, 208, 208, 209, 209, 210, 211, 211,
-    212, 212, 213, 214, 214, 215, 215, 216, 217, 217, 218, 218, 219, 219, 220, 221,
-    221, 222, 222, 223, 224, 224, 225, 225, 226, 226, 227, 227, 228, 229, 229, 230,
-    230, 231, 231, 232, 232, 233, 234, 234, 235, 235, 236, 236, 237, 237, 238, 238,
-    239, 240, 240, 241, 241, 242, 242, 243, 243, 244, 244, 245, 245, 246, 246, 247,
-    247, 248, 248, 249, 249, 250, 250, 251, 251, 252, 252, 253, 253, 254, 254, 255,
+/* round(2^20 sqrt(i)) for i = 64..256: sqrt(i 2^24) in Q.8, the nodes of
+ * fx_isqrt32's interpolation (neighbours differ by 32,800..65,282 < 2^16). */
+static const uint32_t fx_sqrt_tab[193] = {
+    8388608u, 8453890u, 8518672u, 8582964u, 8646779u, 8710126u, 8773016u, 8835458u,
+    8897462u, 8959037u, 9020192u, 9080935u, 9141274u, 9201217u, 9260772u, 9319947u,
+    9378749u, 9437184u, 9495260u, 9552982u, 9610358u, 9667393u, 9724094u, 9780466u,
+    9836515u, 9892246u, 9947665u, 10002778u, 10057588u, 10112101u, 10166322u, 10220255u,
+    10273905u, 10327276u, 10380373u, 10433199u, 10485760u, 10538058u, 10590098u, 10641884u,
+    10693419u, 10744707u, 10795751u, 10846554u, 10897121u, 10947455u, 10997558u, 11047434u,
+    11097085u, 11146516u, 11195728u, 11244725u, 11293509u, 11342084u, 11390451u, 11438614u,
+    11486575u, 11534336u, 11581900u, 11629270u, 11676448u, 11723436u, 11770236u, 11816851u,
+    11863283u, 11909534u, 11955606u, 12001501u, 12047221u, 12092768u, 12138145u, 12183352u,
+    12228392u, 12273267u, 12317979u, 12362529u, 12406919u, 12451150u, 12495225u, 12539145u,
+    12582912u, 12626527u, 12669992u, 12713308u, 12756478u, 12799501u, 12842381u, 12885118u,
+    12927713u, 12970169u, 13012486u, 13054666u, 13096710u, 13138620u, 13180396u, 13222040u,
+    13263554u, 13304938u, 13346194u, 13387322u, 13428325u, 13469203u, 13509957u, 13550588u,
+    13591098u, 13631488u, 13671758u, 13711910u, 13751945u, 13791864u, 13831667u, 13871357u,
+    13910933u, 13950396u, 13989749u, 14028991u, 14068123u, 14107147u, 14146064u, 14184873u,
+    14223577u, 14262176u, 14300670u, 14339061u, 14377350u, 14415537u, 14453623u, 14491609u,
+    14529495u, 14567283u, 14604974u, 14642567u, 14680064u, 14717465u, 14754772u, 14791985u,
+    14829104u, 14866131u, 14903065u, 14939908u, 14976661u, 15013324u, 15049897u, 15086382u,
+    15122778u, 15159087u, 15195310u, 15231446u, 15267497u, 15303463u, 15339344u, 15375142u,
+    15410857u, 15446489u, 15482039u, 15517508u, 15552895u, 15588203u, 15623431u, 15658579u,
+    15693649u, 15728640u, 15763554u, 15798390u, 15833150u, 15867834u, 15902442u, 15936975u,
+    15971434u, 16005818u, 16040128u, 16074366u, 16108530u, 16142622u, 16176643u, 16210592u,
+    16244470u, 16278277u, 16312014u, 16345682u, 16379281u, 16412811u, 16446272u, 16479665u,
+    16512991u, 16546250u, 16579442u, 16612568u, 16645628u, 16678622u, 16711551u, 16744416u,
+    16777216u,
 };
 
-/* round(sqrt(x)) with 32-bit arithmetic: an 8-bit first estimate from the
- * top bits of x (a table), two integer Newton steps r = (r + x / r) / 2,
- * which never fall below floor(sqrt(x)) and land within a few units of it,
- * then the exact floor by r * r > x, then round to nearest as fx_isqrt64
- * (up when x - r^2 > r). Equal to the bit-by-bit method for every x
- * (tests/test_fx.c checks every rounding threshold and random inputs; the
- * 2^32 inputs were compared once exhaustively, docs/performance.md). */
+/* round(sqrt(x)) with 32-bit arithmetic and no division. y = x 4^h in
+ * [2^30, 2^32); sqrt(y) in Q.8 is interpolated linearly between the table
+ * nodes at multiples of 2^24 (i = y >> 24, fraction f = 16 bits of y below
+ * it): sqrt is concave, so the chord lies below it by at most
+ * 2^48 / 8 x max |sqrt''| = 0.25 (at y = 2^30); the node rounding (1/512),
+ * the floor of the product and the 8 bits of y dropped (1/256 each) make
+ * the interpolant E fall short by less than 0.262 and never exceed sqrt(y)
+ * by more than 1/512, so E + 69/256 lies in [sqrt(y), sqrt(y) + 0.273) and
+ * r = floor((E + 69/256) / 2^h) is floor(sqrt(x)) or one above it: one
+ * test r^2 > x gives the floor, then round to nearest as fx_isqrt64 (up
+ * when x - r^2 > r), saturated at 65535. Equal to the bit-by-bit method for
+ * every x (tests/test_fx.c checks every rounding threshold and random
+ * inputs; the 2^32 inputs were compared once exhaustively,
+ * docs/performance.md). */
 uint16_t fx_isqrt32(uint32_t x)
 {
-    uint32_t r;
+    uint32_t y, i, e, r;
     int s;
     if (x == 0) {
         return 0;
@@ -71,16 +92,14 @@ uint16_t fx_isqrt32(uint32_t x)
     for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
     }
 #endif
-    /* sqrt(x << s) ~ 16 sqrt(t) 2^8, t = top 8 bits; >= 1 */
-    r = ((uint32_t)fx_sqrt_tab[((x << s) >> 24) - 64] << 8) >> (s / 2);
-    r = (r + x / r) >> 1;
-    r = (r + x / r) >> 1;
+    y = x << s;
+    i = (y >> 24) - 64;
+    e = fx_sqrt_tab[i] + (((fx_sqrt_tab[i + 1] - fx_sqrt_tab[i]) * ((y >> 8) & 0xFFFFu)) >> 16) + 69u;
+    r = e >> (8 + s / 2);
     if (r > 65535u) {
         r = 65535u;
     }
-    while (r * r > x) {
-        r--;
-    }
+    r -= r * r > x;
     if (x - r * r > r && r < 65535u) {
         r++;
     }

@@ -199,11 +199,15 @@ static int m_shift(int k)
     return s;
 }
 
-static uint32_t mag(const vvp_t *v, uint64_t m2)
+/* The square-root argument m2 2^s of a 64-bit m2 (any k). */
+static inline uint32_t m_arg64(const vvp_t *v, uint64_t m2)
 {
-    uint64_t x = v->m_shift >= 0 ? m2 << v->m_shift : m2 >> -v->m_shift;
-    return fx_isqrt32((uint32_t)x);
+    return (uint32_t)((m2 << v->m_sl) >> v->m_sr);
 }
+
+/* k <= VVP_K32: m2 <= 2 (1020 k^2)^2 < 2^32, so gx^2 + gr^2 and its shifted
+ * square-root argument stay in 32 bits; k = 7, 8 take the 64-bit path. */
+#define VVP_K32 6
 
 void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
 {
@@ -215,6 +219,7 @@ void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
 
 int vvp_init(vvp_t *v, const vvp_config_t *c)
 {
+    int s;
     if (c->k < 1 || c->k > VVP_MAX_K || c->width > VVP_MAX_W ||
         c->height > VVP_MAX_H || c->width / c->k < 3 || c->height / c->k < 3 ||
         (c->border != VVP_BORDER_INTERIOR && c->border != VVP_BORDER_REFLECT101)) {
@@ -224,7 +229,9 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
     v->c.height = c->height;
     v->c.k = c->k;
     v->c.border = c->border;
-    v->m_shift = (int8_t)m_shift(c->k);
+    s = m_shift(c->k);
+    v->m_sl = (uint8_t)(s > 0 ? s : 0);
+    v->m_sr = (uint8_t)(s < 0 ? -s : 0);
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
     v->in_frame = 0;
@@ -236,9 +243,8 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
 int vvp_frame_begin(vvp_t *v)
 {
     int j;
-    for (j = 0; j < VVP_NB; j++) {
-        v->sum[j] = 0;
-        v->cnt[j] = 0;
+    for (j = 0; j < VVP_NB + 2; j++) {
+        v->hist[j] = 0;
     }
     v->m2min = UINT64_MAX;
     v->m2max = 0;
@@ -248,64 +254,94 @@ int vvp_frame_begin(vvp_t *v)
     return VVP_OK;
 }
 
-/* theta(gx, gr) >= boundary j, exactly. First in 32 bits with the Q.14
- * table: its rounding moves the test by at most (|gx| + |gr|) / 2 (|gx|,
- * |gr| < 2^16, so nothing overflows); only inside that margin does the
- * exact Q.44 test decide. */
-static int ge(int32_t gx, int32_t gr, int j)
+/* theta(gx, gr) >= boundary j, exactly (gx > 0): the Q.44 test. */
+static int ge_exact(int32_t gx, int32_t gr, int j)
+{
+    return (int64_t)gx * vvp_bcos[j] - (int64_t)gr * vvp_bsin[j] >= 0;
+}
+
+/* theta(gx, gr) >= boundary j, exactly (gx > 0). First in 32 bits with the
+ * Q.14 table: its rounding (at most 1/2 per coefficient) moves the test by
+ * at most (gx + |gr|) / 2 < tol = gx + |gr| (>= 1 for gx > 0; |gx|, |gr| <
+ * 2^16, so nothing overflows); only inside that margin does the exact Q.44
+ * test decide. */
+static inline int ge(int32_t gx, int32_t gr, int j)
 {
     int32_t d = gx * (int32_t)vvp_bcos14[j] - gr * (int32_t)vvp_bsin14[j];
-    int32_t tol = ((gx < 0 ? -gx : gx) + (gr < 0 ? -gr : gr)) / 2 + 1;
+    int32_t tol = gx + (gr < 0 ? -gr : gr);
     if (d > tol) {
         return 1;
     }
     if (d < -tol) {
         return 0;
     }
-    return (int64_t)gx * vvp_bcos[j] - (int64_t)gr * vvp_bsin[j] >= 0;
+    return ge_exact(gx, gr, j);
 }
 
-/* Bin 0..VVP_NB-1 of a folded gradient (gx > 0, or gx = 0 and gr >= 0),
- * or -1 outside [b_0, b_NB) (a zero gradient included): the cell's
- * candidate j or the bin below it, decided by one exact test. The cells at
- * the ends of the table hold the range's own boundaries: cell 452 meets
- * b_0 (candidate 0, below it -1: out), cell -453 meets b_NB (candidate NB:
- * out, below it NB - 1); cells beyond them are out altogether. */
-static int bin_of(int32_t gx, int32_t gr)
+/* Cell of a folded gradient (gx > 0, or gx = 0 and gr >= 0): with
+ * n = 256 gr + 453 gx, the gradient lies in cells -453..452 of the
+ * cotangent table (q = floor(256 gr / gx) = floor(n / gx) - 453) iff
+ * 0 <= n < 906 gx: one multiply-compare decides "outside" before any
+ * division, and a zero gradient or gx = 0 is outside (906 gx = 0). Returns
+ * the table index q + 453 = floor(n / gx), or -1 outside. |gr|, gx < 2^16:
+ * |n| < 2^26. */
+static inline int cell_of(int32_t gx, int32_t gr)
 {
-    int32_t n, q;
-    int j;
-    if (gx == 0) {
-        return -1; /* theta = 0 (gr > 0), or no direction */
-    }
-    n = gr * 256; /* |gr| < 2^16: no overflow */
-    q = n >= 0 ? n / gx : -((-n + gx - 1) / gx); /* floor(n / gx) */
-    if (q < VVP_Q_MIN || q > VVP_Q_MAX) {
+    uint32_t n = (uint32_t)(gr * 256 + 453 * gx);
+    if (n >= (uint32_t)(906 * gx)) {
         return -1;
     }
-    j = vvp_qbin[q - VVP_Q_MIN];
-    if (!ge(gx, gr, j)) {
-        j--;
-    }
-    return j < VVP_NB ? j : -1;
+    return (int)(n / (uint32_t)gx);
+}
+
+/* Bin -1..VVP_NB of a folded gradient inside the table's cells: the cell's
+ * candidate j or the bin below it, decided by one exact test. The cells at
+ * the ends of the table hold the range's own boundaries: cell 452 meets
+ * b_0 (candidate 0, below it -1: outside), cell -453 meets b_NB (candidate
+ * NB: outside, below it NB - 1); -1 and NB are the histogram's two
+ * discarded slots. */
+static inline int bin_in_cell(int32_t gx, int32_t gr, int cell)
+{
+    int j = vvp_qbin[cell];
+    return ge(gx, gr, j) ? j : j - 1;
 }
 
 int vvp_bin(int32_t gx, int32_t gr)
 {
-    int j;
+    int j, cell;
     if (gx < 0 || (gx == 0 && gr < 0)) {
         gx = -gx;
         gr = -gr;
     }
-    j = bin_of(gx, gr);
-    return j < 0 ? -1 : VVP_BIN_LO + j;
+    cell = cell_of(gx, gr);
+    if (cell < 0) {
+        return -1; /* no direction, or outside [29.5, 150.5) */
+    }
+    j = bin_in_cell(gx, gr, cell);
+    return j < 0 || j >= VVP_NB ? -1 : VVP_BIN_LO + j;
 }
 
+/* One histogram entry: count in bits 40.., sum of M (< 2^16 each, at most
+ * 1920 x 1080 < 2^21 pixels: < 2^37) below. */
+#define HIST_ONE ((uint64_t)1 << 40)
+#define HIST_M(h) ((h) & (HIST_ONE - 1))
+#define HIST_N(h) ((h) >> 40)
+
+/* A folded gradient and its square-root argument x = m2 2^s: bin and
+ * magnitude into the histogram if its angle is in [29.5, 150.5). */
+static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
+{
+    int cell = cell_of(gx, gr);
+    if (cell >= 0) {
+        v->hist[bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
+    }
+}
+
+/* One pixel, unfolded, any k (the border columns and k > VVP_K32). */
 static void pixel(vvp_t *v, int32_t gx, int32_t gr)
 {
     uint64_t m2;
-    int lo;
-    if (gx < 0 || (gx == 0 && gr < 0)) { /* fold to [0, 180) */
+    if (gx < 0) { /* fold to [0, 180) (gx = 0 is outside either way) */
         gx = -gx;
         gr = -gr;
     }
@@ -316,12 +352,51 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
     if (m2 > v->m2max) {
         v->m2max = m2;
     }
-    lo = bin_of(gx, gr);
-    if (lo < 0) {
-        return; /* no direction, or outside [29.5, 150.5) */
+    add_pixel(v, gx, gr, m_arg64(v, m2));
+}
+
+/* Sobel of column c of decimated rows a (above), m (middle), b (below)
+ * with neighbour columns l and r. */
+#define SOBEL_GX(a, m, b, l, r) \
+    (((int32_t)(a)[r] + 2 * (int32_t)(m)[r] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(m)[l] + (b)[l]))
+#define SOBEL_GR(a, b, l, c, r) \
+    (((int32_t)(b)[l] + 2 * (int32_t)(b)[c] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(a)[c] + (a)[r]))
+
+/* The interior columns 1..w-2 at k <= VVP_K32 in two passes: gradients,
+ * folding, m2 and its minimum and maximum in simple loops over the row
+ * that a compiler vectorises; then the binning, pixel by pixel. */
+static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                            const uint16_t *b)
+{
+    const int w = v->wd;
+    const unsigned sl = v->m_sl, sr = v->m_sr;
+    int32_t *gx = v->gx, *gr = v->gr;
+    uint32_t *m2 = v->m2;
+    uint32_t mn = UINT32_MAX, mx = 0;
+    int c;
+    for (c = 1; c < w - 1; c++) {
+        int32_t x = SOBEL_GX(a, m, b, c - 1, c + 1);
+        int32_t y = SOBEL_GR(a, b, c - 1, c, c + 1);
+        int32_t s = -(int32_t)(x < 0); /* fold: gx >= 0 */
+        uint32_t q;
+        x = (x ^ s) - s;
+        y = (y ^ s) - s;
+        q = (uint32_t)x * (uint32_t)x + (uint32_t)y * (uint32_t)y;
+        gx[c] = x;
+        gr[c] = y;
+        m2[c] = q;
+        mn = q < mn ? q : mn;
+        mx = q > mx ? q : mx;
     }
-    v->sum[lo] += mag(v, m2);
-    v->cnt[lo]++;
+    if (mn < v->m2min) {
+        v->m2min = mn;
+    }
+    if (mx > v->m2max) {
+        v->m2max = mx;
+    }
+    for (c = 1; c < w - 1; c++) {
+        add_pixel(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+    }
 }
 
 /* Sobel on decimated rows a (above), m (middle), b (below). */
@@ -329,19 +404,19 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
                      const uint16_t *b)
 {
     const int w = v->wd;
-    int c, c0 = 1, c1 = w - 2;
-    if (v->c.border == VVP_BORDER_REFLECT101) {
-        c0 = 0;
-        c1 = w - 1;
+    int c;
+    if (v->c.border == VVP_BORDER_REFLECT101) { /* column 0: l = r = 1 */
+        pixel(v, 0, SOBEL_GR(a, b, 1, 0, 1));
     }
-    for (c = c0; c <= c1; c++) {
-        int l = c == 0 ? 1 : c - 1;           /* reflect-101 at the edges */
-        int r = c == w - 1 ? w - 2 : c + 1;
-        int32_t gx = ((int32_t)a[r] + 2 * (int32_t)m[r] + b[r]) -
-                     ((int32_t)a[l] + 2 * (int32_t)m[l] + b[l]);
-        int32_t gr = ((int32_t)b[l] + 2 * (int32_t)b[c] + b[r]) -
-                     ((int32_t)a[l] + 2 * (int32_t)a[c] + a[r]);
-        pixel(v, gx, gr);
+    if (v->c.k <= VVP_K32) {
+        grad_interior32(v, a, m, b);
+    } else {
+        for (c = 1; c < w - 1; c++) {
+            pixel(v, SOBEL_GX(a, m, b, c - 1, c + 1), SOBEL_GR(a, b, c - 1, c, c + 1));
+        }
+    }
+    if (v->c.border == VVP_BORDER_REFLECT101) { /* column w-1: l = r = w-2 */
+        pixel(v, 0, SOBEL_GR(a, b, w - 2, w - 1, w - 2));
     }
 }
 
@@ -393,9 +468,10 @@ static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
     if (v->m2max <= v->m2min) {
         return 0;
     }
-    mmin = mag(v, v->m2min);
+    mmin = fx_isqrt32(m_arg64(v, v->m2min));
     for (j = 0; j < VVP_NB; j++) {
-        w = v->sum[j] - (uint64_t)v->cnt[j] * mmin;
+        uint64_t h = v->hist[j + 1];
+        w = HIST_M(h) - HIST_N(h) * mmin;
         /* three heaviest; equal weights: the smaller angle first
          * (bins are scanned by increasing angle; an equal weight never
          * displaces an earlier bin) */

@@ -71,15 +71,21 @@ typedef struct {
 typedef struct {
     vvp_config_t c;
     uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
-    int8_t m_shift;              /* m2 shift before the square root (vvp.c) */
+    uint8_t m_sl, m_sr;          /* m2 shift left / right before the square
+                                    root (vvp.c m_shift) */
     uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
     uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
+    /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
+     * gx^2 + gr^2, between the two passes of vvp.c's grad_interior32 */
+    int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
+    uint32_t m2[VVP_MAX_W];
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */
     uint8_t in_frame;
     /* histogram of the frame in progress (bins 30..150) */
-    uint64_t sum[VVP_NB];        /* sum of M (Q.14) per bin */
-    uint32_t cnt[VVP_NB];        /* pixels per bin */
+    uint64_t hist[VVP_NB + 2];   /* bin j in hist[j + 1]: pixels << 40 +
+                                    sum of M (Q(s/2), < 2^16 each); slots 0
+                                    and VVP_NB + 1 are discarded */
     uint64_t m2min, m2max;       /* min/max of gx^2 + gr^2 over the region */
     int32_t theta;               /* Q9.22 deg: last output, 90 at start */
     uint32_t frames;

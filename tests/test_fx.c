@@ -74,10 +74,12 @@ static void test_isqrt(void)
     CHECK(fx_isqrt64(UINT64_MAX) == UINT32_MAX, "isqrt(max)");
 }
 
-/* fx_isqrt32 (table, Newton, exact correction) = round(sqrt(x)) capped at
- * 65535, i.e. the bit-by-bit fx_isqrt64: at both sides of every place the
- * result changes (x = k^2 + k and k^2 + k + 1 for every k), at every
- * square, at 2^32 - 1, and on 2,000,000 random inputs. */
+/* fx_isqrt32 (interpolated table, one exact correction) = round(sqrt(x))
+ * capped at 65535, i.e. the bit-by-bit fx_isqrt64: at both sides of every
+ * place the result changes (x = k^2 + k and k^2 + k + 1 for every k), at
+ * every square, around every interpolation node (i 2^24 for every shift:
+ * where the chord's error is largest, in the middle between two nodes, and
+ * at the nodes), at 2^32 - 1, and on 2,000,000 random inputs. */
 static void test_isqrt32(void)
 {
     long bad = 0, n = 0;
@@ -98,6 +100,21 @@ static void test_isqrt32(void)
                     continue;
                 }
                 if (fx_isqrt32((uint32_t)x) != ISQ_REF(x)) {
+                    bad++;
+                }
+            }
+        }
+    }
+    for (k = 64; k <= 256; k++) {
+        int s;
+        for (s = 0; s <= 30; s += 2) {
+            for (d = 0; d < 512; d++, n += 2) {
+                uint64_t node = ((uint64_t)k << 24) >> s, mid = (((uint64_t)k << 24) + ((uint64_t)1 << 23)) >> s;
+                uint64_t x = node + d - 256, y = mid + d - 256;
+                if (x <= UINT32_MAX && fx_isqrt32((uint32_t)x) != ISQ_REF(x)) {
+                    bad++;
+                }
+                if (y <= UINT32_MAX && fx_isqrt32((uint32_t)y) != ISQ_REF(y)) {
                     bad++;
                 }
             }
