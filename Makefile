@@ -51,6 +51,11 @@ LDFLAGS_host =
 # (--as-needed: only binaries that use the reader depend on them)
 FFMPEG_LIBS  := -Wl,--as-needed -lavformat -lavcodec -lswscale -lavutil -Wl,--no-as-needed
 LDLIBS_host  = $(FFMPEG_LIBS)
+# the model's objects of the host flavour at -O3: the VVP's row loops
+# (model/vvp.c) are written for gcc's vectoriser, which -O2 leaves out; the
+# code is integer-only, so the results are the same bits (tests/test_vvp_fast.c,
+# the parity tests and golden.sh compare them)
+build/host/obj/model/%.o: CFLAGS_host += -O3
 CC_asan      = $(CC)
 CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE)
 LDFLAGS_asan = $(SANITIZE)

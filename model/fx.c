@@ -37,7 +37,7 @@ uint32_t fx_isqrt64(uint64_t x)
 
 /* round(2^20 sqrt(i)) for i = 64..256: sqrt(i 2^24) in Q.8, the nodes of
  * fx_isqrt32's interpolation (neighbours differ by 32,800..65,282 < 2^16). */
-static const uint32_t fx_sqrt_tab[193] = {
+const uint32_t fx_sqrt_tab[193] = {
     8388608u, 8453890u, 8518672u, 8582964u, 8646779u, 8710126u, 8773016u, 8835458u,
     8897462u, 8959037u, 9020192u, 9080935u, 9141274u, 9201217u, 9260772u, 9319947u,
     9378749u, 9437184u, 9495260u, 9552982u, 9610358u, 9667393u, 9724094u, 9780466u,
@@ -64,47 +64,6 @@ static const uint32_t fx_sqrt_tab[193] = {
     16512991u, 16546250u, 16579442u, 16612568u, 16645628u, 16678622u, 16711551u, 16744416u,
     16777216u,
 };
-
-/* round(sqrt(x)) with 32-bit arithmetic and no division. y = x 4^h in
- * [2^30, 2^32); sqrt(y) in Q.8 is interpolated linearly between the table
- * nodes at multiples of 2^24 (i = y >> 24, fraction f = 16 bits of y below
- * it): sqrt is concave, so the chord lies below it by at most
- * 2^48 / 8 x max |sqrt''| = 0.25 (at y = 2^30); the node rounding (1/512),
- * the floor of the product and the 8 bits of y dropped (1/256 each) make
- * the interpolant E fall short by less than 0.262 and never exceed sqrt(y)
- * by more than 1/512, so E + 69/256 lies in [sqrt(y), sqrt(y) + 0.273) and
- * r = floor((E + 69/256) / 2^h) is floor(sqrt(x)) or one above it: one
- * test r^2 > x gives the floor, then round to nearest as fx_isqrt64 (up
- * when x - r^2 > r), saturated at 65535. Equal to the bit-by-bit method for
- * every x (tests/test_fx.c checks every rounding threshold and random
- * inputs; the 2^32 inputs were compared once exhaustively,
- * docs/performance.md). */
-uint16_t fx_isqrt32(uint32_t x)
-{
-    uint32_t y, i, e, r;
-    int s;
-    if (x == 0) {
-        return 0;
-    }
-#if defined(__GNUC__)
-    s = __builtin_clz(x) & ~1; /* even shift: x << s in [2^30, 2^32) */
-#else
-    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
-    }
-#endif
-    y = x << s;
-    i = (y >> 24) - 64;
-    e = fx_sqrt_tab[i] + (((fx_sqrt_tab[i + 1] - fx_sqrt_tab[i]) * ((y >> 8) & 0xFFFFu)) >> 16) + 69u;
-    r = e >> (8 + s / 2);
-    if (r > 65535u) {
-        r = 65535u;
-    }
-    r -= r * r > x;
-    if (x - r * r > r && r < 65535u) {
-        r++;
-    }
-    return (uint16_t)r;
-}
 
 #define CORDIC_N 30
 

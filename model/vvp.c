@@ -232,6 +232,13 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
     s = m_shift(c->k);
     v->m_sl = (uint8_t)(s > 0 ? s : 0);
     v->m_sr = (uint8_t)(s < 0 ? -s : 0);
+    if (c->k <= VVP_RECIP_K) {
+        uint32_t g;
+        v->recip[0] = 0;
+        for (g = 1; g <= VVP_RECIP_MAX; g++) {
+            v->recip[g] = UINT32_MAX / g;
+        }
+    }
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
     v->in_frame = 0;
@@ -269,13 +276,12 @@ static inline int ge(int32_t gx, int32_t gr, int j)
 {
     int32_t d = gx * (int32_t)vvp_bcos14[j] - gr * (int32_t)vvp_bsin14[j];
     int32_t tol = gx + (gr < 0 ? -gr : gr);
-    if (d > tol) {
-        return 1;
+    /* one rarely taken branch: the answer itself goes either way at random
+     * in an image, so it is not a branch */
+    if ((uint32_t)(d + tol) <= 2u * (uint32_t)tol) { /* -tol <= d <= tol */
+        return ge_exact(gx, gr, j);
     }
-    if (d < -tol) {
-        return 0;
-    }
-    return ge_exact(gx, gr, j);
+    return d > tol;
 }
 
 /* Cell of a folded gradient (gx > 0, or gx = 0 and gr >= 0): with
@@ -294,6 +300,21 @@ static inline int cell_of(int32_t gx, int32_t gr)
     return (int)(n / (uint32_t)gx);
 }
 
+/* cell_of() without the division, for gx <= VVP_RECIP_MAX: R = floor((2^32
+ * - 1) / gx) lies in (2^32 / gx - 2, 2^32 / gx], so with n < 906 gx < 2^22,
+ * floor(n R / 2^32) is floor(n / gx) or one below it (the error is under
+ * 2n / 2^32 < 2^-9), and one multiply-compare fixes it. */
+static inline int cell_recip(const uint32_t *recip, int32_t gx, int32_t gr)
+{
+    uint32_t n = (uint32_t)(gr * 256 + 453 * gx), q;
+    if (n >= (uint32_t)(906 * gx)) {
+        return -1;
+    }
+    q = (uint32_t)(((uint64_t)n * recip[gx]) >> 32);
+    q += (q + 1) * (uint32_t)gx <= n;
+    return (int)q;
+}
+
 /* Bin -1..VVP_NB of a folded gradient inside the table's cells: the cell's
  * candidate j or the bin below it, decided by one exact test. The cells at
  * the ends of the table hold the range's own boundaries: cell 452 meets
@@ -303,7 +324,7 @@ static inline int cell_of(int32_t gx, int32_t gr)
 static inline int bin_in_cell(int32_t gx, int32_t gr, int cell)
 {
     int j = vvp_qbin[cell];
-    return ge(gx, gr, j) ? j : j - 1;
+    return j - 1 + ge(gx, gr, j);
 }
 
 int vvp_bin(int32_t gx, int32_t gr)
@@ -332,6 +353,15 @@ int vvp_bin(int32_t gx, int32_t gr)
 static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
 {
     int cell = cell_of(gx, gr);
+    if (cell >= 0) {
+        v->hist[bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
+    }
+}
+
+/* add_pixel() with cell_recip(). */
+static inline void add_pixel_recip(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
+{
+    int cell = cell_recip(v->recip, gx, gr);
     if (cell >= 0) {
         v->hist[bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
     }
@@ -394,8 +424,14 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
     if (mx > v->m2max) {
         v->m2max = mx;
     }
-    for (c = 1; c < w - 1; c++) {
-        add_pixel(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+    if (v->c.k <= VVP_RECIP_K) {
+        for (c = 1; c < w - 1; c++) {
+            add_pixel_recip(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+        }
+    } else {
+        for (c = 1; c < w - 1; c++) {
+            add_pixel(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+        }
     }
 }
 
@@ -422,28 +458,56 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
 
 #define RING(v, r) ((v)->ring[(r) % 3])
 
+/* The k x k block sums of one input row added into dst (first row of a
+ * block: stored), in loops per k that a compiler vectorises for k = 1, 2. */
+static void decimate_row(uint16_t *dst, const uint8_t *row, int w, int k, int first)
+{
+    int c, i;
+    if (k == 1) {
+        for (c = 0; c < w; c++) {
+            dst[c] = row[c]; /* k = 1 blocks are single rows */
+        }
+    } else if (k == 2) {
+        if (first) {
+            for (c = 0; c < w; c++) {
+                dst[c] = (uint16_t)(row[2 * c] + row[2 * c + 1]);
+            }
+        } else {
+            for (c = 0; c < w; c++) {
+                dst[c] = (uint16_t)(dst[c] + row[2 * c] + row[2 * c + 1]);
+            }
+        }
+    } else {
+        for (c = 0; c < w; c++) {
+            const uint8_t *p = row + c * k;
+            uint16_t s = first ? 0 : dst[c];
+            for (i = 0; i < k; i++) {
+                s = (uint16_t)(s + p[i]);
+            }
+            dst[c] = s;
+        }
+    }
+}
+
 int vvp_row(vvp_t *v, const uint8_t *row)
 {
     const int k = v->c.k, w = v->wd;
-    int c, i, first;
     if (!v->in_frame || v->in_rows >= v->c.height) {
         return VVP_ESEQ;
     }
     if (v->d_rows < v->hd) { /* rows past k * hd are not used */
-        first = v->in_rows % k == 0;
-        for (c = 0; c < w; c++) {
-            const uint8_t *p = row + c * k;
-            uint16_t s = 0;
-            for (i = 0; i < k; i++) {
-                s = (uint16_t)(s + p[i]);
-            }
-            v->acc[c] = first ? s : (uint16_t)(v->acc[c] + s);
-        }
-        if (v->in_rows % k == k - 1) { /* block row complete */
-            uint16_t *dst = RING(v, v->d_rows);
+        const int first = v->in_rows % k == 0, last = v->in_rows % k == k - 1;
+        /* a block row builds up in acc and its last input row lands in
+         * the ring (k = 1: straight there) */
+        uint16_t *dst = last ? RING(v, v->d_rows) : v->acc;
+        if (last && !first) {
+            int c;
             for (c = 0; c < w; c++) {
                 dst[c] = v->acc[c];
             }
+        }
+        decimate_row(dst, row, w, k, first);
+        if (last) { /* block row complete */
             v->d_rows++;
             if (v->d_rows >= 3) { /* middle row d_rows - 2 is complete */
                 int r = v->d_rows - 2;

@@ -32,6 +32,11 @@
 #endif
 #define VVP_MAX_K 8
 
+/* Up to k = VVP_RECIP_K, |gx| <= 1020 k^2 = VVP_RECIP_MAX and vvp.c bins
+ * with a table of reciprocals instead of a division. */
+#define VVP_RECIP_K 2
+#define VVP_RECIP_MAX (1020 * VVP_RECIP_K * VVP_RECIP_K)
+
 #define VVP_BIN_LO 30 /* first histogram bin used (deg) */
 #define VVP_BIN_HI 150 /* last histogram bin used (deg) */
 #define VVP_NB (VVP_BIN_HI - VVP_BIN_LO + 1) /* 121 bins */
@@ -79,6 +84,7 @@ typedef struct {
      * gx^2 + gr^2, between the two passes of vvp.c's grad_interior32 */
     int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
     uint32_t m2[VVP_MAX_W];
+    uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */
     uint8_t in_frame;

@@ -2,9 +2,12 @@
  * make bench: ns per frame of the visual-vertical predictor on a rendered
  * 1000x400 room (host_sim/sim/scene.c), integer (model/vvp.c, streamed row by
  * row) and double reference, at k = 1, 2, 4, 8; and ns per decimated pixel.
- * Prints figures; asserts nothing.
+ * Prints figures; asserts nothing. --pgm FILE also writes the rendered frame
+ * (binary PGM), for host_sim/bench/bench_opencv.py to time the OpenCV float
+ * pipeline on the same frame.
  */
 #include <stdio.h>
+#include <string.h>
 #include <time.h>
 
 #include "../ref/vvp_ref.h"
@@ -21,11 +24,11 @@ static vvp_t v;
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts); /* CPU time: the machine may be shared */
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     scene_opts_t o;
     int k;
@@ -35,6 +38,17 @@ int main(void)
     o.height = H;
     o.theta_g = 97;
     scene_render(&o, &img[0][0], W);
+    if (argc == 3 && strcmp(argv[1], "--pgm") == 0) {
+        FILE *f = fopen(argv[2], "wb");
+        if (!f || fprintf(f, "P5\n%d %d\n255\n", W, H) < 0 ||
+            fwrite(img, 1, sizeof img, f) != sizeof img || fclose(f) != 0) {
+            fprintf(stderr, "bench_vvp: cannot write %s\n", argv[2]);
+            return 1;
+        }
+    } else if (argc != 1) {
+        fprintf(stderr, "usage: bench_vvp [--pgm FILE]\n");
+        return 2;
+    }
     printf("bench_vvp: %dx%d rendered room, best of %d frames\n", W, H, REPS);
     printf("  %-3s %14s %18s %16s\n", "k", "fixed ns/frame", "fixed ns/dec.pixel", "double ns/frame");
     for (k = 1; k <= 8; k *= 2) {
