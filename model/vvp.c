@@ -251,7 +251,8 @@ int vvp_frame_begin(vvp_t *v)
 {
     int j;
     for (j = 0; j < VVP_NB + 2; j++) {
-        v->hist[j] = 0;
+        v->hist[0][j] = 0;
+        v->hist[1][j] = 0;
     }
     v->m2min = UINT64_MAX;
     v->m2max = 0;
@@ -354,17 +355,19 @@ static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
 {
     int cell = cell_of(gx, gr);
     if (cell >= 0) {
-        v->hist[bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
+        v->hist[0][bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
     }
 }
 
-/* add_pixel() with cell_recip(). */
-static inline void add_pixel_recip(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
+/* add_pixel() for a gradient inside the cells, with the reciprocal (see
+ * cell_recip): no unpredictable branch. */
+static inline void add_inside_recip(const vvp_t *v, uint64_t *hist, int32_t gx, int32_t gr,
+                                    uint32_t x)
 {
-    int cell = cell_recip(v->recip, gx, gr);
-    if (cell >= 0) {
-        v->hist[bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
-    }
+    uint32_t n = (uint32_t)(gr * 256 + 453 * gx), q;
+    q = (uint32_t)(((uint64_t)n * v->recip[gx]) >> 32);
+    q += (q + 1) * (uint32_t)gx <= n;
+    hist[bin_in_cell(gx, gr, (int)q) + 1] += HIST_ONE + fx_isqrt32(x);
 }
 
 /* One pixel, unfolded, any k (the border columns and k > VVP_K32). */
@@ -425,8 +428,25 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
         v->m2max = mx;
     }
     if (v->c.k <= VVP_RECIP_K) {
+        /* whether a pixel is inside goes either way at random in an image:
+         * list those inside without a branch, then bin them */
+        uint16_t *in = v->idx;
+        int n = 0, i;
         for (c = 1; c < w - 1; c++) {
-            add_pixel_recip(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+            in[n] = (uint16_t)c;
+            n += (uint32_t)(gr[c] * 256 + 453 * gx[c]) < (uint32_t)(906 * gx[c]);
+        }
+        /* neighbours often share a bin: two histograms, taken in turn, so
+         * that one add need not wait for the last */
+        for (i = 0; i + 1 < n; i += 2) {
+            c = in[i];
+            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr);
+            c = in[i + 1];
+            add_inside_recip(v, v->hist[1], gx[c], gr[c], (m2[c] << sl) >> sr);
+        }
+        if (i < n) {
+            c = in[i];
+            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr);
         }
     } else {
         for (c = 1; c < w - 1; c++) {
@@ -534,7 +554,7 @@ static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
     }
     mmin = fx_isqrt32(m_arg64(v, v->m2min));
     for (j = 0; j < VVP_NB; j++) {
-        uint64_t h = v->hist[j + 1];
+        uint64_t h = v->hist[0][j + 1] + v->hist[1][j + 1];
         w = HIST_M(h) - HIST_N(h) * mmin;
         /* three heaviest; equal weights: the smaller angle first
          * (bins are scanned by increasing angle; an equal weight never

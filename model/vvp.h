@@ -84,14 +84,16 @@ typedef struct {
      * gx^2 + gr^2, between the two passes of vvp.c's grad_interior32 */
     int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
     uint32_t m2[VVP_MAX_W];
+    uint16_t idx[VVP_MAX_W];     /* columns of that row inside bins 30..150 */
     uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */
     uint8_t in_frame;
     /* histogram of the frame in progress (bins 30..150) */
-    uint64_t hist[VVP_NB + 2];   /* bin j in hist[j + 1]: pixels << 40 +
-                                    sum of M (Q(s/2), < 2^16 each); slots 0
-                                    and VVP_NB + 1 are discarded */
+    uint64_t hist[2][VVP_NB + 2]; /* bin j in hist[0][j + 1] + hist[1][j + 1]:
+                                     pixels << 40 + sum of M (Q(s/2), < 2^16
+                                     each); slots 0 and VVP_NB + 1 are
+                                     discarded */
     uint64_t m2min, m2max;       /* min/max of gx^2 + gr^2 over the region */
     int32_t theta;               /* Q9.22 deg: last output, 90 at start */
     uint32_t frames;

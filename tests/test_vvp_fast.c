@@ -125,7 +125,7 @@ static int same_frame(int kind, int w, int h, int k, int border)
         return 0;
     }
     for (j = 0; j < VVP_NB; j++) {
-        uint64_t hh = v.hist[j + 1];
+        uint64_t hh = v.hist[0][j + 1] + v.hist[1][j + 1];
         if ((hh >> 40) != p.cnt[j] || (hh & (((uint64_t)1 << 40) - 1)) != p.sum[j]) {
             CHECK(0, "%s %dx%d k=%d border %d: bin %d: %llu pixels sum %llu, previously %u sum %llu",
                   kind_name[kind], w, h, k, border, VVP_BIN_LO + j, (unsigned long long)(hh >> 40),
