@@ -161,6 +161,9 @@ TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg 
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+# make bench alone: the OpenCV float pipeline it compares the VVP with
+# (host_sim/bench/bench_opencv.py); never needed by make demo or make test
+BENCH_DEPS := python3-opencv python3-numpy
 
 # Test programs and scripts, run by tests/run.sh two at a time. The slow
 # ones (about 30 s or more each here) start first so that the two lanes
@@ -169,7 +172,8 @@ SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_f
                 tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_socket.sh \
                 tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
-                tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh
+                tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
+                tests/test_bench_build.sh
 SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
                 tests/test_bad_input.sh build/asan/tests/test_model
@@ -244,7 +248,7 @@ deps:
 	@host_sim/scripts/deps.sh $(TEST_DEPS)
 
 # everything the tests run, built in one pass (make -j)
-test-build: $(TOOLS) $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
+test-build: $(TOOLS) bench-build $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
             build/host/tests/can_socket_send build/host/tests/msisim_vg $(HELMET) $(QEMU_IMG) qemu-parts \
             $(call lib,arm-m0,model) $(call lib,nofp,model)
 
@@ -267,9 +271,11 @@ demo:
 bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp
 bench:
 	@$(MAKE) --no-print-directory deps
+	@host_sim/scripts/deps.sh $(BENCH_DEPS)
 	@$(MAKE) --no-print-directory -j2 bench-build
 	@build/host/bench_model
 	@build/host/bench_vvp
+	@/usr/bin/python3 host_sim/bench/bench_opencv.py build/host/bench_vvp
 	@host_sim/scripts/bench_msisim.sh
 
 budget:
