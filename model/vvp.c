@@ -21,6 +21,10 @@
 
 #include "fx.h"
 
+#if VVP_DSP
+#include <arm_acle.h>
+#endif
+
 /* cos and sin of the boundaries 29.5 + j deg, j = 0..121, in Q.44
  * (checked against libm by tests/test_vvp.c). */
 static const int64_t vvp_bcos[VVP_NB + 1] = {
@@ -232,6 +236,7 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
     s = m_shift(c->k);
     v->m_sl = (uint8_t)(s > 0 ? s : 0);
     v->m_sr = (uint8_t)(s < 0 ? -s : 0);
+#if !VVP_DSP
     if (c->k <= VVP_RECIP_K) {
         uint32_t g;
         v->recip[0] = 0;
@@ -239,6 +244,7 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
             v->recip[g] = UINT32_MAX / g;
         }
     }
+#endif
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
     v->in_frame = 0;
@@ -255,7 +261,8 @@ int vvp_frame_begin(vvp_t *v)
         v->hist[1][j] = 0;
     }
     v->m2min = UINT64_MAX;
-    v->m2max = 0;
+    v->m2or = 0;
+    v->m2and = UINT64_MAX;
     v->in_rows = 0;
     v->d_rows = 0;
     v->in_frame = 1;
@@ -301,6 +308,7 @@ static inline int cell_of(int32_t gx, int32_t gr)
     return (int)(n / (uint32_t)gx);
 }
 
+#if !VVP_DSP
 /* cell_of() without the division, for gx <= VVP_RECIP_MAX: R = floor((2^32
  * - 1) / gx) lies in (2^32 / gx - 2, 2^32 / gx], so with n < 906 gx < 2^22,
  * floor(n R / 2^32) is floor(n / gx) or one below it (the error is under
@@ -315,6 +323,8 @@ static inline int cell_recip(const uint32_t *recip, int32_t gx, int32_t gr)
     q += (q + 1) * (uint32_t)gx <= n;
     return (int)q;
 }
+
+#endif
 
 /* Bin -1..VVP_NB of a folded gradient inside the table's cells: the cell's
  * candidate j or the bin below it, decided by one exact test. The cells at
@@ -359,6 +369,7 @@ static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
     }
 }
 
+#if !VVP_DSP
 /* add_pixel() for a gradient inside the cells, with the reciprocal (see
  * cell_recip): no unpredictable branch. */
 static inline void add_inside_recip(const vvp_t *v, uint64_t *hist, int32_t gx, int32_t gr,
@@ -369,6 +380,7 @@ static inline void add_inside_recip(const vvp_t *v, uint64_t *hist, int32_t gx, 
     q += (q + 1) * (uint32_t)gx <= n;
     hist[bin_in_cell(gx, gr, (int)q) + 1] += HIST_ONE + fx_isqrt32(x);
 }
+#endif
 
 /* One pixel, unfolded, any k (the border columns and k > VVP_K32). */
 static void pixel(vvp_t *v, int32_t gx, int32_t gr)
@@ -382,9 +394,8 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
     if (m2 < v->m2min) {
         v->m2min = m2;
     }
-    if (m2 > v->m2max) {
-        v->m2max = m2;
-    }
+    v->m2or |= m2;
+    v->m2and &= m2;
     add_pixel(v, gx, gr, m_arg64(v, m2));
 }
 
@@ -395,6 +406,134 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
 #define SOBEL_GR(a, b, l, c, r) \
     (((int32_t)(b)[l] + 2 * (int32_t)(b)[c] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(a)[c] + (a)[r]))
 
+#if VVP_DSP
+/* The Cortex-M4 path: the rows as pairs of 16-bit values, two columns per
+ * DSP instruction. At k <= VVP_DSP_K the block sums (<= 255 k^2), the
+ * vertical sums a + 2m + b and the gradients (<= 1020 k^2 = 25500) fit
+ * int16 lanes, and gx^2 + gr^2 (<= 2 x 25500^2 < 2^31) one __smuad. */
+#define VVP_DSP_K 5
+
+/* 32-bit words of 16-bit pairs read from the uint16_t rows (which start
+ * 4-byte aligned, vvp.h), and of 4 bytes from an input row (any
+ * alignment: the M4 loads unaligned words) */
+typedef uint32_t __attribute__((__may_alias__)) vvp_w32;
+typedef uint32_t __attribute__((__may_alias__, __aligned__(1))) vvp_w32u;
+
+/* (c14, -s14) of each boundary, packed for __smuad: (gx, gr) . (c, -s) is
+ * the Q.14 test of ge(); the same numbers as vvp_bcos14 and vvp_bsin14. */
+static const uint32_t vvp_cs14[VVP_NB + 1] = {
+    0xE07C37B4u, 0xDF843725u, 0xDE8F3692u, 0xDD9D35FAu, 0xDCAD355Eu, 0xDBC034BEu,
+    0xDAD6341Au, 0xD9EE3372u, 0xD90A32C6u, 0xD8293216u, 0xD74A3162u, 0xD66F30AAu,
+    0xD5982FEFu, 0xD4C32F30u, 0xD3F22E6Du, 0xD3242DA6u, 0xD25A2CDCu, 0xD1932C0Eu,
+    0xD0D02B3Du, 0xD0112A68u, 0xCF562991u, 0xCE9E28B6u, 0xCDEA27D7u, 0xCD3A26F6u,
+    0xCC8E2612u, 0xCBE6252Au, 0xCB422440u, 0xCAA22353u, 0xCA062263u, 0xC96E2171u,
+    0xC8DB207Cu, 0xC84C1F84u, 0xC7C11E8Au, 0xC73B1D8Du, 0xC6B91C8Fu, 0xC63C1B8Du,
+    0xC5C31A8Au, 0xC54F1985u, 0xC4DF187Eu, 0xC4741775u, 0xC40E166Au, 0xC3AC155Du,
+    0xC34F144Fu, 0xC2F6133Fu, 0xC2A3122Du, 0xC254111Au, 0xC20A1006u, 0xC1C50EF1u,
+    0xC1840DDAu, 0xC1490CC2u, 0xC1120BAAu, 0xC0E10A90u, 0xC0B40976u, 0xC08C085Bu,
+    0xC069073Fu, 0xC04B0622u, 0xC0330505u, 0xC01F03E8u, 0xC01002CBu, 0xC00601ADu,
+    0xC001008Fu, 0xC001FF71u, 0xC006FE53u, 0xC010FD35u, 0xC01FFC18u, 0xC033FAFBu,
+    0xC04BF9DEu, 0xC069F8C1u, 0xC08CF7A5u, 0xC0B4F68Au, 0xC0E1F570u, 0xC112F456u,
+    0xC149F33Eu, 0xC184F226u, 0xC1C5F10Fu, 0xC20AEFFAu, 0xC254EEE6u, 0xC2A3EDD3u,
+    0xC2F6ECC1u, 0xC34FEBB1u, 0xC3ACEAA3u, 0xC40EE996u, 0xC474E88Bu, 0xC4DFE782u,
+    0xC54FE67Bu, 0xC5C3E576u, 0xC63CE473u, 0xC6B9E371u, 0xC73BE273u, 0xC7C1E176u,
+    0xC84CE07Cu, 0xC8DBDF84u, 0xC96EDE8Fu, 0xCA06DD9Du, 0xCAA2DCADu, 0xCB42DBC0u,
+    0xCBE6DAD6u, 0xCC8ED9EEu, 0xCD3AD90Au, 0xCDEAD829u, 0xCE9ED74Au, 0xCF56D66Fu,
+    0xD011D598u, 0xD0D0D4C3u, 0xD193D3F2u, 0xD25AD324u, 0xD324D25Au, 0xD3F2D193u,
+    0xD4C3D0D0u, 0xD598D011u, 0xD66FCF56u, 0xD74ACE9Eu, 0xD829CDEAu, 0xD90ACD3Au,
+    0xD9EECC8Eu, 0xDAD6CBE6u, 0xDBC0CB42u, 0xDCADCAA2u, 0xDD9DCA06u, 0xDE8FC96Eu,
+    0xDF84C8DBu, 0xE07CC84Cu,
+};
+
+/* One gradient packed as (gx, gr) int16 lanes, not folded; mn, mx: the
+ * row's m2 minimum, OR and AND; sl: v->m_sl (v->m_sr is 0 at k <= 5). */
+#define DSP_PIXEL(v, g0, mn, mor, mand, sl)                                          \
+    do {                                                                          \
+        int32_t g_ = (g0);                                                        \
+        uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                             \
+        int32_t gx_, gr_;                                                         \
+        mn = m2_ < mn ? m2_ : mn;                                                 \
+        mor |= m2_;                                                               \
+        mand &= m2_;                                                              \
+        if ((int16_t)g_ < 0) { /* fold: both lanes negated */                     \
+            g_ = __ssub16(0, g_);                                                 \
+        }                                                                         \
+        gx_ = (int16_t)g_;                                                        \
+        gr_ = g_ >> 16; /* arithmetic (GCC): the high lane */                    \
+        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);                        \
+        if (n_ < (uint32_t)(906 * gx_)) {     /* inside: cell_of() */           \
+            int j_ = vvp_qbin[n_ / (uint32_t)gx_];                                \
+            int32_t d_ = __smuad(g_, (int32_t)vvp_cs14[j_]);                      \
+            int32_t tol_ = gx_ + (gr_ < 0 ? -gr_ : gr_);                          \
+            j_ += (uint32_t)(d_ + tol_) <= 2u * (uint32_t)tol_ ? ge_exact(gx_, gr_, j_) \
+                                                              : d_ > tol_;        \
+            (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));     \
+        }                                                                         \
+    } while (0)
+
+/* Interior columns 1..w-2, k <= VVP_DSP_K: pair p holds columns 2p, 2p+1;
+ * vs = a + 2m + b and vd = b - a per pair, then for the columns 2p, 2p+1
+ * gx = vs(c+1) - vs(c-1) from the pairs shifted by one column, and
+ * gr = vd(c-1) + 2 vd(c) + vd(c+1). Reads the pair holding column w
+ * (inside the VVP_MAX_W row, VVP_MAX_W even) but uses no column >= w. */
+static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
+                              const uint16_t *b16)
+{
+    const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
+    const int w = v->wd;
+    const unsigned sl = v->m_sl;
+    uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
+    uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
+    int32_t gx, gr;
+    int p;
+    /* pairs 0 and 1 */
+    A = a[0]; M = m[0]; B = b[0];
+    vs = __uadd16(__uadd16(A, B), __uadd16(M, M));
+    vd = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+    A = a[1]; M = m[1]; B = b[1];
+    vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));
+    vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+    x = (vs >> 16) | (vsn << 16);  /* vs(1), vs(2) */
+    xd = (vd >> 16) | (vdn << 16); /* vd(1), vd(2) */
+    /* column 1: gx = vs(2) - vs(0), gr = vd(0) + 2 vd(1) + vd(2) */
+    gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
+    gr = (int16_t)vd + 2 * (int16_t)(vd >> 16) + (int16_t)(vdn & 0xFFFFu);
+    DSP_PIXEL(v, (int32_t)(((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16)), mn, mor, mand, sl);
+    for (p = 1; 2 * p + 1 <= w - 2; p++) { /* columns 2p and 2p+1 */
+        uint32_t g0, g1;
+        int32_t GX, GR;
+        xp = x;
+        xdp = xd;
+        vs = vsn;
+        vd = vdn;
+        A = a[p + 1]; M = m[p + 1]; B = b[p + 1];
+        vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));
+        vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+        x = (vs >> 16) | (vsn << 16);
+        xd = (vd >> 16) | (vdn << 16);
+        GX = __ssub16((int32_t)x, (int32_t)xp);
+        GR = __sadd16(__sadd16((int32_t)xdp, (int32_t)xd), __sadd16((int32_t)vd, (int32_t)vd));
+        g0 = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);
+        g1 = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);
+        DSP_PIXEL(v, (int32_t)g0, mn, mor, mand, sl);
+        DSP_PIXEL(v, (int32_t)g1, mn, mor, mand, sl);
+    }
+    if (2 * p <= w - 2) { /* the last column, even: pairs p-1, p */
+        xp = x;
+        xdp = xd;
+        vs = vsn;
+        vd = vdn;
+        gx = (int32_t)(vs >> 16) - (int32_t)(xp & 0xFFFFu);    /* vs(2p+1) - vs(2p-1) */
+        gr = (int16_t)xdp + 2 * (int16_t)vd + (int16_t)(vd >> 16); /* vd(2p-1), vd(2p), vd(2p+1) */
+        DSP_PIXEL(v, (int32_t)(((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16)), mn, mor, mand, sl);
+    }
+    if (mn < v->m2min) {
+        v->m2min = mn;
+    }
+    v->m2or |= mor;
+    v->m2and &= mand;
+}
+#else
 /* The interior columns 1..w-2 at k <= VVP_K32 in two passes: gradients,
  * folding, m2 and its minimum and maximum in simple loops over the row
  * that a compiler vectorises; then the binning, pixel by pixel. */
@@ -405,7 +544,7 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
     const unsigned sl = v->m_sl, sr = v->m_sr;
     int32_t *gx = v->gx, *gr = v->gr;
     uint32_t *m2 = v->m2;
-    uint32_t mn = UINT32_MAX, mx = 0;
+    uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
     int c;
     for (c = 1; c < w - 1; c++) {
         int32_t x = SOBEL_GX(a, m, b, c - 1, c + 1);
@@ -419,14 +558,14 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
         gr[c] = y;
         m2[c] = q;
         mn = q < mn ? q : mn;
-        mx = q > mx ? q : mx;
+        mor |= q;
+        mand &= q;
     }
     if (mn < v->m2min) {
         v->m2min = mn;
     }
-    if (mx > v->m2max) {
-        v->m2max = mx;
-    }
+    v->m2or |= mor;
+    v->m2and &= mand;
     if (v->c.k <= VVP_RECIP_K) {
         /* whether a pixel is inside goes either way at random in an image:
          * list those inside without a branch, then bin them */
@@ -454,6 +593,7 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
         }
     }
 }
+#endif
 
 /* Sobel on decimated rows a (above), m (middle), b (below). */
 static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
@@ -464,9 +604,15 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
     if (v->c.border == VVP_BORDER_REFLECT101) { /* column 0: l = r = 1 */
         pixel(v, 0, SOBEL_GR(a, b, 1, 0, 1));
     }
+#if VVP_DSP
+    if (v->c.k <= VVP_DSP_K) {
+        grad_interior_dsp(v, a, m, b);
+    } else {
+#else
     if (v->c.k <= VVP_K32) {
         grad_interior32(v, a, m, b);
     } else {
+#endif
         for (c = 1; c < w - 1; c++) {
             pixel(v, SOBEL_GX(a, m, b, c - 1, c + 1), SOBEL_GR(a, b, c - 1, c, c + 1));
         }
@@ -483,6 +629,40 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
 static void decimate_row(uint16_t *dst, const uint8_t *row, int w, int k, int first)
 {
     int c, i;
+#if VVP_DSP
+    if (k <= 2) { /* four input bytes a word: __uxtb16 splits bytes 0, 2 and 1, 3 */
+        const vvp_w32u *in = (const vvp_w32u *)row;
+        vvp_w32 *out = (vvp_w32 *)dst;
+        int n = w / 2; /* whole pairs of output columns */
+        if (k == 1) {
+            for (c = 0; c + 1 < n; c += 2) { /* columns 2c .. 2c+3 */
+                uint32_t x = in[c / 2], e = __uxtb16(x), o = __uxtb16(x >> 8);
+                out[c] = (e & 0xFFFFu) | (o << 16);
+                out[c + 1] = (e >> 16) | (o & 0xFFFF0000u);
+            }
+            for (c = 4 * (n / 2); c < w; c++) {
+                dst[c] = row[c];
+            }
+        } else {
+            if (first) {
+                for (c = 0; c < n; c++) { /* (b0 + b1, b2 + b3) */
+                    uint32_t x = in[c];
+                    out[c] = __uxtab16(__uxtb16(x), x >> 8);
+                }
+            } else {
+                for (c = 0; c < n; c++) {
+                    uint32_t x = in[c];
+                    out[c] = __uadd16(out[c], __uxtab16(__uxtb16(x), x >> 8));
+                }
+            }
+            if (w & 1) {
+                c = w - 1;
+                dst[c] = (uint16_t)((first ? 0 : dst[c]) + row[2 * c] + row[2 * c + 1]);
+            }
+        }
+        return;
+    }
+#endif
     if (k == 1) {
         for (c = 0; c < w; c++) {
             dst[c] = row[c]; /* k = 1 blocks are single rows */
@@ -549,7 +729,7 @@ static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
 {
     uint64_t mmin, w;
     int j, i;
-    if (v->m2max <= v->m2min) {
+    if ((v->m2or & ~v->m2and) == 0) { /* every m2 the same (or none) */
         return 0;
     }
     mmin = fx_isqrt32(m_arg64(v, v->m2min));

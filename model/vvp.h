@@ -31,6 +31,18 @@
 #define VVP_MAX_H 1080
 #endif
 #define VVP_MAX_K 8
+#if VVP_MAX_W % 2
+#error "VVP_MAX_W must be even (vvp.c reads rows as pairs on the Cortex-M4)"
+#endif
+
+/* 1: the Cortex-M4 path of vvp.c (DSP instructions on pairs of 16-bit
+ * values, arm_acle.h); 0: the plain C path (the host, the Cortex-M0, any
+ * other target), which tests/test_vvp_fast.c checks bit for bit. */
+#if defined(__ARM_FEATURE_DSP) && defined(__ARM_FEATURE_SIMD32)
+#define VVP_DSP 1
+#else
+#define VVP_DSP 0
+#endif
 
 /* Up to k = VVP_RECIP_K, |gx| <= 1020 k^2 = VVP_RECIP_MAX and vvp.c bins
  * with a table of reciprocals instead of a division. */
@@ -74,27 +86,33 @@ typedef struct {
 } vvp_result_t;
 
 typedef struct {
-    vvp_config_t c;
-    uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
-    uint8_t m_sl, m_sr;          /* m2 shift left / right before the square
-                                    root (vvp.c m_shift) */
-    uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
-    uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
-    /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
-     * gx^2 + gr^2, between the two passes of vvp.c's grad_interior32 */
-    int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
-    uint32_t m2[VVP_MAX_W];
-    uint16_t idx[VVP_MAX_W];     /* columns of that row inside bins 30..150 */
-    uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
-    uint16_t in_rows;            /* input rows received in this frame */
-    uint16_t d_rows;             /* decimated rows completed */
-    uint8_t in_frame;
     /* histogram of the frame in progress (bins 30..150) */
     uint64_t hist[2][VVP_NB + 2]; /* bin j in hist[0][j + 1] + hist[1][j + 1]:
                                      pixels << 40 + sum of M (Q(s/2), < 2^16
                                      each); slots 0 and VVP_NB + 1 are
                                      discarded */
-    uint64_t m2min, m2max;       /* min/max of gx^2 + gr^2 over the region */
+    uint64_t m2min;              /* min of gx^2 + gr^2 over the region */
+    uint64_t m2or, m2and;        /* OR and AND of them: equal iff all are
+                                    the same (a frame without edges) */
+    /* (after the 64-bit members: the rows start 8-byte aligned, and
+     * VVP_MAX_W is even, so the Cortex-M4 path reads them as 32-bit pairs) */
+    uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
+    uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
+#if !VVP_DSP
+    /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
+     * gx^2 + gr^2, between the passes of vvp.c's grad_interior32 */
+    int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
+    uint32_t m2[VVP_MAX_W];
+    uint16_t idx[VVP_MAX_W];     /* columns of that row inside bins 30..150 */
+    uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
+#endif
+    vvp_config_t c;
+    uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
+    uint8_t m_sl, m_sr;          /* m2 shift left / right before the square
+                                    root (vvp.c m_shift) */
+    uint16_t in_rows;            /* input rows received in this frame */
+    uint16_t d_rows;             /* decimated rows completed */
+    uint8_t in_frame;
     int32_t theta;               /* Q9.22 deg: last output, 90 at start */
     uint32_t frames;
 } vvp_t;

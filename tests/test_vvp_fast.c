@@ -118,9 +118,11 @@ static int same_frame(int kind, int w, int h, int k, int border)
         CHECK(0, "%s %dx%d k=%d border %d: rc %d, previously %d", kind_name[kind], w, h, k, border, ra, rb);
         return 0;
     }
-    if (v.m2min != p.m2min || v.m2max != p.m2max) {
-        CHECK(0, "%s %dx%d k=%d border %d: m2 min/max %llu/%llu, previously %llu/%llu", kind_name[kind], w,
-              h, k, border, (unsigned long long)v.m2min, (unsigned long long)v.m2max,
+    /* the maximum became an OR and an AND: they agree iff every m2 is the
+     * same, which is all the maximum was used for */
+    if (v.m2min != p.m2min || ((v.m2or & ~v.m2and) == 0) != (p.m2max <= p.m2min)) {
+        CHECK(0, "%s %dx%d k=%d border %d: m2 min %llu (all equal: %d), previously %llu/%llu", kind_name[kind],
+              w, h, k, border, (unsigned long long)v.m2min, (v.m2or & ~v.m2and) == 0,
               (unsigned long long)p.m2min, (unsigned long long)p.m2max);
         return 0;
     }
