@@ -109,7 +109,7 @@ static void make_frame(int kind, int w, int h)
 static int same_frame(int kind, int w, int h, int k, int border)
 {
     vvp_result_t a, b;
-    int ra, rb, j, i;
+    int ra, rb, d;
     memset(&a, 0, sizeof a);
     memset(&b, 0, sizeof b);
     ra = vvp_frame(&v, &img[0][0], FW, &a);
@@ -118,34 +118,26 @@ static int same_frame(int kind, int w, int h, int k, int border)
         CHECK(0, "%s %dx%d k=%d border %d: rc %d, previously %d", kind_name[kind], w, h, k, border, ra, rb);
         return 0;
     }
-    /* the maximum became an OR and an AND: they agree iff every m2 is the
-     * same, which is all the maximum was used for */
-    if (v.m2min != p.m2min || ((v.m2or & ~v.m2and) == 0) != (p.m2max <= p.m2min)) {
+    d = prev_vvp_diff(&v, &p, &a, &b);
+    if (d == 1) {
         CHECK(0, "%s %dx%d k=%d border %d: m2 min %llu (all equal: %d), previously %llu/%llu", kind_name[kind],
               w, h, k, border, (unsigned long long)v.m2min, (v.m2or & ~v.m2and) == 0,
               (unsigned long long)p.m2min, (unsigned long long)p.m2max);
         return 0;
     }
-    for (j = 0; j < VVP_NB; j++) {
+    if (d >= 2 && d < 2 + VVP_NB) {
+        int j = d - 2;
         uint64_t hh = v.hist[0][j + 1] + v.hist[1][j + 1];
-        if ((hh >> 40) != p.cnt[j] || (hh & (((uint64_t)1 << 40) - 1)) != p.sum[j]) {
-            CHECK(0, "%s %dx%d k=%d border %d: bin %d: %llu pixels sum %llu, previously %u sum %llu",
-                  kind_name[kind], w, h, k, border, VVP_BIN_LO + j, (unsigned long long)(hh >> 40),
-                  (unsigned long long)(hh & (((uint64_t)1 << 40) - 1)), (unsigned)p.cnt[j],
-                  (unsigned long long)p.sum[j]);
-            return 0;
-        }
+        CHECK(0, "%s %dx%d k=%d border %d: bin %d: %llu pixels sum %llu, previously %u sum %llu",
+              kind_name[kind], w, h, k, border, VVP_BIN_LO + j, (unsigned long long)(hh >> 40),
+              (unsigned long long)(hh & (((uint64_t)1 << 40) - 1)), (unsigned)p.cnt[j],
+              (unsigned long long)p.sum[j]);
+        return 0;
     }
-    for (i = 0; i < 3; i++) {
-        if (a.bin[i] != b.bin[i] || a.weight[i] != b.weight[i]) {
-            CHECK(0, "%s %dx%d k=%d: top-3 entry %d differs", kind_name[kind], w, h, k, i);
-            return 0;
-        }
-    }
-    if (a.theta != b.theta || a.theta_raw != b.theta_raw || a.flags != b.flags || a.frame != b.frame) {
-        CHECK(0, "%s %dx%d k=%d border %d: theta %d raw %d flags %u frame %u, previously %d %d %u %u",
-              kind_name[kind], w, h, k, border, a.theta, a.theta_raw, a.flags, a.frame, b.theta,
-              b.theta_raw, b.flags, b.frame);
+    if (d) {
+        CHECK(0, "%s %dx%d k=%d border %d: theta %d raw %d flags %u frame %u bins %d %d %d, previously %d %d %u %u %d %d %d",
+              kind_name[kind], w, h, k, border, a.theta, a.theta_raw, a.flags, a.frame, a.bin[0], a.bin[1],
+              a.bin[2], b.theta, b.theta_raw, b.flags, b.frame, b.bin[0], b.bin[1], b.bin[2]);
         return 0;
     }
     return 1;

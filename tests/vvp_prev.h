@@ -61,6 +61,38 @@ static uint16_t prev_isqrt32(uint32_t x)
 #else
     for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
     }
+/* 0 if the current predictor v (its histogram, m2 minimum, whether every
+ * m2 was the same, and its output a) agrees with the previous one p (b),
+ * else which part differs: 1 m2, 2 + j bin j's count or sum, 200 the
+ * outputs. Shared by tests/test_vvp_fast.c (host) and
+ * tests/qemu/vvp_fast_m4.c (the Cortex-M4 path under QEMU). */
+static int prev_vvp_diff(const vvp_t *v, const prev_vvp_t *p, const vvp_result_t *a,
+                         const vvp_result_t *b)
+{
+    int j, i;
+    /* the maximum became an OR and an AND: they agree iff every m2 is the
+     * same, which is all the maximum was used for */
+    if (v->m2min != p->m2min || ((v->m2or & ~v->m2and) == 0) != (p->m2max <= p->m2min)) {
+        return 1;
+    }
+    for (j = 0; j < VVP_NB; j++) {
+        uint64_t h = v->hist[0][j + 1] + v->hist[1][j + 1];
+        if ((h >> 40) != p->cnt[j] || (h & (((uint64_t)1 << 40) - 1)) != p->sum[j]) {
+            return 2 + j;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        if (a->bin[i] != b->bin[i] || a->weight[i] != b->weight[i]) {
+            return 200;
+        }
+    }
+    if (a->theta != b->theta || a->theta_raw != b->theta_raw || a->flags != b->flags ||
+        a->frame != b->frame) {
+        return 200;
+    }
+    return 0;
+}
+
 #endif
     /* sqrt(x << s) ~ 16 sqrt(t) 2^8, t = top 8 bits; >= 1 */
     r = ((uint32_t)prev_sqrt_tab[((x << s) >> 24) - 64] << 8) >> (s / 2);
@@ -548,6 +580,38 @@ static int prev_vvp_frame(prev_vvp_t *v, const uint8_t *img, uint32_t stride, vv
         rc = prev_vvp_row(v, img + (uint64_t)r * stride);
     }
     return rc == VVP_OK ? prev_vvp_frame_end(v, out) : rc;
+}
+
+/* 0 if the current predictor v (its histogram, m2 minimum, whether every
+ * m2 was the same, and its output a) agrees with the previous one p (b),
+ * else which part differs: 1 m2, 2 + j bin j's count or sum, 200 the
+ * outputs. Shared by tests/test_vvp_fast.c (host) and
+ * tests/qemu/vvp_fast_m4.c (the Cortex-M4 path under QEMU). */
+static int prev_vvp_diff(const vvp_t *v, const prev_vvp_t *p, const vvp_result_t *a,
+                         const vvp_result_t *b)
+{
+    int j, i;
+    /* the maximum became an OR and an AND: they agree iff every m2 is the
+     * same, which is all the maximum was used for */
+    if (v->m2min != p->m2min || ((v->m2or & ~v->m2and) == 0) != (p->m2max <= p->m2min)) {
+        return 1;
+    }
+    for (j = 0; j < VVP_NB; j++) {
+        uint64_t h = v->hist[0][j + 1] + v->hist[1][j + 1];
+        if ((h >> 40) != p->cnt[j] || (h & (((uint64_t)1 << 40) - 1)) != p->sum[j]) {
+            return 2 + j;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        if (a->bin[i] != b->bin[i] || a->weight[i] != b->weight[i]) {
+            return 200;
+        }
+    }
+    if (a->theta != b->theta || a->theta_raw != b->theta_raw || a->flags != b->flags ||
+        a->frame != b->frame) {
+        return 200;
+    }
+    return 0;
 }
 
 #endif

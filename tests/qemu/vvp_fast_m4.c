@@ -1,0 +1,115 @@
+/*
+ * The Cortex-M4 path of model/vvp.c (VVP_DSP: DSP instructions on int16
+ * pairs) against the previous per-pixel code (tests/vvp_prev.h), bit for
+ * bit, on the emulated target (qemu -M netduinoplus2, run by
+ * tests/qemu/test_qemu_vvp_fast.sh): sequences of frames up to the board's
+ * 160 x 120 at k = 1..8, both borders, odd and even widths, of random,
+ * low-contrast, saturated 0/255 checkerboards and step edges (|g| at its
+ * maximum), ramps, flat frames and impulses; integer-only generators (no
+ * soft float). Prints "vvp_fast_m4: N of N frames identical" by
+ * semihosting; exits 0 only if all are.
+ */
+#include <stdint.h>
+
+#include "../../hal/qemu/semihost.h"
+#include "../vvp_prev.h"
+
+#define FW VVP_MAX_W
+#define FH VVP_MAX_H
+
+static uint8_t img[FH][FW];
+static vvp_t v;
+static prev_vvp_t p;
+static uint32_t rng = 0x2545F491u;
+
+static uint32_t rnd(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 17;
+    rng ^= rng << 5;
+    return rng;
+}
+
+static void make_frame(int kind, int w, int h)
+{
+    int r, c;
+    int32_t a = (int32_t)(rnd() % 65) - 32, b = (int32_t)(rnd() % 65) - 32, o = (int32_t)(rnd() % 512) - 256;
+    int cw = 1 + (int)(rnd() % 9), ch = 1 + (int)(rnd() % 9), base = (int)(rnd() % 253);
+    uint8_t bg = (rnd() & 1) ? 255 : 0;
+    for (r = 0; r < h; r++) {
+        for (c = 0; c < w; c++) {
+            uint8_t x;
+            switch (kind) {
+            case 0: x = (uint8_t)rnd(); break;                                   /* random */
+            case 1: x = (uint8_t)(base + (int)(rnd() % 4)); break;               /* low contrast */
+            case 2: x = ((c / cw + r / ch) & 1) ? 255 : 0; break;                /* checkerboard */
+            case 3: x = (a * (c - w / 2) + b * (r - h / 2) > o) ? 255 : 0; break; /* step edge */
+            case 4: x = (uint8_t)(o + (a / 8) * c + (b / 8) * r); break;         /* wrapping ramp */
+            case 5: x = (uint8_t)base; break;                                    /* flat */
+            default: x = (rnd() % 97) == 0 ? (uint8_t)(255 - bg) : bg; break;    /* impulses */
+            }
+            img[r][c] = x;
+        }
+    }
+}
+
+static void put(const char *s) { sh_write0(s); }
+
+int main(void)
+{
+    int k, border, seq, f;
+    unsigned long long frames = 0, good = 0;
+    (void)prev_vvp_bin; /* (tests/test_vvp_fast.c checks the binning) */
+    for (k = 1; k <= VVP_MAX_K; k++) {
+        for (border = 0; border <= 1; border++) {
+            for (seq = 0; seq < 24; seq++) {
+                vvp_config_t c;
+                int w = seq == 0 ? FW : 3 * k + (int)(rnd() % (unsigned)(FW - 3 * k + 1));
+                int h = seq == 0 ? FH : 3 * k + (int)(rnd() % (unsigned)(FH - 3 * k + 1));
+                vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
+                c.k = (uint8_t)k;
+                c.border = (uint8_t)border;
+                if (vvp_init(&v, &c) != VVP_OK || prev_vvp_init(&p, &c) != VVP_OK) {
+                    put("vvp_fast_m4: init failed\n");
+                    sh_exit_failure();
+                }
+                for (f = 0; f < 7; f++) {
+                    vvp_result_t ra = {0}, rb = {0};
+                    int kind = seq == 0 ? f : (int)(rnd() % 7), d;
+                    make_frame(kind, w, h);
+                    d = vvp_frame(&v, &img[0][0], FW, &ra) != prev_vvp_frame(&p, &img[0][0], FW, &rb);
+                    d = d ? -1 : prev_vvp_diff(&v, &p, &ra, &rb);
+                    frames++;
+                    if (d == 0) {
+                        good++;
+                    } else {
+                        put("vvp_fast_m4: differs: kind ");
+                        sh_put_u64((unsigned long long)kind);
+                        put(" size ");
+                        sh_put_u64((unsigned long long)w);
+                        put("x");
+                        sh_put_u64((unsigned long long)h);
+                        put(" k ");
+                        sh_put_u64((unsigned long long)k);
+                        put(" border ");
+                        sh_put_u64((unsigned long long)border);
+                        put(" part ");
+                        sh_put_u64((unsigned long long)(d < 0 ? 999 : d));
+                        put("\n");
+                    }
+                }
+            }
+        }
+    }
+    put("vvp_fast_m4: ");
+    sh_put_u64(good);
+    put(" of ");
+    sh_put_u64(frames);
+    put(" frames identical (Cortex-M4 path, VVP_DSP ");
+    sh_put_u64((unsigned long long)VVP_DSP);
+    put(")\n");
+    if (good != frames || !VVP_DSP) {
+        sh_exit_failure();
+    }
+    sh_exit_success();
+}
