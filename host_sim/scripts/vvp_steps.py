@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Instructions per step of the visual-vertical predictor on the emulated
+Cortex-M4 (docs/performance.md, "VVP per step"). Builds the QEMU image of
+the 3 s ride (the same ride and video as tests/qemu/test_qemu_bitexact.sh)
+with model/vvp.c cut short after each step, runs each under
+qemu-system-arm -icount shift=0 and prints the instructions per VVP frame
+and per decimated pixel; a step's cost is the difference to the previous
+line. The cut variants compute wrong results on purpose (only their
+instruction counts are read); what a step keeps alive is summed into a
+global sink so that the compiler cannot drop it (a few instructions).
+
+usage: vvp_steps.py [TREE]   TREE: a source tree whose arm-m4 libraries,
+       qemu objects and build/host/gen_replay are built (default: this one;
+       for the code before issue 12:
+         git worktree add /tmp/before 4bb8bfc && make -C /tmp/before -j2 qemu-parts
+         host_sim/scripts/vvp_steps.py /tmp/before)
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+SINK = "\nextern uint32_t vvp_steps_sink;\nuint32_t vvp_steps_sink;\n"
+
+# (label, [(anchor, replacement), ...]): the edits of a step, applied alone
+# to vvp.c, stop the pipeline right after that step (the last step is the
+# code as it is); anchors must match exactly once.
+CUT_GRAD_ROW = ("static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,\n"
+                "                     const uint16_t *b)\n{\n")
+
+STEPS_DSP = [
+    ("frame: begin, end, top 3 (no rows)",
+     [("int vvp_row(vvp_t *v, const uint8_t *row)\n{\n",
+       "int vvp_row(vvp_t *v, const uint8_t *row)\n{\n    if (v->in_rows < v->c.height) { v->in_rows++; return VVP_OK; }\n")]),
+    ("+ decimation", [(CUT_GRAD_ROW, CUT_GRAD_ROW + "    if (v) return;\n")]),
+    ("+ Sobel sums (two columns per DSP instruction)",
+     [("        uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;",
+       "        vvp_steps_sink += (uint32_t)g_; if (1) break; uint32_t m2_ = 0, n_;")]),
+    ("+ gx^2 + gr^2, its min / OR / AND, folding",
+     [("        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);",
+       "        vvp_steps_sink += (uint32_t)(gx_ + gr_); if (1) break; \\\n"
+       "        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);")]),
+    ("+ inside 30..150 (one multiply-compare)",
+     [("            int j_ = vvp_qbin[n_ / (uint32_t)gx_];",
+       "            vvp_steps_sink += n_; if (1) break; \\\n            int j_ = vvp_qbin[n_ / (uint32_t)gx_];")]),
+    ("+ bin: division, cell table, boundary test, count",
+     [("            (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));",
+       "            (v)->hist[0][j_] += HIST_ONE; if (1) break;")]),
+    ("+ square root and its sum (the full pipeline)", []),
+]
+
+STEPS_PREV = [
+    ("frame: begin, end, top 3 (no rows)", STEPS_DSP[0][1]),
+    ("+ decimation", STEPS_DSP[1][1]),
+    ("+ Sobel sums",
+     [("    uint64_t m2;\n    int lo;\n    if (gx < 0",
+       "    uint64_t m2;\n    int lo;\n    vvp_steps_sink += (uint32_t)(gx ^ gr); if (v) return;\n    if (gx < 0")]),
+    ("+ folding, gx^2 + gr^2, its min and max",
+     [("    lo = bin_of(gx, gr);\n",
+       "    vvp_steps_sink += (uint32_t)m2; if (v) return;\n    lo = bin_of(gx, gr);\n")]),
+    ("+ inside 30..150 and bin: division, cell table, boundary test",
+     [("    v->sum[lo] += mag(v, m2);\n    v->cnt[lo]++;",
+       "    v->cnt[lo]++; if (v) return;\n    v->sum[lo] += mag(v, m2);")]),
+    ("+ square root and its sum (the full pipeline)", []),
+]
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw)
+
+
+def flags(tree):
+    out = run(["make", "-s", "--no-print-directory", "-C", tree, "print-flags", "FLAVOUR=arm-m4"]).stdout
+    d = dict(line.split("=", 1) for line in out.splitlines() if "=" in line)
+    return d["CC"], d["CFLAGS"].replace("-Werror", "").split(), d["LDFLAGS"].split()
+
+
+def main():
+    tree = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else ROOT)
+    src = open(os.path.join(tree, "model", "vvp.c")).read()
+    steps = STEPS_DSP if "DSP_PIXEL" in src else STEPS_PREV
+    cc, cflags, ldflags = flags(tree)
+    with tempfile.TemporaryDirectory() as tmp:
+        ride, video = os.path.join(tmp, "ride.csv"), os.path.join(tmp, "ride.y4m")
+        run([os.path.join(ROOT, "build/host/synthride"), "--minutes", "0.05", "--seed", "9", "-o", ride])
+        run(["ffmpeg", "-loglevel", "error", "-loop", "1", "-i", os.path.join(ROOT, "tests/data/camera_320x240.png"),
+             "-t", "3", "-r", "10", "-vf", "scale=160:120,rotate='0.2*sin(2*PI*t)':fillcolor=gray",
+             "-f", "yuv4mpegpipe", "-pix_fmt", "gray", video])
+        run([os.path.join(tree, "build/host/gen_replay"), ride, video, os.path.join(tmp, "replay_data.c")])
+        run([cc] + cflags + ["-I" + os.path.join(tree, "hal/qemu"), "-c", os.path.join(tmp, "replay_data.c"),
+                             "-o", os.path.join(tmp, "replay_data.o")])
+        lib = os.path.join(tree, "build/arm-m4/lib")
+        print("vvp_steps: %s, qemu -icount, 160x120 ride of tests/qemu (30 frames)" % tree)
+        print("  %-58s %12s %8s %12s %8s" % ("cut after", "k=1 /frame", "/pixel", "k=2 /frame", "/pixel"))
+        full = src.replace('#include "fx.h"\n', '#include "fx.h"\n' + SINK, 1)
+        for i, (label, edits) in enumerate(steps):
+            # a step's edits, alone, stop the code right after that step
+            t = full
+            for a, b in edits:
+                assert t.count(a) == 1, "anchor not found once: %r" % a
+                t = t.replace(a, b)
+            vc = os.path.join(tmp, "vvp_%d.c" % i)
+            open(vc, "w").write(t)
+            vo = os.path.join(tmp, "vvp_%d.o" % i)
+            run([cc] + cflags + ["-w", "-I" + os.path.join(tree, "model"), "-c", vc, "-o", vo])
+            la = os.path.join(tmp, "libmodel_%d.a" % i)
+            shutil.copy(os.path.join(lib, "libmodel.a"), la)
+            shutil.copy(vo, os.path.join(tmp, "vvp.o"))
+            run(["arm-none-eabi-ar", "r", la, os.path.join(tmp, "vvp.o")])
+            row = []
+            for k in (1, 2):
+                mo, elf = os.path.join(tmp, "main_k%d.o" % k), os.path.join(tmp, "img_%d_%d.elf" % (i, k))
+                run([cc] + cflags + ["-DQEMU_VVP_K=%d" % k, "-c", os.path.join(tree, "hal/qemu/main.c"), "-o", mo])
+                run([cc] + ldflags + ["-T", os.path.join(tree, "hal/qemu/netduinoplus2.ld"), "-o", elf,
+                                      "-Wl,--whole-archive", os.path.join(lib, "libqemu.a"), "-Wl,--no-whole-archive",
+                                      mo, os.path.join(tmp, "replay_data.o"), os.path.join(lib, "libfirmware.a"),
+                                      os.path.join(lib, "libhal.a"), la])
+                q = subprocess.run(["timeout", "300", "qemu-system-arm", "-M", "netduinoplus2", "-nographic",
+                                    "-semihosting-config", "enable=on,target=native", "-icount", "shift=0",
+                                    "-kernel", elf], capture_output=True, text=True)
+                m = re.search(r"qemu: (\d+) instructions per VVP frame", q.stderr)
+                n = int(m.group(1)) if m else -1
+                row += [n, n / ((160 // k) * (120 // k))]
+            print("  %-58s %12d %8.1f %12d %8.1f" % (label, row[0], row[1], row[2], row[3]))
+
+
+if __name__ == "__main__":
+    main()
