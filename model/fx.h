@@ -187,6 +187,50 @@ extern const uint32_t fx_sqrt_tab[193];
  * every x (tests/test_fx.c checks every rounding threshold and random
  * inputs; the 2^32 inputs were compared once exhaustively,
  * docs/performance.md). */
+/* fx_isqrt32: round(sqrt(x)), 32-bit arithmetic only. Two forms with the
+ * same results: with a hardware divide (__ARM_FEATURE_IDIV: Cortex-M3/M4,
+ * where UDIV is one instruction), an 8-bit table estimate and two Newton
+ * steps; elsewhere (the host, where a division costs tens of cycles, and the
+ * Cortex-M0, which has none), an interpolated table and no division. */
+#if defined(__ARM_FEATURE_IDIV)
+/* floor(16 sqrt(t)) for t = 64..255 (fx.c). */
+extern const uint8_t fx_sqrt_tab8[192];
+/* round(sqrt(x)) with 32-bit arithmetic: an 8-bit first estimate from the
+ * top bits of x (a table), two integer Newton steps r = (r + x / r) / 2,
+ * which never fall below floor(sqrt(x)) and land within a few units of it,
+ * then the exact floor by r * r > x, then round to nearest as fx_isqrt64
+ * (up when x - r^2 > r). Equal to the bit-by-bit method for every x
+ * (tests/test_fx.c checks every rounding threshold and random inputs; the
+ * 2^32 inputs were compared once exhaustively, docs/performance.md). */
+static inline uint16_t fx_isqrt32(uint32_t x)
+{
+    uint32_t r;
+    int s;
+    if (x == 0) {
+        return 0;
+    }
+#if defined(__GNUC__)
+    s = __builtin_clz(x) & ~1; /* even shift: x << s in [2^30, 2^32) */
+#else
+    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
+    }
+#endif
+    /* sqrt(x << s) ~ 16 sqrt(t) 2^8, t = top 8 bits; >= 1 */
+    r = ((uint32_t)fx_sqrt_tab8[((x << s) >> 24) - 64] << 8) >> (s / 2);
+    r = (r + x / r) >> 1;
+    r = (r + x / r) >> 1;
+    if (r > 65535u) {
+        r = 65535u;
+    }
+    while (r * r > x) {
+        r--;
+    }
+    if (x - r * r > r && r < 65535u) {
+        r++;
+    }
+    return (uint16_t)r;
+}
+#else
 static inline uint16_t fx_isqrt32(uint32_t x)
 {
     uint32_t y, i, e, r;
@@ -211,6 +255,7 @@ static inline uint16_t fx_isqrt32(uint32_t x)
     r += (x - r * r > r) & (r < 65535u);
     return (uint16_t)r;
 }
+#endif
 
 /* CORDIC. Angles in Q3.29 radians, vectors in any consistent scale.
  * fx_atan2(y, x): angle of (x, y) in (-pi, pi]; 0 for (0, 0). Error below

@@ -471,21 +471,24 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
         }                                                                         \
     } while (0)
 
-/* Interior columns 1..w-2, k <= VVP_DSP_K: pair p holds columns 2p, 2p+1;
- * vs = a + 2m + b and vd = b - a per pair, then for the columns 2p, 2p+1
- * gx = vs(c+1) - vs(c-1) from the pairs shifted by one column, and
- * gr = vd(c-1) + 2 vd(c) + vd(c+1). Reads the pair holding column w
- * (inside the VVP_MAX_W row, VVP_MAX_W even) but uses no column >= w. */
+/* Interior columns 1..w-2, k <= VVP_DSP_K, in two passes (one loop would
+ * need more registers than the M4 has). First the gradients, packed
+ * (gx, gr) into v->g: pair p holds columns 2p, 2p+1; vs = a + 2m + b and
+ * vd = b - a per pair, then for the columns 2p, 2p+1 gx = vs(c+1) - vs(c-1)
+ * from the pairs shifted by one column, and gr = vd(c-1) + 2 vd(c) +
+ * vd(c+1). Reads the pair holding column w (inside the VVP_MAX_W row,
+ * VVP_MAX_W even) but uses no column >= w. Then each pixel. */
 static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
                               const uint16_t *b16)
 {
     const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
     const int w = v->wd;
     const unsigned sl = v->m_sl;
+    uint32_t *g = v->g;
     uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
     uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
     int32_t gx, gr;
-    int p;
+    int p, c;
     /* pairs 0 and 1 */
     A = a[0]; M = m[0]; B = b[0];
     vs = __uadd16(__uadd16(A, B), __uadd16(M, M));
@@ -498,9 +501,8 @@ static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16
     /* column 1: gx = vs(2) - vs(0), gr = vd(0) + 2 vd(1) + vd(2) */
     gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
     gr = (int16_t)vd + 2 * (int16_t)(vd >> 16) + (int16_t)(vdn & 0xFFFFu);
-    DSP_PIXEL(v, (int32_t)(((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16)), mn, mor, mand, sl);
+    g[1] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     for (p = 1; 2 * p + 1 <= w - 2; p++) { /* columns 2p and 2p+1 */
-        uint32_t g0, g1;
         int32_t GX, GR;
         xp = x;
         xdp = xd;
@@ -513,10 +515,8 @@ static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16
         xd = (vd >> 16) | (vdn << 16);
         GX = __ssub16((int32_t)x, (int32_t)xp);
         GR = __sadd16(__sadd16((int32_t)xdp, (int32_t)xd), __sadd16((int32_t)vd, (int32_t)vd));
-        g0 = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);
-        g1 = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);
-        DSP_PIXEL(v, (int32_t)g0, mn, mor, mand, sl);
-        DSP_PIXEL(v, (int32_t)g1, mn, mor, mand, sl);
+        g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);
+        g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);
     }
     if (2 * p <= w - 2) { /* the last column, even: pairs p-1, p */
         xp = x;
@@ -525,7 +525,10 @@ static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16
         vd = vdn;
         gx = (int32_t)(vs >> 16) - (int32_t)(xp & 0xFFFFu);    /* vs(2p+1) - vs(2p-1) */
         gr = (int16_t)xdp + 2 * (int16_t)vd + (int16_t)(vd >> 16); /* vd(2p-1), vd(2p), vd(2p+1) */
-        DSP_PIXEL(v, (int32_t)(((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16)), mn, mor, mand, sl);
+        g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
+    }
+    for (c = 1; c <= w - 2; c++) {
+        DSP_PIXEL(v, (int32_t)g[c], mn, mor, mand, sl);
     }
     if (mn < v->m2min) {
         v->m2min = mn;
@@ -624,17 +627,19 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
 
 #define RING(v, r) ((v)->ring[(r) % 3])
 
-/* The k x k block sums of one input row added into dst (first row of a
- * block: stored), in loops per k that a compiler vectorises for k = 1, 2. */
-static void decimate_row(uint16_t *dst, const uint8_t *row, int w, int k, int first)
+/* dst = acc + the k x k block sums of one input row (acc = 0: the first
+ * row of a block; dst may be acc), in loops per k that a compiler
+ * vectorises for k = 1, 2. */
+static void decimate_row(uint16_t *dst, const uint16_t *acc, const uint8_t *row, int w, int k)
 {
     int c, i;
 #if VVP_DSP
     if (k <= 2) { /* four input bytes a word: __uxtb16 splits bytes 0, 2 and 1, 3 */
         const vvp_w32u *in = (const vvp_w32u *)row;
+        const vvp_w32 *ac = (const vvp_w32 *)acc;
         vvp_w32 *out = (vvp_w32 *)dst;
         int n = w / 2; /* whole pairs of output columns */
-        if (k == 1) {
+        if (k == 1) { /* (acc = 0: a block is one row) */
             for (c = 0; c + 1 < n; c += 2) { /* columns 2c .. 2c+3 */
                 uint32_t x = in[c / 2], e = __uxtb16(x), o = __uxtb16(x >> 8);
                 out[c] = (e & 0xFFFFu) | (o << 16);
@@ -644,7 +649,7 @@ static void decimate_row(uint16_t *dst, const uint8_t *row, int w, int k, int fi
                 dst[c] = row[c];
             }
         } else {
-            if (first) {
+            if (!acc) {
                 for (c = 0; c < n; c++) { /* (b0 + b1, b2 + b3) */
                     uint32_t x = in[c];
                     out[c] = __uxtab16(__uxtb16(x), x >> 8);
@@ -652,12 +657,12 @@ static void decimate_row(uint16_t *dst, const uint8_t *row, int w, int k, int fi
             } else {
                 for (c = 0; c < n; c++) {
                     uint32_t x = in[c];
-                    out[c] = __uadd16(out[c], __uxtab16(__uxtb16(x), x >> 8));
+                    out[c] = __uadd16(ac[c], __uxtab16(__uxtb16(x), x >> 8));
                 }
             }
             if (w & 1) {
                 c = w - 1;
-                dst[c] = (uint16_t)((first ? 0 : dst[c]) + row[2 * c] + row[2 * c + 1]);
+                dst[c] = (uint16_t)((acc ? acc[c] : 0) + row[2 * c] + row[2 * c + 1]);
             }
         }
         return;
@@ -665,22 +670,22 @@ static void decimate_row(uint16_t *dst, const uint8_t *row, int w, int k, int fi
 #endif
     if (k == 1) {
         for (c = 0; c < w; c++) {
-            dst[c] = row[c]; /* k = 1 blocks are single rows */
+            dst[c] = row[c]; /* k = 1 blocks are single rows (acc = 0) */
         }
     } else if (k == 2) {
-        if (first) {
+        if (!acc) {
             for (c = 0; c < w; c++) {
                 dst[c] = (uint16_t)(row[2 * c] + row[2 * c + 1]);
             }
         } else {
             for (c = 0; c < w; c++) {
-                dst[c] = (uint16_t)(dst[c] + row[2 * c] + row[2 * c + 1]);
+                dst[c] = (uint16_t)(acc[c] + row[2 * c] + row[2 * c + 1]);
             }
         }
     } else {
         for (c = 0; c < w; c++) {
             const uint8_t *p = row + c * k;
-            uint16_t s = first ? 0 : dst[c];
+            uint16_t s = acc ? acc[c] : 0;
             for (i = 0; i < k; i++) {
                 s = (uint16_t)(s + p[i]);
             }
@@ -699,14 +704,7 @@ int vvp_row(vvp_t *v, const uint8_t *row)
         const int first = v->in_rows % k == 0, last = v->in_rows % k == k - 1;
         /* a block row builds up in acc and its last input row lands in
          * the ring (k = 1: straight there) */
-        uint16_t *dst = last ? RING(v, v->d_rows) : v->acc;
-        if (last && !first) {
-            int c;
-            for (c = 0; c < w; c++) {
-                dst[c] = v->acc[c];
-            }
-        }
-        decimate_row(dst, row, w, k, first);
+        decimate_row(last ? RING(v, v->d_rows) : v->acc, first ? 0 : v->acc, row, w, k);
         if (last) { /* block row complete */
             v->d_rows++;
             if (v->d_rows >= 3) { /* middle row d_rows - 2 is complete */

@@ -98,7 +98,10 @@ typedef struct {
      * VVP_MAX_W is even, so the Cortex-M4 path reads them as 32-bit pairs) */
     uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
     uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
-#if !VVP_DSP
+#if VVP_DSP
+    uint32_t g[VVP_MAX_W];       /* one row of Sobel gradients, (gx, gr)
+                                    int16 pairs (vvp.c grad_interior_dsp) */
+#else
     /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
      * gx^2 + gr^2, between the passes of vvp.c's grad_interior32 */
     int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];

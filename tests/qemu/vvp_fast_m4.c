@@ -101,6 +101,34 @@ int main(void)
             }
         }
     }
+    { /* fx_isqrt32 as built here (the Newton form, __ARM_FEATURE_IDIV)
+       * against the bit-by-bit fx_isqrt64, at both sides of every place
+       * the result changes and at every square */
+        unsigned long long bad = 0, n = 0;
+        uint32_t r;
+        for (r = 1; r <= 65535u; r++) {
+            uint32_t sq = r * r, xs[5];
+            int i;
+            xs[0] = sq - 1; xs[1] = sq; xs[2] = sq + r - 1; xs[3] = sq + r;
+            xs[4] = r == 65535u ? UINT32_MAX : sq + r + 1;
+            for (i = 0; i < 5; i++, n++) {
+                uint32_t e = fx_isqrt64(xs[i]);
+                bad += fx_isqrt32(xs[i]) != (e > 65535u ? 65535u : e);
+            }
+        }
+        for (r = 0; r < 200000u; r++, n++) {
+            uint32_t x = rnd() >> (rnd() % 32), e = fx_isqrt64(x);
+            bad += fx_isqrt32(x) != (e > 65535u ? 65535u : e);
+        }
+        put("vvp_fast_m4: fx_isqrt32 on ");
+        sh_put_u64(n);
+        put(" inputs, ");
+        sh_put_u64(bad);
+        put(" differ from the bit-by-bit square root\n");
+        if (bad) {
+            sh_exit_failure();
+        }
+    }
     put("vvp_fast_m4: ");
     sh_put_u64(good);
     put(" of ");
