@@ -465,8 +465,8 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
             int j_ = vvp_qbin[n_ / (uint32_t)gx_];                                \
             int32_t d_ = __smuad(g_, (int32_t)vvp_cs14[j_]);                      \
             int32_t tol_ = gx_ + (gr_ < 0 ? -gr_ : gr_);                          \
-            j_ += (uint32_t)(d_ + tol_) <= 2u * (uint32_t)tol_ ? ge_exact(gx_, gr_, j_) \
-                                                              : d_ > tol_;        \
+            j_ += __builtin_expect((uint32_t)(d_ + tol_) <= 2u * (uint32_t)tol_, 0) \
+                      ? ge_exact(gx_, gr_, j_) : d_ > tol_; /* (rarely exact) */ \
             (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));     \
         }                                                                         \
     } while (0)
@@ -502,22 +502,37 @@ static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16
     gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
     gr = (int16_t)vd + 2 * (int16_t)(vd >> 16) + (int16_t)(vdn & 0xFFFFu);
     g[1] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
-    for (p = 1; 2 * p + 1 <= w - 2; p++) { /* columns 2p and 2p+1 */
-        int32_t GX, GR;
-        xp = x;
-        xdp = xd;
-        vs = vsn;
-        vd = vdn;
-        A = a[p + 1]; M = m[p + 1]; B = b[p + 1];
-        vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));
-        vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
-        x = (vs >> 16) | (vsn << 16);
-        xd = (vd >> 16) | (vdn << 16);
-        GX = __ssub16((int32_t)x, (int32_t)xp);
-        GR = __sadd16(__sadd16((int32_t)xdp, (int32_t)xd), __sadd16((int32_t)vd, (int32_t)vd));
-        g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);
-        g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);
+    /* columns 2p and 2p+1 from pairs p-1 (xp, xdp: shifted), p (vs, vd)
+     * and p+1 (loaded into vsn, vdn); x, xd: the shifted pair p */
+#define DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd)                                            \
+    do {                                                                                      \
+        int32_t GX, GR;                                                                       \
+        A = a[p + 1]; M = m[p + 1]; B = b[p + 1];                                             \
+        vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));                                       \
+        vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);                                     \
+        x = (vs >> 16) | (vsn << 16);                                                         \
+        xd = (vd >> 16) | (vdn << 16);                                                        \
+        GX = __ssub16((int32_t)x, (int32_t)xp);                                               \
+        GR = __sadd16(__sadd16((int32_t)xdp, (int32_t)xd), __sadd16((int32_t)vd, (int32_t)vd)); \
+        g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);                          \
+        g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);                  \
+    } while (0)
+    /* two pairs an iteration, the roles of the variables swapped instead
+     * of copied */
+    for (p = 1; 2 * p + 3 <= w - 2; p++) {
+        DSP_PAIR(x, xd, vsn, vdn, vs, vd, xp, xdp);
+        p++;
+        DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd);
     }
+    if (2 * p + 1 <= w - 2) { /* one pair left */
+        DSP_PAIR(x, xd, vsn, vdn, vs, vd, xp, xdp);
+        p++;
+        x = xp;
+        xd = xdp;
+        vsn = vs;
+        vdn = vd;
+    }
+#undef DSP_PAIR
     if (2 * p <= w - 2) { /* the last column, even: pairs p-1, p */
         xp = x;
         xdp = xd;
