@@ -9,11 +9,11 @@ line. The cut variants compute wrong results on purpose (only their
 instruction counts are read); what a step keeps alive is summed into a
 global sink so that the compiler cannot drop it (a few instructions).
 
-usage: vvp_steps.py [TREE]   TREE: a source tree whose arm-m4 libraries,
-       qemu objects and build/host/gen_replay are built (default: this one;
-       for the code before issue 12:
-         git worktree add /tmp/before 4bb8bfc && make -C /tmp/before -j2 qemu-parts
-         host_sim/scripts/vvp_steps.py /tmp/before)
+usage: vvp_steps.py [TREE]   TREE: the source tree to measure (default:
+       this one; it builds make qemu-parts there first); for the code before
+       issue 12:
+         mkdir /tmp/before && git archive 4bb8bfc | tar -x -C /tmp/before
+         host_sim/scripts/vvp_steps.py /tmp/before
 """
 import os
 import re
@@ -83,10 +83,11 @@ def main():
     tree = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else ROOT)
     src = open(os.path.join(tree, "model", "vvp.c")).read()
     steps = STEPS_DSP if "DSP_PIXEL" in src else STEPS_PREV
+    run(["make", "-s", "--no-print-directory", "-C", tree, "-j2", "qemu-parts", "build/host/synthride"])
     cc, cflags, ldflags = flags(tree)
     with tempfile.TemporaryDirectory() as tmp:
         ride, video = os.path.join(tmp, "ride.csv"), os.path.join(tmp, "ride.y4m")
-        run([os.path.join(ROOT, "build/host/synthride"), "--minutes", "0.05", "--seed", "9", "-o", ride])
+        run([os.path.join(tree, "build/host/synthride"), "--minutes", "0.05", "--seed", "9", "-o", ride])
         run(["ffmpeg", "-loglevel", "error", "-loop", "1", "-i", os.path.join(ROOT, "tests/data/camera_320x240.png"),
              "-t", "3", "-r", "10", "-vf", "scale=160:120,rotate='0.2*sin(2*PI*t)':fillcolor=gray",
              "-f", "yuv4mpegpipe", "-pix_fmt", "gray", video])
