@@ -6,8 +6,9 @@
  * A frame is delivered row by row (a camera DMA line or a file reader can
  * feed it): vvp_frame_begin(), then exactly `height` calls of vvp_row(),
  * then vvp_frame_end(). Working memory is O(width): one row of k x k block
- * sums being accumulated and the last three decimated rows, 8 bytes per
- * decimated column; never a frame copy.
+ * sums being accumulated, the last three decimated rows and one row of
+ * gradients between the passes of a row (vvp_row_memory); never a frame
+ * copy.
  *
  * Angle convention (docs/interfaces.md section 1): degrees in the head's x-y
  * plane from +x toward +y, upright 90; image columns along +x, image rows
@@ -149,12 +150,18 @@ int vvp_frame(vvp_t *v, const uint8_t *img, uint32_t stride, vvp_result_t *out);
  * outside [29.5, 150.5). Exactly what vvp_row() bins (for tests and tools). */
 int vvp_bin(int32_t gx, int32_t gr);
 
-/* Static working memory in bytes actually used for a configuration:
- * 8 * floor(width / k) for the row buffers (the arrays are sized for
- * VVP_MAX_W). */
+/* Static working memory in bytes actually used for a configuration (the
+ * arrays are sized for VVP_MAX_W): per decimated column 8 bytes of block
+ * sums and the gradients of a row, 4 bytes on the Cortex-M4 path, 14 on the
+ * plain path; the plain path's reciprocals for k <= VVP_RECIP_K. */
 static inline uint32_t vvp_row_memory(const vvp_config_t *c)
 {
-    return 8u * (uint32_t)(c->width / c->k);
+#if VVP_DSP
+    return 12u * (uint32_t)(c->width / c->k);
+#else
+    return 22u * (uint32_t)(c->width / c->k) +
+           (c->k <= VVP_RECIP_K ? 4u * (VVP_RECIP_MAX + 1) : 0u);
+#endif
 }
 
 #endif
