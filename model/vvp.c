@@ -2,9 +2,16 @@
  * Visual-vertical predictor, integer only. See vvp.h and docs/vvp.md.
  *
  * Arithmetic (k <= 8): block sums <= 64 * 255 = 16320 (uint16); Sobel
- * |gx|, |gr| <= 4 * 16320 = 65280; gx^2 + gr^2 < 2^33; magnitude
- * M = round(sqrt((gx^2 + gr^2) 2^28)) in Q.14 (< 2^31); per-bin sums of M
- * over at most 1920 * 1080 pixels < 2^52.
+ * |gx|, |gr| <= 4 * 16320 = 65280; gx^2 + gr^2 < 2^33 (< 2^32 for
+ * k <= VVP_K32); magnitude M = round(sqrt((gx^2 + gr^2) 2^s)) in Q(s/2)
+ * (< 2^16, m_shift); per-bin sums of M over at most 1920 * 1080 < 2^21
+ * pixels < 2^37, kept with the count in one 64-bit word (HIST_ONE).
+ *
+ * Two paths with the same results: the plain C one (every target; on the
+ * host the row loops vectorise) and, with VVP_DSP (vvp.h), the Cortex-M4's
+ * DSP instructions on int16 pairs. tests/test_vvp_fast.c and
+ * tests/qemu/test_qemu_vvp_fast.sh compare each with the previous
+ * per-pixel code (tests/vvp_prev.h), docs/performance.md has the costs.
  *
  * Binning is exact: a folded gradient (gx, gr) (gx > 0, or gx = 0 and
  * gr >= 0) has edge angle theta = atan2(gx, gr) in [0, 180), and
