@@ -315,24 +315,6 @@ static inline int cell_of(int32_t gx, int32_t gr)
     return (int)(n / (uint32_t)gx);
 }
 
-#if !VVP_DSP
-/* cell_of() without the division, for gx <= VVP_RECIP_MAX: R = floor((2^32
- * - 1) / gx) lies in (2^32 / gx - 2, 2^32 / gx], so with n < 906 gx < 2^22,
- * floor(n R / 2^32) is floor(n / gx) or one below it (the error is under
- * 2n / 2^32 < 2^-9), and one multiply-compare fixes it. */
-static inline int cell_recip(const uint32_t *recip, int32_t gx, int32_t gr)
-{
-    uint32_t n = (uint32_t)(gr * 256 + 453 * gx), q;
-    if (n >= (uint32_t)(906 * gx)) {
-        return -1;
-    }
-    q = (uint32_t)(((uint64_t)n * recip[gx]) >> 32);
-    q += (q + 1) * (uint32_t)gx <= n;
-    return (int)q;
-}
-
-#endif
-
 /* Bin -1..VVP_NB of a folded gradient inside the table's cells: the cell's
  * candidate j or the bin below it, decided by one exact test. The cells at
  * the ends of the table hold the range's own boundaries: cell 452 meets
@@ -377,8 +359,12 @@ static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
 }
 
 #if !VVP_DSP
-/* add_pixel() for a gradient inside the cells, with the reciprocal (see
- * cell_recip): no unpredictable branch. */
+/* add_pixel() for a gradient inside the cells (0 <= n < 906 gx), without
+ * the division, for gx <= VVP_RECIP_MAX: R = floor((2^32 - 1) / gx) lies
+ * in (2^32 / gx - 2, 2^32 / gx], so with n < 906 gx < 2^22,
+ * floor(n R / 2^32) is floor(n / gx) or one below it (the error is under
+ * 2n / 2^32 < 2^-9), and one multiply-compare fixes it; no unpredictable
+ * branch. */
 static inline void add_inside_recip(const vvp_t *v, uint64_t *hist, int32_t gx, int32_t gr,
                                     uint32_t x)
 {
