@@ -2,9 +2,16 @@
  * Visual-vertical predictor, integer only. See vvp.h and docs/vvp.md.
  *
  * Arithmetic (k <= 8): block sums <= 64 * 255 = 16320 (uint16); Sobel
- * |gx|, |gr| <= 4 * 16320 = 65280; gx^2 + gr^2 < 2^33; magnitude
- * M = round(sqrt((gx^2 + gr^2) 2^28)) in Q.14 (< 2^31); per-bin sums of M
- * over at most 1920 * 1080 pixels < 2^52.
+ * |gx|, |gr| <= 4 * 16320 = 65280; gx^2 + gr^2 < 2^33 (< 2^32 for
+ * k <= VVP_K32); magnitude M = round(sqrt((gx^2 + gr^2) 2^s)) in Q(s/2)
+ * (< 2^16, m_shift); per-bin sums of M over at most 1920 * 1080 < 2^21
+ * pixels < 2^37, kept with the count in one 64-bit word (HIST_ONE).
+ *
+ * Two paths with the same results: the plain C one (every target; on the
+ * host the row loops vectorise) and, with VVP_DSP (vvp.h), the Cortex-M4's
+ * DSP instructions on int16 pairs. tests/test_vvp_fast.c and
+ * tests/qemu/test_qemu_vvp_fast.sh compare each with the previous
+ * per-pixel code (tests/vvp_prev.h), docs/performance.md has the costs.
  *
  * Binning is exact: a folded gradient (gx, gr) (gx > 0, or gx = 0 and
  * gr >= 0) has edge angle theta = atan2(gx, gr) in [0, 180), and
@@ -20,6 +27,10 @@
 #include "vvp.h"
 
 #include "fx.h"
+
+#if VVP_DSP
+#include <arm_acle.h>
+#endif
 
 /* cos and sin of the boundaries 29.5 + j deg, j = 0..121, in Q.44
  * (checked against libm by tests/test_vvp.c). */
@@ -199,11 +210,15 @@ static int m_shift(int k)
     return s;
 }
 
-static uint32_t mag(const vvp_t *v, uint64_t m2)
+/* The square-root argument m2 2^s of a 64-bit m2 (any k). */
+static inline uint32_t m_arg64(const vvp_t *v, uint64_t m2)
 {
-    uint64_t x = v->m_shift >= 0 ? m2 << v->m_shift : m2 >> -v->m_shift;
-    return fx_isqrt32((uint32_t)x);
+    return (uint32_t)((m2 << v->m_sl) >> v->m_sr);
 }
+
+/* k <= VVP_K32: m2 <= 2 (1020 k^2)^2 < 2^32, so gx^2 + gr^2 and its shifted
+ * square-root argument stay in 32 bits; k = 7, 8 take the 64-bit path. */
+#define VVP_K32 6
 
 void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
 {
@@ -215,6 +230,7 @@ void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
 
 int vvp_init(vvp_t *v, const vvp_config_t *c)
 {
+    int s;
     if (c->k < 1 || c->k > VVP_MAX_K || c->width > VVP_MAX_W ||
         c->height > VVP_MAX_H || c->width / c->k < 3 || c->height / c->k < 3 ||
         (c->border != VVP_BORDER_INTERIOR && c->border != VVP_BORDER_REFLECT101)) {
@@ -224,7 +240,18 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
     v->c.height = c->height;
     v->c.k = c->k;
     v->c.border = c->border;
-    v->m_shift = (int8_t)m_shift(c->k);
+    s = m_shift(c->k);
+    v->m_sl = (uint8_t)(s > 0 ? s : 0);
+    v->m_sr = (uint8_t)(s < 0 ? -s : 0);
+#if !VVP_DSP
+    if (c->k <= VVP_RECIP_K) {
+        uint32_t g;
+        v->recip[0] = 0;
+        for (g = 1; g <= VVP_RECIP_MAX; g++) {
+            v->recip[g] = UINT32_MAX / g;
+        }
+    }
+#endif
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
     v->in_frame = 0;
@@ -236,76 +263,123 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
 int vvp_frame_begin(vvp_t *v)
 {
     int j;
-    for (j = 0; j < VVP_NB; j++) {
-        v->sum[j] = 0;
-        v->cnt[j] = 0;
+    for (j = 0; j < VVP_NB + 2; j++) {
+        v->hist[0][j] = 0;
+        v->hist[1][j] = 0;
     }
     v->m2min = UINT64_MAX;
-    v->m2max = 0;
+    v->m2or = 0;
+    v->m2and = UINT64_MAX;
     v->in_rows = 0;
     v->d_rows = 0;
     v->in_frame = 1;
     return VVP_OK;
 }
 
-/* theta(gx, gr) >= boundary j, exactly. First in 32 bits with the Q.14
- * table: its rounding moves the test by at most (|gx| + |gr|) / 2 (|gx|,
- * |gr| < 2^16, so nothing overflows); only inside that margin does the
- * exact Q.44 test decide. */
-static int ge(int32_t gx, int32_t gr, int j)
+/* theta(gx, gr) >= boundary j, exactly (gx > 0): the Q.44 test. */
+static int ge_exact(int32_t gx, int32_t gr, int j)
 {
-    int32_t d = gx * (int32_t)vvp_bcos14[j] - gr * (int32_t)vvp_bsin14[j];
-    int32_t tol = ((gx < 0 ? -gx : gx) + (gr < 0 ? -gr : gr)) / 2 + 1;
-    if (d > tol) {
-        return 1;
-    }
-    if (d < -tol) {
-        return 0;
-    }
     return (int64_t)gx * vvp_bcos[j] - (int64_t)gr * vvp_bsin[j] >= 0;
 }
 
-/* Bin 0..VVP_NB-1 of a folded gradient (gx > 0, or gx = 0 and gr >= 0),
- * or -1 outside [b_0, b_NB) (a zero gradient included): the cell's
- * candidate j or the bin below it, decided by one exact test. The cells at
- * the ends of the table hold the range's own boundaries: cell 452 meets
- * b_0 (candidate 0, below it -1: out), cell -453 meets b_NB (candidate NB:
- * out, below it NB - 1); cells beyond them are out altogether. */
-static int bin_of(int32_t gx, int32_t gr)
+/* theta(gx, gr) >= boundary j, exactly (gx > 0). First in 32 bits with the
+ * Q.14 table: its rounding (at most 1/2 per coefficient) moves the test by
+ * at most (gx + |gr|) / 2 < tol = gx + |gr| (>= 1 for gx > 0; |gx|, |gr| <
+ * 2^16, so nothing overflows); only inside that margin does the exact Q.44
+ * test decide. */
+static inline int ge(int32_t gx, int32_t gr, int j)
 {
-    int32_t n, q;
-    int j;
-    if (gx == 0) {
-        return -1; /* theta = 0 (gr > 0), or no direction */
+    int32_t d = gx * (int32_t)vvp_bcos14[j] - gr * (int32_t)vvp_bsin14[j];
+    int32_t tol = gx + (gr < 0 ? -gr : gr);
+    /* one rarely taken branch: the answer itself goes either way at random
+     * in an image, so it is not a branch */
+    if ((uint32_t)(d + tol) <= 2u * (uint32_t)tol) { /* -tol <= d <= tol */
+        return ge_exact(gx, gr, j);
     }
-    n = gr * 256; /* |gr| < 2^16: no overflow */
-    q = n >= 0 ? n / gx : -((-n + gx - 1) / gx); /* floor(n / gx) */
-    if (q < VVP_Q_MIN || q > VVP_Q_MAX) {
+    return d > tol;
+}
+
+/* Cell of a folded gradient (gx > 0, or gx = 0 and gr >= 0): with
+ * n = 256 gr + 453 gx, the gradient lies in cells -453..452 of the
+ * cotangent table (q = floor(256 gr / gx) = floor(n / gx) - 453) iff
+ * 0 <= n < 906 gx: one multiply-compare decides "outside" before any
+ * division, and a zero gradient or gx = 0 is outside (906 gx = 0). Returns
+ * the table index q + 453 = floor(n / gx), or -1 outside. |gr|, gx < 2^16:
+ * |n| < 2^26. */
+static inline int cell_of(int32_t gx, int32_t gr)
+{
+    uint32_t n = (uint32_t)(gr * 256 + 453 * gx);
+    if (n >= (uint32_t)(906 * gx)) {
         return -1;
     }
-    j = vvp_qbin[q - VVP_Q_MIN];
-    if (!ge(gx, gr, j)) {
-        j--;
-    }
-    return j < VVP_NB ? j : -1;
+    return (int)(n / (uint32_t)gx);
+}
+
+/* Bin -1..VVP_NB of a folded gradient inside the table's cells: the cell's
+ * candidate j or the bin below it, decided by one exact test. The cells at
+ * the ends of the table hold the range's own boundaries: cell 452 meets
+ * b_0 (candidate 0, below it -1: outside), cell -453 meets b_NB (candidate
+ * NB: outside, below it NB - 1); -1 and NB are the histogram's two
+ * discarded slots. */
+static inline int bin_in_cell(int32_t gx, int32_t gr, int cell)
+{
+    int j = vvp_qbin[cell];
+    return j - 1 + ge(gx, gr, j);
 }
 
 int vvp_bin(int32_t gx, int32_t gr)
 {
-    int j;
+    int j, cell;
     if (gx < 0 || (gx == 0 && gr < 0)) {
         gx = -gx;
         gr = -gr;
     }
-    j = bin_of(gx, gr);
-    return j < 0 ? -1 : VVP_BIN_LO + j;
+    cell = cell_of(gx, gr);
+    if (cell < 0) {
+        return -1; /* no direction, or outside [29.5, 150.5) */
+    }
+    j = bin_in_cell(gx, gr, cell);
+    return j < 0 || j >= VVP_NB ? -1 : VVP_BIN_LO + j;
 }
 
+/* One histogram entry: count in bits 40.., sum of M (< 2^16 each, at most
+ * 1920 x 1080 < 2^21 pixels: < 2^37) below. */
+#define HIST_ONE ((uint64_t)1 << 40)
+#define HIST_M(h) ((h) & (HIST_ONE - 1))
+#define HIST_N(h) ((h) >> 40)
+
+/* A folded gradient and its square-root argument x = m2 2^s: bin and
+ * magnitude into the histogram if its angle is in [29.5, 150.5). */
+static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
+{
+    int cell = cell_of(gx, gr);
+    if (cell >= 0) {
+        v->hist[0][bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
+    }
+}
+
+#if !VVP_DSP
+/* add_pixel() for a gradient inside the cells (0 <= n < 906 gx), without
+ * the division, for gx <= VVP_RECIP_MAX: R = floor((2^32 - 1) / gx) lies
+ * in (2^32 / gx - 2, 2^32 / gx], so with n < 906 gx < 2^22,
+ * floor(n R / 2^32) is floor(n / gx) or one below it (the error is under
+ * 2n / 2^32 < 2^-9), and one multiply-compare fixes it; no unpredictable
+ * branch. */
+static inline void add_inside_recip(const vvp_t *v, uint64_t *hist, int32_t gx, int32_t gr,
+                                    uint32_t x)
+{
+    uint32_t n = (uint32_t)(gr * 256 + 453 * gx), q;
+    q = (uint32_t)(((uint64_t)n * v->recip[gx]) >> 32);
+    q += (q + 1) * (uint32_t)gx <= n;
+    hist[bin_in_cell(gx, gr, (int)q) + 1] += HIST_ONE + fx_isqrt32(x);
+}
+#endif
+
+/* One pixel, unfolded, any k (the border columns and k > VVP_K32). */
 static void pixel(vvp_t *v, int32_t gx, int32_t gr)
 {
     uint64_t m2;
-    int lo;
-    if (gx < 0 || (gx == 0 && gr < 0)) { /* fold to [0, 180) */
+    if (gx < 0) { /* fold to [0, 180) (gx = 0 is outside either way) */
         gx = -gx;
         gr = -gr;
     }
@@ -313,62 +387,333 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
     if (m2 < v->m2min) {
         v->m2min = m2;
     }
-    if (m2 > v->m2max) {
-        v->m2max = m2;
-    }
-    lo = bin_of(gx, gr);
-    if (lo < 0) {
-        return; /* no direction, or outside [29.5, 150.5) */
-    }
-    v->sum[lo] += mag(v, m2);
-    v->cnt[lo]++;
+    v->m2or |= m2;
+    v->m2and &= m2;
+    add_pixel(v, gx, gr, m_arg64(v, m2));
 }
+
+/* Sobel of column c of decimated rows a (above), m (middle), b (below)
+ * with neighbour columns l and r. */
+#define SOBEL_GX(a, m, b, l, r) \
+    (((int32_t)(a)[r] + 2 * (int32_t)(m)[r] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(m)[l] + (b)[l]))
+#define SOBEL_GR(a, b, l, c, r) \
+    (((int32_t)(b)[l] + 2 * (int32_t)(b)[c] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(a)[c] + (a)[r]))
+
+#if VVP_DSP
+/* The Cortex-M4 path: the rows as pairs of 16-bit values, two columns per
+ * DSP instruction. At k <= VVP_DSP_K the block sums (<= 255 k^2), the
+ * vertical sums a + 2m + b and the gradients (<= 1020 k^2 = 25500) fit
+ * int16 lanes, and gx^2 + gr^2 (<= 2 x 25500^2 < 2^31) one __smuad. */
+#define VVP_DSP_K 5
+
+/* 32-bit words of 16-bit pairs read from the uint16_t rows (which start
+ * 4-byte aligned, vvp.h), and of 4 bytes from an input row (any
+ * alignment: the M4 loads unaligned words) */
+typedef uint32_t __attribute__((__may_alias__)) vvp_w32;
+typedef uint32_t __attribute__((__may_alias__, __aligned__(1))) vvp_w32u;
+
+/* (c14, -s14) of each boundary, packed for __smuad: (gx, gr) . (c, -s) is
+ * the Q.14 test of ge(); the same numbers as vvp_bcos14 and vvp_bsin14. */
+static const uint32_t vvp_cs14[VVP_NB + 1] = {
+    0xE07C37B4u, 0xDF843725u, 0xDE8F3692u, 0xDD9D35FAu, 0xDCAD355Eu, 0xDBC034BEu,
+    0xDAD6341Au, 0xD9EE3372u, 0xD90A32C6u, 0xD8293216u, 0xD74A3162u, 0xD66F30AAu,
+    0xD5982FEFu, 0xD4C32F30u, 0xD3F22E6Du, 0xD3242DA6u, 0xD25A2CDCu, 0xD1932C0Eu,
+    0xD0D02B3Du, 0xD0112A68u, 0xCF562991u, 0xCE9E28B6u, 0xCDEA27D7u, 0xCD3A26F6u,
+    0xCC8E2612u, 0xCBE6252Au, 0xCB422440u, 0xCAA22353u, 0xCA062263u, 0xC96E2171u,
+    0xC8DB207Cu, 0xC84C1F84u, 0xC7C11E8Au, 0xC73B1D8Du, 0xC6B91C8Fu, 0xC63C1B8Du,
+    0xC5C31A8Au, 0xC54F1985u, 0xC4DF187Eu, 0xC4741775u, 0xC40E166Au, 0xC3AC155Du,
+    0xC34F144Fu, 0xC2F6133Fu, 0xC2A3122Du, 0xC254111Au, 0xC20A1006u, 0xC1C50EF1u,
+    0xC1840DDAu, 0xC1490CC2u, 0xC1120BAAu, 0xC0E10A90u, 0xC0B40976u, 0xC08C085Bu,
+    0xC069073Fu, 0xC04B0622u, 0xC0330505u, 0xC01F03E8u, 0xC01002CBu, 0xC00601ADu,
+    0xC001008Fu, 0xC001FF71u, 0xC006FE53u, 0xC010FD35u, 0xC01FFC18u, 0xC033FAFBu,
+    0xC04BF9DEu, 0xC069F8C1u, 0xC08CF7A5u, 0xC0B4F68Au, 0xC0E1F570u, 0xC112F456u,
+    0xC149F33Eu, 0xC184F226u, 0xC1C5F10Fu, 0xC20AEFFAu, 0xC254EEE6u, 0xC2A3EDD3u,
+    0xC2F6ECC1u, 0xC34FEBB1u, 0xC3ACEAA3u, 0xC40EE996u, 0xC474E88Bu, 0xC4DFE782u,
+    0xC54FE67Bu, 0xC5C3E576u, 0xC63CE473u, 0xC6B9E371u, 0xC73BE273u, 0xC7C1E176u,
+    0xC84CE07Cu, 0xC8DBDF84u, 0xC96EDE8Fu, 0xCA06DD9Du, 0xCAA2DCADu, 0xCB42DBC0u,
+    0xCBE6DAD6u, 0xCC8ED9EEu, 0xCD3AD90Au, 0xCDEAD829u, 0xCE9ED74Au, 0xCF56D66Fu,
+    0xD011D598u, 0xD0D0D4C3u, 0xD193D3F2u, 0xD25AD324u, 0xD324D25Au, 0xD3F2D193u,
+    0xD4C3D0D0u, 0xD598D011u, 0xD66FCF56u, 0xD74ACE9Eu, 0xD829CDEAu, 0xD90ACD3Au,
+    0xD9EECC8Eu, 0xDAD6CBE6u, 0xDBC0CB42u, 0xDCADCAA2u, 0xDD9DCA06u, 0xDE8FC96Eu,
+    0xDF84C8DBu, 0xE07CC84Cu,
+};
+
+/* One gradient packed as (gx, gr) int16 lanes, not folded; mn, mx: the
+ * row's m2 minimum, OR and AND; sl: v->m_sl (v->m_sr is 0 at k <= 5). */
+#define DSP_PIXEL(v, g0, mn, mor, mand, sl)                                          \
+    do {                                                                          \
+        int32_t g_ = (g0);                                                        \
+        uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                             \
+        int32_t gx_, gr_;                                                         \
+        mn = m2_ < mn ? m2_ : mn;                                                 \
+        mor |= m2_;                                                               \
+        mand &= m2_;                                                              \
+        if ((int16_t)g_ < 0) { /* fold: both lanes negated */                     \
+            g_ = __ssub16(0, g_);                                                 \
+        }                                                                         \
+        gx_ = (int16_t)g_;                                                        \
+        gr_ = g_ >> 16; /* arithmetic (GCC): the high lane */                    \
+        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);                        \
+        if (n_ < (uint32_t)(906 * gx_)) {     /* inside: cell_of() */           \
+            int j_ = vvp_qbin[n_ / (uint32_t)gx_];                                \
+            int32_t d_ = __smuad(g_, (int32_t)vvp_cs14[j_]);                      \
+            int32_t tol_ = gx_ + (gr_ < 0 ? -gr_ : gr_);                          \
+            j_ += __builtin_expect((uint32_t)(d_ + tol_) <= 2u * (uint32_t)tol_, 0) \
+                      ? ge_exact(gx_, gr_, j_) : d_ > tol_; /* (rarely exact) */ \
+            (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));     \
+        }                                                                         \
+    } while (0)
+
+/* Interior columns 1..w-2, k <= VVP_DSP_K, in two passes (one loop would
+ * need more registers than the M4 has). First the gradients, packed
+ * (gx, gr) into v->g: pair p holds columns 2p, 2p+1; vs = a + 2m + b and
+ * vd = b - a per pair, then for the columns 2p, 2p+1 gx = vs(c+1) - vs(c-1)
+ * from the pairs shifted by one column, and gr = vd(c-1) + 2 vd(c) +
+ * vd(c+1). Reads the pair holding column w (inside the VVP_MAX_W row,
+ * VVP_MAX_W even) but uses no column >= w. Then each pixel. */
+static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
+                              const uint16_t *b16)
+{
+    const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
+    const int w = v->wd;
+    const unsigned sl = v->m_sl;
+    uint32_t *g = v->g;
+    uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
+    uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
+    int32_t gx, gr;
+    int p, c;
+    /* pairs 0 and 1 */
+    A = a[0]; M = m[0]; B = b[0];
+    vs = __uadd16(__uadd16(A, B), __uadd16(M, M));
+    vd = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+    A = a[1]; M = m[1]; B = b[1];
+    vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));
+    vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+    x = (vs >> 16) | (vsn << 16);  /* vs(1), vs(2) */
+    xd = (vd >> 16) | (vdn << 16); /* vd(1), vd(2) */
+    /* column 1: gx = vs(2) - vs(0), gr = vd(0) + 2 vd(1) + vd(2) */
+    gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
+    gr = (int16_t)vd + 2 * (int16_t)(vd >> 16) + (int16_t)(vdn & 0xFFFFu);
+    g[1] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
+    /* columns 2p and 2p+1 from pairs p-1 (xp, xdp: shifted), p (vs, vd)
+     * and p+1 (loaded into vsn, vdn); x, xd: the shifted pair p */
+#define DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd)                                            \
+    do {                                                                                      \
+        int32_t GX, GR;                                                                       \
+        A = a[p + 1]; M = m[p + 1]; B = b[p + 1];                                             \
+        vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));                                       \
+        vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);                                     \
+        x = (vs >> 16) | (vsn << 16);                                                         \
+        xd = (vd >> 16) | (vdn << 16);                                                        \
+        GX = __ssub16((int32_t)x, (int32_t)xp);                                               \
+        GR = __sadd16(__sadd16((int32_t)xdp, (int32_t)xd), __sadd16((int32_t)vd, (int32_t)vd)); \
+        g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);                          \
+        g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);                  \
+    } while (0)
+    /* two pairs an iteration, the roles of the variables swapped instead
+     * of copied */
+    for (p = 1; 2 * p + 3 <= w - 2; p++) {
+        DSP_PAIR(x, xd, vsn, vdn, vs, vd, xp, xdp);
+        p++;
+        DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd);
+    }
+    if (2 * p + 1 <= w - 2) { /* one pair left */
+        DSP_PAIR(x, xd, vsn, vdn, vs, vd, xp, xdp);
+        p++;
+        x = xp;
+        xd = xdp;
+        vsn = vs;
+        vdn = vd;
+    }
+#undef DSP_PAIR
+    if (2 * p <= w - 2) { /* the last column, even: pairs p-1, p */
+        xp = x;
+        xdp = xd;
+        vs = vsn;
+        vd = vdn;
+        gx = (int32_t)(vs >> 16) - (int32_t)(xp & 0xFFFFu);    /* vs(2p+1) - vs(2p-1) */
+        gr = (int16_t)xdp + 2 * (int16_t)vd + (int16_t)(vd >> 16); /* vd(2p-1), vd(2p), vd(2p+1) */
+        g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
+    }
+    for (c = 1; c <= w - 2; c++) {
+        DSP_PIXEL(v, (int32_t)g[c], mn, mor, mand, sl);
+    }
+    if (mn < v->m2min) {
+        v->m2min = mn;
+    }
+    v->m2or |= mor;
+    v->m2and &= mand;
+}
+#else
+/* The interior columns 1..w-2 at k <= VVP_K32 in two passes: gradients,
+ * folding, m2 and its minimum and maximum in simple loops over the row
+ * that a compiler vectorises; then the binning, pixel by pixel. */
+static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                            const uint16_t *b)
+{
+    const int w = v->wd;
+    const unsigned sl = v->m_sl, sr = v->m_sr;
+    int32_t *gx = v->gx, *gr = v->gr;
+    uint32_t *m2 = v->m2;
+    uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
+    int c;
+    for (c = 1; c < w - 1; c++) {
+        int32_t x = SOBEL_GX(a, m, b, c - 1, c + 1);
+        int32_t y = SOBEL_GR(a, b, c - 1, c, c + 1);
+        int32_t s = -(int32_t)(x < 0); /* fold: gx >= 0 */
+        uint32_t q;
+        x = (x ^ s) - s;
+        y = (y ^ s) - s;
+        q = (uint32_t)x * (uint32_t)x + (uint32_t)y * (uint32_t)y;
+        gx[c] = x;
+        gr[c] = y;
+        m2[c] = q;
+        mn = q < mn ? q : mn;
+        mor |= q;
+        mand &= q;
+    }
+    if (mn < v->m2min) {
+        v->m2min = mn;
+    }
+    v->m2or |= mor;
+    v->m2and &= mand;
+    if (v->c.k <= VVP_RECIP_K) {
+        /* whether a pixel is inside goes either way at random in an image:
+         * list those inside without a branch, then bin them */
+        uint16_t *in = v->idx;
+        int n = 0, i;
+        for (c = 1; c < w - 1; c++) {
+            in[n] = (uint16_t)c;
+            n += (uint32_t)(gr[c] * 256 + 453 * gx[c]) < (uint32_t)(906 * gx[c]);
+        }
+        /* neighbours often share a bin: two histograms, taken in turn, so
+         * that one add need not wait for the last */
+        for (i = 0; i + 1 < n; i += 2) {
+            c = in[i];
+            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr);
+            c = in[i + 1];
+            add_inside_recip(v, v->hist[1], gx[c], gr[c], (m2[c] << sl) >> sr);
+        }
+        if (i < n) {
+            c = in[i];
+            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr);
+        }
+    } else {
+        for (c = 1; c < w - 1; c++) {
+            add_pixel(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+        }
+    }
+}
+#endif
 
 /* Sobel on decimated rows a (above), m (middle), b (below). */
 static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
                      const uint16_t *b)
 {
     const int w = v->wd;
-    int c, c0 = 1, c1 = w - 2;
-    if (v->c.border == VVP_BORDER_REFLECT101) {
-        c0 = 0;
-        c1 = w - 1;
+    int c;
+    if (v->c.border == VVP_BORDER_REFLECT101) { /* column 0: l = r = 1 */
+        pixel(v, 0, SOBEL_GR(a, b, 1, 0, 1));
     }
-    for (c = c0; c <= c1; c++) {
-        int l = c == 0 ? 1 : c - 1;           /* reflect-101 at the edges */
-        int r = c == w - 1 ? w - 2 : c + 1;
-        int32_t gx = ((int32_t)a[r] + 2 * (int32_t)m[r] + b[r]) -
-                     ((int32_t)a[l] + 2 * (int32_t)m[l] + b[l]);
-        int32_t gr = ((int32_t)b[l] + 2 * (int32_t)b[c] + b[r]) -
-                     ((int32_t)a[l] + 2 * (int32_t)a[c] + a[r]);
-        pixel(v, gx, gr);
+#if VVP_DSP
+    if (v->c.k <= VVP_DSP_K) {
+        grad_interior_dsp(v, a, m, b);
+    } else {
+#else
+    if (v->c.k <= VVP_K32) {
+        grad_interior32(v, a, m, b);
+    } else {
+#endif
+        for (c = 1; c < w - 1; c++) {
+            pixel(v, SOBEL_GX(a, m, b, c - 1, c + 1), SOBEL_GR(a, b, c - 1, c, c + 1));
+        }
+    }
+    if (v->c.border == VVP_BORDER_REFLECT101) { /* column w-1: l = r = w-2 */
+        pixel(v, 0, SOBEL_GR(a, b, w - 2, w - 1, w - 2));
     }
 }
 
 #define RING(v, r) ((v)->ring[(r) % 3])
 
+/* dst = acc + the k x k block sums of one input row (acc = 0: the first
+ * row of a block; dst may be acc), in loops per k that a compiler
+ * vectorises for k = 1, 2. */
+static void decimate_row(uint16_t *dst, const uint16_t *acc, const uint8_t *row, int w, int k)
+{
+    int c, i;
+#if VVP_DSP
+    if (k <= 2) { /* four input bytes a word: __uxtb16 splits bytes 0, 2 and 1, 3 */
+        const vvp_w32u *in = (const vvp_w32u *)row;
+        const vvp_w32 *ac = (const vvp_w32 *)acc;
+        vvp_w32 *out = (vvp_w32 *)dst;
+        int n = w / 2; /* whole pairs of output columns */
+        if (k == 1) { /* (acc = 0: a block is one row) */
+            for (c = 0; c + 1 < n; c += 2) { /* columns 2c .. 2c+3 */
+                uint32_t x = in[c / 2], e = __uxtb16(x), o = __uxtb16(x >> 8);
+                out[c] = (e & 0xFFFFu) | (o << 16);
+                out[c + 1] = (e >> 16) | (o & 0xFFFF0000u);
+            }
+            for (c = 4 * (n / 2); c < w; c++) {
+                dst[c] = row[c];
+            }
+        } else {
+            if (!acc) {
+                for (c = 0; c < n; c++) { /* (b0 + b1, b2 + b3) */
+                    uint32_t x = in[c];
+                    out[c] = __uxtab16(__uxtb16(x), x >> 8);
+                }
+            } else {
+                for (c = 0; c < n; c++) {
+                    uint32_t x = in[c];
+                    out[c] = __uadd16(ac[c], __uxtab16(__uxtb16(x), x >> 8));
+                }
+            }
+            if (w & 1) {
+                c = w - 1;
+                dst[c] = (uint16_t)((acc ? acc[c] : 0) + row[2 * c] + row[2 * c + 1]);
+            }
+        }
+        return;
+    }
+#endif
+    if (k == 1) {
+        for (c = 0; c < w; c++) {
+            dst[c] = row[c]; /* k = 1 blocks are single rows (acc = 0) */
+        }
+    } else if (k == 2) {
+        if (!acc) {
+            for (c = 0; c < w; c++) {
+                dst[c] = (uint16_t)(row[2 * c] + row[2 * c + 1]);
+            }
+        } else {
+            for (c = 0; c < w; c++) {
+                dst[c] = (uint16_t)(acc[c] + row[2 * c] + row[2 * c + 1]);
+            }
+        }
+    } else {
+        for (c = 0; c < w; c++) {
+            const uint8_t *p = row + c * k;
+            uint16_t s = acc ? acc[c] : 0;
+            for (i = 0; i < k; i++) {
+                s = (uint16_t)(s + p[i]);
+            }
+            dst[c] = s;
+        }
+    }
+}
+
 int vvp_row(vvp_t *v, const uint8_t *row)
 {
     const int k = v->c.k, w = v->wd;
-    int c, i, first;
     if (!v->in_frame || v->in_rows >= v->c.height) {
         return VVP_ESEQ;
     }
     if (v->d_rows < v->hd) { /* rows past k * hd are not used */
-        first = v->in_rows % k == 0;
-        for (c = 0; c < w; c++) {
-            const uint8_t *p = row + c * k;
-            uint16_t s = 0;
-            for (i = 0; i < k; i++) {
-                s = (uint16_t)(s + p[i]);
-            }
-            v->acc[c] = first ? s : (uint16_t)(v->acc[c] + s);
-        }
-        if (v->in_rows % k == k - 1) { /* block row complete */
-            uint16_t *dst = RING(v, v->d_rows);
-            for (c = 0; c < w; c++) {
-                dst[c] = v->acc[c];
-            }
+        const int first = v->in_rows % k == 0, last = v->in_rows % k == k - 1;
+        /* a block row builds up in acc and its last input row lands in
+         * the ring (k = 1: straight there) */
+        decimate_row(last ? RING(v, v->d_rows) : v->acc, first ? 0 : v->acc, row, w, k);
+        if (last) { /* block row complete */
             v->d_rows++;
             if (v->d_rows >= 3) { /* middle row d_rows - 2 is complete */
                 int r = v->d_rows - 2;
@@ -390,12 +735,13 @@ static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
 {
     uint64_t mmin, w;
     int j, i;
-    if (v->m2max <= v->m2min) {
+    if ((v->m2or & ~v->m2and) == 0) { /* every m2 the same (or none) */
         return 0;
     }
-    mmin = mag(v, v->m2min);
+    mmin = fx_isqrt32(m_arg64(v, v->m2min));
     for (j = 0; j < VVP_NB; j++) {
-        w = v->sum[j] - (uint64_t)v->cnt[j] * mmin;
+        uint64_t h = v->hist[0][j + 1] + v->hist[1][j + 1];
+        w = HIST_M(h) - HIST_N(h) * mmin;
         /* three heaviest; equal weights: the smaller angle first
          * (bins are scanned by increasing angle; an equal weight never
          * displaces an earlier bin) */
