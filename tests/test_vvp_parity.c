@@ -52,6 +52,8 @@ static void both(int k, int border, int w, int h, vvp_result_t *fo, vvp_ref_out_
     CHECK(vvp_frame(&v, &img[0][0], W, fo) == VVP_OK, "frame");
     rc.k = k;
     rc.border = border;
+    rc.kernel = VVP_REF_KERNEL_SOBEL;
+    rc.bins = VVP_REF_BINS_ROUND;
     vvp_ref_init(&r, &rc);
     CHECK(vvp_ref_frame(&r, &img[0][0], w, h, W, ro) == 0, "ref frame");
     if (!p) return;
@@ -197,6 +199,8 @@ static void test_sequence(void)
     vvp_init(&v, &c);
     rc.k = c.k;
     rc.border = c.border;
+    rc.kernel = VVP_REF_KERNEL_SOBEL;
+    rc.bins = VVP_REF_BINS_ROUND;
     vvp_ref_init(&r, &rc);
     for (i = 0; i < 120; i++) {
         scene_opts_t o;

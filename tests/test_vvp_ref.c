@@ -51,6 +51,8 @@ static void init(vvp_ref_t *v, int k, int border)
     vvp_ref_cfg_t c;
     c.k = k;
     c.border = border;
+    c.kernel = VVP_REF_KERNEL_SOBEL;
+    c.bins = VVP_REF_BINS_ROUND;
     vvp_ref_init(v, &c);
 }
 
@@ -486,6 +488,95 @@ static void test_decimation(void)
     }
 }
 
+/* An area-sampled straight step edge through the centre of a w x w frame
+ * at angle a (deg, from +x toward +y up): 16 x 16 samples a pixel. */
+static void draw_step(uint8_t *b, int w, double a_deg)
+{
+    double nx = -sin(a_deg * PI / 180.0), ny = cos(a_deg * PI / 180.0);
+    int r, c, i, j;
+    garbage(b);
+    for (r = 0; r < w; r++) {
+        for (c = 0; c < w; c++) {
+            int in = 0;
+            for (i = 0; i < 16; i++) {
+                for (j = 0; j < 16; j++) {
+                    double x = c + (j + 0.5) / 16.0 - w / 2.0;
+                    double y = -(r + (i + 0.5) / 16.0 - w / 2.0);
+                    in += x * nx + y * ny > 0.0;
+                }
+            }
+            PX(b, r, c) = (uint8_t)(50 + (150 * in + 128) / 256);
+        }
+    }
+}
+
+static void init_opt(vvp_ref_t *v, int k, int kernel, int bins)
+{
+    vvp_ref_cfg_t c;
+    c.k = k;
+    c.border = VVP_REF_BORDER_INTERIOR;
+    c.kernel = kernel;
+    c.bins = bins;
+    vvp_ref_init(v, &c);
+}
+
+/* The kernel and bin options (docs/vvp.md "Kernel and bin options"):
+ * floor bins put an angle in [d, d + 1); Scharr keeps the direction of a
+ * linear ramp and is closer than Sobel to the true angle of step edges. */
+static void test_options(void)
+{
+    vvp_ref_t v;
+    vvp_ref_out_t o;
+    double e_sobel = 0.0, e_scharr = 0.0;
+    int a;
+    /* the rounding cases of test_rounding, floored: 128.660 -> 128,
+     * 111.801 -> 111, 150.255 -> 150, 29.745 -> 29 (outside 30..150) */
+    init_opt(&v, 1, VVP_REF_KERNEL_SOBEL, VVP_REF_BINS_FLOOR);
+    draw_band(buf, 5, -4);
+    CHECK(run(&v, buf, 20, 12, &o) == 0 && o.bin[0] == 128 && o.bin[1] == 111,
+          "floor: bins %d %d (128 111 expected)", o.bin[0], o.bin[1]);
+    CHECK_NEAR(o.hist[128], 54.0, 1e-9, "floor: hist128 (3 rows x 18)");
+    CHECK(o.hist[129] == 0.0 && o.hist[112] == 0.0, "floor: the rounding bins empty");
+    init_opt(&v, 1, VVP_REF_KERNEL_SOBEL, VVP_REF_BINS_FLOOR);
+    draw_band(buf, 4, -7);
+    CHECK(run(&v, buf, 20, 12, &o) == 0 && o.bin[0] == 150, "floor: bin %d (150)", o.bin[0]);
+    init_opt(&v, 1, VVP_REF_KERNEL_SOBEL, VVP_REF_BINS_FLOOR);
+    draw_band(buf, 4, 7);
+    CHECK(run(&v, buf, 20, 12, &o) == 0 && o.hist[29] > 0.0 && o.hist[30] == 0.0 &&
+              o.bin[0] != 29,
+          "floor: 29.745 in bin 29, outside the window (top bin %d)", o.bin[0]);
+    /* exact 45 deg (gx = gr): bin 45 in both rules */
+    init_opt(&v, 1, VVP_REF_KERNEL_SOBEL, VVP_REF_BINS_FLOOR);
+    draw_diag(buf, 40, 40, 1);
+    CHECK(run(&v, buf, 40, 40, &o) == 0 && o.bin[0] == 45, "floor: the / diagonal in bin %d", o.bin[0]);
+    /* Scharr: the band's linear ramp keeps its direction (same bins) */
+    init_opt(&v, 1, VVP_REF_KERNEL_SCHARR, VVP_REF_BINS_ROUND);
+    draw_band(buf, 5, -4);
+    CHECK(run(&v, buf, 20, 12, &o) == 0 && o.bin[0] == 129 && o.bin[1] == 112,
+          "scharr: bins %d %d (129 112 expected)", o.bin[0], o.bin[1]);
+    /* Scharr against Sobel on area-sampled step edges at 40..140 deg */
+    for (a = 40; a <= 140; a += 5) {
+        draw_step(buf, 120, a + 0.3);
+        init_opt(&v, 1, VVP_REF_KERNEL_SOBEL, VVP_REF_BINS_ROUND);
+        CHECK(run(&v, buf, 120, 120, &o) == 0 && !o.no_edges, "step %d sobel", a);
+        if (fabs(o.theta_raw - (a + 0.3)) > e_sobel) e_sobel = fabs(o.theta_raw - (a + 0.3));
+        init_opt(&v, 1, VVP_REF_KERNEL_SCHARR, VVP_REF_BINS_ROUND);
+        CHECK(run(&v, buf, 120, 120, &o) == 0 && !o.no_edges, "step %d scharr", a);
+        if (fabs(o.theta_raw - (a + 0.3)) > e_scharr) e_scharr = fabs(o.theta_raw - (a + 0.3));
+    }
+    printf("  area-sampled step edges 40.3..140.3 deg, k=1: max |theta_raw - angle| Sobel %.2f, "
+           "Scharr %.2f deg\n", e_sobel, e_scharr);
+    CHECK(e_scharr < e_sobel, "Scharr (%.2f deg) not closer than Sobel (%.2f deg)", e_scharr, e_sobel);
+    /* bad option values */
+    init_opt(&v, 1, 2, VVP_REF_BINS_ROUND);
+    CHECK(run(&v, buf, 40, 40, &o) == -1, "kernel 2");
+    init_opt(&v, 1, VVP_REF_KERNEL_SOBEL, 2);
+    CHECK(run(&v, buf, 40, 40, &o) == -1, "bins 2");
+    vvp_ref_init(&v, NULL);
+    CHECK(v.cfg.kernel == VVP_REF_KERNEL_SOBEL && v.cfg.bins == VVP_REF_BINS_ROUND,
+          "init NULL: Sobel, round");
+}
+
 static void test_bad_args(void)
 {
     vvp_ref_t v;
@@ -522,6 +613,8 @@ static void test_bad_args(void)
           "init NULL cfg");
     c.k = 4;
     c.border = VVP_REF_BORDER_REFLECT101;
+    c.kernel = VVP_REF_KERNEL_SOBEL;
+    c.bins = VVP_REF_BINS_ROUND;
     vvp_ref_init(&v, &c);
     CHECK(v.cfg.k == 4 && v.cfg.border == 1 && v.theta == 90.0, "init cfg");
 }
@@ -537,5 +630,6 @@ int main(void)
     test_rounding();
     test_decimation();
     test_bad_args();
+    test_options();
     return th_done("test_vvp_ref");
 }

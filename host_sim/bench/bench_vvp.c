@@ -50,6 +50,8 @@ int main(void)
         vvp_init(&v, &c);
         rc.k = k;
         rc.border = VVP_REF_BORDER_INTERIOR;
+        rc.kernel = VVP_REF_KERNEL_SOBEL;
+        rc.bins = VVP_REF_BINS_ROUND;
         vvp_ref_init(&r, &rc);
         for (i = 0; i < REPS; i++) {
             t = now();

@@ -28,6 +28,8 @@ void vvp_ref_init(vvp_ref_t *v, const vvp_ref_cfg_t *c)
     } else {
         v->cfg.k = 1;
         v->cfg.border = VVP_REF_BORDER_INTERIOR;
+        v->cfg.kernel = VVP_REF_KERNEL_SOBEL;
+        v->cfg.bins = VVP_REF_BINS_ROUND;
     }
     v->theta = 90.0; /* theta_0 */
     v->frames = 0;
@@ -45,11 +47,11 @@ static int reflect101(int i, int n)
     return i;
 }
 
-/* Step 6's bin: the angle t in [0, 180) rounded to the nearest degree,
- * [179.5, 180) folded into bin 0. */
-static int angle_bin(double t)
+/* Step 6's bin of the angle t in [0, 180): rounded to the nearest degree,
+ * [179.5, 180) folded into bin 0 (bins round), or its floor (bins floor). */
+static int angle_bin(double t, int bins)
 {
-    int d = (int)floor(t + 0.5);
+    int d = (int)floor(bins == VVP_REF_BINS_FLOOR ? t : t + 0.5);
     if (d >= 180) {
         d = 0;
     }
@@ -66,7 +68,7 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
     double *D, *M;
     int *B; /* bin of each pixel of the Sobel region */
     size_t n;
-    double dmin, dmax, mmin, mmax, sum, raw, prev;
+    double dmin, dmax, mmin, mmax, sum, raw, prev, ws, wc;
     int have_m, no_edges;
     int sel[3];
 
@@ -81,6 +83,14 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
         v->cfg.border != VVP_REF_BORDER_REFLECT101) {
         return -1;
     }
+    if ((v->cfg.kernel != VVP_REF_KERNEL_SOBEL && v->cfg.kernel != VVP_REF_KERNEL_SCHARR) ||
+        (v->cfg.bins != VVP_REF_BINS_ROUND && v->cfg.bins != VVP_REF_BINS_FLOOR)) {
+        return -1;
+    }
+    /* the kernel's smoothing weights (side, centre): its scale cancels in
+     * the normalised magnitudes and the angle */
+    ws = v->cfg.kernel == VVP_REF_KERNEL_SCHARR ? 3.0 : 1.0;
+    wc = v->cfg.kernel == VVP_REF_KERNEL_SCHARR ? 10.0 : 2.0;
     wd = w / k;
     hd = h / k;
     if (wd < 3 || hd < 3) {
@@ -140,7 +150,8 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
         c1 = wd - 1;
     }
 
-    /* Steps 3-5: Sobel gx, gr; M; Theta folded to [0, 180) and binned. */
+    /* Steps 3-5: Sobel (or Scharr) gx, gr; M; Theta folded to [0, 180) and
+     * binned. */
     have_m = 0;
     mmin = mmax = 0.0;
     for (r = r0; r <= r1; r++) {
@@ -149,10 +160,10 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
         const double *dn = D + (size_t)reflect101(r + 1, hd) * wd;
         for (c = c0; c <= c1; c++) {
             int cl = reflect101(c - 1, wd), cr = reflect101(c + 1, wd);
-            double gx = (up[cr] + 2.0 * md[cr] + dn[cr]) -
-                        (up[cl] + 2.0 * md[cl] + dn[cl]);
-            double gr = (dn[cl] + 2.0 * dn[c] + dn[cr]) -
-                        (up[cl] + 2.0 * up[c] + up[cr]);
+            double gx = (ws * up[cr] + wc * md[cr] + ws * dn[cr]) -
+                        (ws * up[cl] + wc * md[cl] + ws * dn[cl]);
+            double gr = (ws * dn[cl] + wc * dn[c] + ws * dn[cr]) -
+                        (ws * up[cl] + wc * up[c] + ws * up[cr]);
             double m = sqrt(gx * gx + gr * gr);
             int d;
             if (gx == 0.0 && gr == 0.0) {
@@ -165,7 +176,7 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
                 if (t >= 180.0) { /* 180 itself (and -0 rounding up) is 0 */
                     t -= 180.0;
                 }
-                d = angle_bin(t);
+                d = angle_bin(t, v->cfg.bins);
             }
             M[(size_t)r * wd + c] = m;
             B[(size_t)r * wd + c] = d;

@@ -27,9 +27,23 @@ enum {
     VVP_REF_BORDER_REFLECT101 = 1 /* every pixel, D[-1] = D[1], D[n] = D[n-2] */
 };
 
+/* Gradient kernel (docs/vvp.md "Kernel and bin options"). */
+enum {
+    VVP_REF_KERNEL_SOBEL = 0, /* the paper's 3x3 Sobel, smoothing (1, 2, 1) */
+    VVP_REF_KERNEL_SCHARR = 1 /* 3x3 Scharr, smoothing (3, 10, 3): a deviation */
+};
+
+/* Histogram bin rule. */
+enum {
+    VVP_REF_BINS_ROUND = 0, /* bin d = [d - 0.5, d + 0.5): labels at bin centres */
+    VVP_REF_BINS_FLOOR = 1  /* bin d = [d, d + 1), as np.histogram with integer edges */
+};
+
 typedef struct {
     int k;      /* decimation factor, 1..8 (1: full resolution) */
     int border; /* VVP_REF_BORDER_* */
+    int kernel; /* VVP_REF_KERNEL_* (0: Sobel) */
+    int bins;   /* VVP_REF_BINS_* (0: round) */
 } vvp_ref_cfg_t;
 
 typedef struct {
@@ -46,21 +60,23 @@ typedef struct {
     double weight[3];  /* their weights divided by the sum of the three; 0 on
                           no-edge frames */
     double hist[180];  /* the normalised-magnitude histogram (step 6), bin d =
-                          angles in [d - 0.5, d + 0.5), [179.5, 180) in bin 0;
-                          all 0 when max M = min M */
+                          angles in [d - 0.5, d + 0.5), [179.5, 180) in bin 0
+                          (bins round), or in [d, d + 1) (bins floor); all 0
+                          when max M = min M */
     int no_edges;      /* 1: no usable gradient (max M = min M, or the top-3
                           weights sum to 0), theta held */
     int wd, hd;        /* decimated size: floor(w / k), floor(h / k) */
 } vvp_ref_out_t;
 
-/* theta = 90, frames = 0, cfg copied (NULL: k = 1, interior). */
+/* theta = 90, frames = 0, cfg copied (NULL: k = 1, interior, Sobel,
+ * round). */
 void vvp_ref_init(vvp_ref_t *v, const vvp_ref_cfg_t *c);
 
 /*
  * One 8-bit luma frame: h rows of w bytes, row i at img + i * stride (rows
  * grow downward, i.e. along head -y). Fills *out and updates v->theta and
  * v->frames. Returns 0, or -1 on bad arguments (NULL pointer, k out of
- * 1..8, border not a VVP_REF_BORDER_*, stride < w, decimated image smaller
+ * 1..8, border, kernel or bins not one of their values, stride < w, decimated image smaller
  * than 3x3, allocation failure); on -1 neither *v nor *out is changed.
  * Allocates a few Wd x Hd double arrays, freed before returning.
  */

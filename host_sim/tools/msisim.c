@@ -368,6 +368,8 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
     c.k = a->decimate;
     c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
                                                   : VVP_REF_BORDER_INTERIOR;
+    c.kernel = VVP_REF_KERNEL_SOBEL;
+    c.bins = VVP_REF_BINS_ROUND;
     vvp_ref_init(&w->ref, &c);
     w->frame = malloc((size_t)w->c.width * (size_t)w->c.height);
     if (!w->frame) {
