@@ -1,12 +1,34 @@
 /*
- * Synthetic head-camera scenes; see scene.h for the geometry and contents.
+ * Synthetic head-camera scenes; see scene.h for the geometry and contents,
+ * scene_world.h for the worlds, docs/scene.md for how this renderer relates
+ * to the supersampled one it replaced (scene_ref.c).
  *
- * Implementation: the world is a list of shapes (axis-aligned rectangles and
- * oriented bars) with a luma each, built for the X range the image can see.
- * Shapes are bucketed along world X (BUCKET_W wide buckets, front-most shape
- * first in each bucket), so a sample costs one bucket look-up and a few
- * point-in-shape tests. The tablet is a row of pages whose word strokes are
- * kept per text line, sorted by X, and found by binary search.
+ * Implementation: exact-area antialiasing by signed-area accumulation.
+ * The picture before blur is f(x, y) integrated over each pixel square,
+ * where f is the world's luma, piecewise constant. f is written as a sum of
+ * closed polygons with a weight each (region luma), so the integral is a
+ * sum over their directed edges: an edge from row ya to yb adds, in every
+ * row it crosses, its weight times the area of the row to the right of
+ * it, stored as a difference along the row (acc[c] gets the part inside
+ * cell c, acc[c + 1] the rest); a running sum along the row then gives the
+ * pixel. Edges left of the image are clamped to column 0 (they still add to
+ * every column), edges right of it dropped. Cost: one step per row and
+ * cell an edge crosses, instead of 16 point tests per pixel.
+ *
+ * Room. The axis-aligned shapes of the bays in view are resolved into
+ * disjoint tiles first (slabs between all shape x edges, runs of the
+ * front-most luma in y, wall above the floor line and floor below where no
+ * shape is), so overlapping shapes never blend: each tile edge carries the
+ * luma jump across it. Bars (the diagonal rails) are composited on top with
+ * their own exact coverage (dst += a (luma - dst)).
+ * Tablet. Pages on the desk and word strokes on the pages never overlap:
+ * the desk luma plus page rectangles weighted (page - desk) plus strokes
+ * weighted (stroke - page).
+ * Texture: the same value noise as before, from per-frame tables of the
+ * lattice values the frame needs (bit-identical to evaluating the noise).
+ * Sensor noise: counter-based (pixel index and frame seed), an inverse
+ * normal CDF table indexed by 16 random bits, so any band of rows can be
+ * drawn on its own.
  */
 #include "scene.h"
 
@@ -14,491 +36,507 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SS 4                 /* supersampling per axis */
-#define PI_D 3.14159265358979323846
+#include "scene_world.h"
 
-/* ---- random numbers ---------------------------------------------------- */
+/* ---- edges ------------------------------------------------------------- */
 
-static uint64_t mix64(uint64_t z)
-{
-    z += 0x9E3779B97F4A7C15ULL;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-}
+/* a directed edge in world coordinates and the weight it carries */
+typedef struct {
+    double x0, y0, x1, y1, w;
+} edge_t;
 
 typedef struct {
-    uint64_t s;
-} rng_t;
-
-static uint64_t rng_next(rng_t *r)
-{
-    r->s += 0x9E3779B97F4A7C15ULL;
-    return mix64(r->s);
-}
-
-/* uniform in [0, 1) */
-static double rng_u(rng_t *r)
-{
-    return (double)(rng_next(r) >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double rng_range(rng_t *r, double a, double b)
-{
-    return a + (b - a) * rng_u(r);
-}
-
-static void rng_seed2(rng_t *r, uint64_t seed, uint64_t stream, int64_t k)
-{
-    r->s = mix64(seed ^ mix64(stream ^ mix64((uint64_t)k)));
-}
-
-static uint64_t dbl_bits(double v)
-{
-    uint64_t u;
-    memcpy(&u, &v, sizeof u);
-    return u;
-}
-
-/* ---- value noise (texture) --------------------------------------------- */
-
-static double lattice(uint64_t seed, int64_t ix, int64_t iy)
-{
-    uint64_t h = mix64(seed ^ ((uint64_t)ix * 0xD6E8FEB86659FD93ULL) ^
-                       ((uint64_t)iy * 0xA0761D6478BD642FULL));
-    return (double)(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
-}
-
-/* smooth noise in [-1, 1], one lattice cell per unit */
-static double vnoise(uint64_t seed, double x, double y)
-{
-    double fx = floor(x), fy = floor(y);
-    double tx = x - fx, ty = y - fy;
-    int64_t ix = (int64_t)fx, iy = (int64_t)fy;
-    double a = lattice(seed, ix, iy), b = lattice(seed, ix + 1, iy);
-    double c = lattice(seed, ix, iy + 1), d = lattice(seed, ix + 1, iy + 1);
-    tx = tx * tx * (3.0 - 2.0 * tx);
-    ty = ty * ty * (3.0 - 2.0 * ty);
-    return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
-}
-
-/* ---- shapes ------------------------------------------------------------ */
-
-enum { SH_RECT, SH_BAR };
-
-typedef struct {
-    int type;
-    int layer;                    /* larger = in front */
-    double x0, x1, y0, y1;        /* the rectangle, or the bar's bounding box */
-    double cx, cy, ux, uy, hl, hw; /* bar: centre, unit direction, half length, half width */
-    double luma;
-} shape_t;
-
-typedef struct {
-    shape_t *v;
+    edge_t *v;
     int n, cap;
-} shapes_t;
+} edges_t;
 
-#define LAYER_MAX 4
-
-static int push_shape(shapes_t *s, const shape_t *sh)
+static int push_edge(edges_t *e, double x0, double y0, double x1, double y1, double w)
 {
-    if (s->n == s->cap) {
-        int nc = s->cap ? 2 * s->cap : 256;
-        shape_t *nv = realloc(s->v, (size_t)nc * sizeof *nv);
+    if (w == 0.0 || (x0 == x1 && y0 == y1))
+        return 0;
+    if (e->n == e->cap) {
+        int nc = e->cap ? 2 * e->cap : 1024;
+        edge_t *nv = realloc(e->v, (size_t)nc * sizeof *nv);
         if (!nv)
             return -1;
-        s->v = nv;
-        s->cap = nc;
+        e->v = nv;
+        e->cap = nc;
     }
-    s->v[s->n++] = *sh;
+    e->v[e->n].x0 = x0;
+    e->v[e->n].y0 = y0;
+    e->v[e->n].x1 = x1;
+    e->v[e->n].y1 = y1;
+    e->v[e->n].w = w;
+    e->n++;
     return 0;
 }
 
-static int add_rect(shapes_t *s, int layer, double x0, double x1, double y0,
-                    double y1, double luma)
+/* the rectangle [x0, x1] x [y0, y1] counter-clockwise (world y up) */
+static int push_rect(edges_t *e, double x0, double x1, double y0, double y1, double w)
 {
-    shape_t sh;
-    memset(&sh, 0, sizeof sh);
-    sh.type = SH_RECT;
-    sh.layer = layer;
-    sh.x0 = x0;
-    sh.x1 = x1;
-    sh.y0 = y0;
-    sh.y1 = y1;
-    sh.luma = luma;
-    return push_shape(s, &sh);
+    return push_edge(e, x0, y0, x1, y0, w) | push_edge(e, x1, y0, x1, y1, w) |
+           push_edge(e, x1, y1, x0, y1, w) | push_edge(e, x0, y1, x0, y0, w);
 }
 
-/* a bar of length len, width wid, centred at (cx, cy), at angle ang_deg */
-static int add_bar(shapes_t *s, int layer, double cx, double cy, double len,
-                   double wid, double ang_deg, double luma)
+/* ---- rasterizer -------------------------------------------------------- */
+
+/* One edge piece inside row `row` (acc row pointer), x from xa to xb in
+ * [0, W], signed height dy (weight included): the area right of it. */
+static void cells(double *row, double xa, double xb, double dy, int W)
 {
-    shape_t sh;
-    double a = ang_deg * PI_D / 180.0, ex, ey;
-    memset(&sh, 0, sizeof sh);
-    sh.type = SH_BAR;
-    sh.layer = layer;
-    sh.cx = cx;
-    sh.cy = cy;
-    sh.ux = cos(a);
-    sh.uy = sin(a);
-    sh.hl = 0.5 * len;
-    sh.hw = 0.5 * wid;
-    ex = fabs(sh.ux) * sh.hl + fabs(sh.uy) * sh.hw;
-    ey = fabs(sh.uy) * sh.hl + fabs(sh.ux) * sh.hw;
-    sh.x0 = cx - ex;
-    sh.x1 = cx + ex;
-    sh.y0 = cy - ey;
-    sh.y1 = cy + ey;
-    sh.luma = luma;
-    return push_shape(s, &sh);
+    double lo = xa < xb ? xa : xb, hi = xa < xb ? xb : xa, inv;
+    int c0, c1, c;
+    if (lo < 0.0)
+        lo = 0.0;
+    if (hi > (double)W)
+        hi = (double)W;
+    if (lo > hi)
+        lo = hi;
+    c0 = (int)lo;
+    if (hi <= (double)c0 + 1.0) { /* within one cell */
+        double a = dy * ((double)c0 + 1.0 - 0.5 * (lo + hi));
+        row[c0] += a;
+        row[c0 + 1] += dy - a;
+        return;
+    }
+    c1 = (int)hi;
+    inv = dy / (hi - lo);
+    for (c = c0; c <= c1; c++) {
+        double s = c > c0 ? (double)c : lo, e = c < c1 ? (double)c + 1.0 : hi;
+        double d = (e - s) * inv, a = d * ((double)c + 1.0 - 0.5 * (s + e));
+        row[c] += a;
+        row[c + 1] += d - a;
+    }
 }
 
-/* ---- room -------------------------------------------------------------- */
+/* acc: rows rb0 .. rb1 - 1 of the image, astr doubles apart, W + 2 used */
+typedef struct {
+    double *acc;
+    long astr;
+    int W, rb0, rb1;
+} raster_t;
 
-#define BAY_W 1.8
-#define FLOOR_Y (-1.2)
-#define TALL 1e6                  /* "up to the ceiling": beyond any view */
-#define WALL_L 165.0
-#define FLOOR_L 100.0
-#define BUCKET_W 0.25
-
-/* a frame of bars of width fw around [x0, x1] x [y0, y1] (outer edge) */
-static int add_frame(shapes_t *s, int layer, double x0, double x1, double y0,
-                     double y1, double fw, double luma, int bottom)
+/* a piece with y0 < y1 inside the band and x within [0, W] */
+static void raster_piece(const raster_t *R, double x0, double y0, double x1, double y1, double w)
 {
-    int e = 0;
-    e |= add_rect(s, layer, x0, x0 + fw, y0, y1, luma);
-    e |= add_rect(s, layer, x1 - fw, x1, y0, y1, luma);
-    e |= add_rect(s, layer, x0, x1, y1 - fw, y1, luma);
-    if (bottom)
-        e |= add_rect(s, layer, x0, x1, y0, y0 + fw, luma);
+    double dxdy = (x1 - x0) / (y1 - y0);
+    int r = (int)floor(y0), rend = (int)ceil(y1);
+    if (r < R->rb0)
+        r = R->rb0;
+    if (rend > R->rb1)
+        rend = R->rb1;
+    for (; r < rend; r++) {
+        double ya = y0 > (double)r ? y0 : (double)r;
+        double yb = y1 < (double)r + 1.0 ? y1 : (double)r + 1.0;
+        if (yb <= ya)
+            continue;
+        cells(R->acc + (long)(r - R->rb0) * R->astr, x0 + (ya - y0) * dxdy,
+              x0 + (yb - y0) * dxdy, (yb - ya) * w, R->W);
+    }
+}
+
+/* an edge in pixel coordinates (x = column, y = row, both continuous) */
+static void raster_edge(const raster_t *R, double x0, double y0, double x1, double y1, double w)
+{
+    double t[4], dxdy, W = (double)R->W;
+    int nt = 0, i;
+    if (y0 == y1)
+        return;
+    if (y0 > y1) { /* upward: the same piece with the opposite sign */
+        double tx = x0, ty = y0;
+        x0 = x1;
+        y0 = y1;
+        x1 = tx;
+        y1 = ty;
+        w = -w;
+    }
+    if (y1 <= (double)R->rb0 || y0 >= (double)R->rb1 || (x0 >= W && x1 >= W))
+        return;
+    dxdy = (x1 - x0) / (y1 - y0);
+    if (y0 < (double)R->rb0) {
+        x0 += ((double)R->rb0 - y0) * dxdy;
+        y0 = (double)R->rb0;
+    }
+    if (y1 > (double)R->rb1) {
+        x1 -= (y1 - (double)R->rb1) * dxdy;
+        y1 = (double)R->rb1;
+    }
+    if (x0 >= 0.0 && x1 >= 0.0 && x0 <= W && x1 <= W) {
+        raster_piece(R, x0, y0, x1, y1, w);
+        return;
+    }
+    /* split where it crosses x = 0 and x = W: left of 0 it is a vertical
+     * piece at 0, right of W it adds nothing */
+    t[nt++] = 0.0;
+    if (x0 != x1) {
+        double a = (0.0 - x0) / (x1 - x0), b = (W - x0) / (x1 - x0);
+        if (a > 0.0 && a < 1.0)
+            t[nt++] = a;
+        if (b > 0.0 && b < 1.0)
+            t[nt++] = b;
+        if (nt == 3 && t[1] > t[2]) {
+            double s = t[1];
+            t[1] = t[2];
+            t[2] = s;
+        }
+    }
+    t[nt++] = 1.0;
+    for (i = 0; i + 1 < nt; i++) {
+        double ya = y0 + (y1 - y0) * t[i], yb = y0 + (y1 - y0) * t[i + 1];
+        double xa = x0 + (x1 - x0) * t[i], xb = x0 + (x1 - x0) * t[i + 1];
+        double xm = 0.5 * (xa + xb);
+        if (yb <= ya || xm > W)
+            continue;
+        if (xm < 0.0)
+            raster_piece(R, 0.0, ya, 0.0, yb, w);
+        else
+            raster_piece(R, xa, ya, xb, yb, w);
+    }
+}
+
+/* world -> pixel coordinates of the frame */
+typedef struct {
+    double shift, s, c, inv_p, hw, hh; /* hw, hh: half width, half height */
+} xform_t;
+
+static void make_xform(const scene_opts_t *o, const sw_geom_t *g, xform_t *X)
+{
+    double t = o->theta_g * SCENE_PI / 180.0;
+    X->shift = o->shift;
+    X->s = sin(t);
+    X->c = cos(t);
+    X->inv_p = 1.0 / g->p;
+    X->hw = 0.5 * o->width;
+    X->hh = 0.5 * o->height;
+}
+
+/* image x = (s (X - shift) + c Y) / p, y = (-c (X - shift) + s Y) / p
+ * (the inverse of scene_pixel_to_world), column = x + W/2, row = H/2 - y */
+static void to_pixel(const xform_t *X, double wx, double wy, double *col, double *row)
+{
+    double dx = wx - X->shift;
+    *col = X->hw + (X->s * dx + X->c * wy) * X->inv_p;
+    *row = X->hh - (-X->c * dx + X->s * wy) * X->inv_p;
+}
+
+static void raster_edges(const raster_t *R, const xform_t *X, const edges_t *E)
+{
+    int i;
+    for (i = 0; i < E->n; i++) {
+        const edge_t *e = &E->v[i];
+        double c0, r0, c1, r1;
+        to_pixel(X, e->x0, e->y0, &c0, &r0);
+        to_pixel(X, e->x1, e->y1, &c1, &r1);
+        raster_edge(R, c0, r0, c1, r1, e->w);
+    }
+}
+
+/* ---- room: shapes -> disjoint tiles -> edges --------------------------- */
+
+typedef struct {
+    double y0, y1, l; /* a run of luma l over [y0, y1) */
+} run_t;
+
+static int cmp_dbl(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* front-most first: larger layer, then the shape appended first */
+static const sw_shape_t *g_sort_shapes;
+static int cmp_front(const void *a, const void *b)
+{
+    const sw_shape_t *s = g_sort_shapes;
+    int i = *(const int *)a, j = *(const int *)b;
+    if (s[i].layer != s[j].layer)
+        return s[j].layer - s[i].layer;
+    return i - j;
+}
+
+static int uniq(double *v, int n)
+{
+    int i, m = 0;
+    qsort(v, (size_t)n, sizeof *v, cmp_dbl);
+    for (i = 0; i < n; i++)
+        if (m == 0 || v[i] != v[m - 1])
+            v[m++] = v[i];
+    return m;
+}
+
+/* vertical boundary at x between runs a (left slab) and b (right slab),
+ * either may be empty (na, nb 0): downward edges of weight b - a */
+static int emit_vertical(edges_t *E, double x, const run_t *a, int na, const run_t *b, int nb)
+{
+    int i = 0, j = 0, e = 0;
+    double y = -SW_TALL;
+    while (y < SW_TALL) {
+        double la = 0.0, lb = 0.0, ya = SW_TALL, yb = SW_TALL, ye;
+        while (i < na && a[i].y1 <= y)
+            i++;
+        while (j < nb && b[j].y1 <= y)
+            j++;
+        if (i < na) {
+            la = a[i].l;
+            ya = a[i].y1;
+        }
+        if (j < nb) {
+            lb = b[j].l;
+            yb = b[j].y1;
+        }
+        ye = ya < yb ? ya : yb;
+        e |= push_edge(E, x, ye, x, y, lb - la);
+        y = ye;
+    }
     return e;
 }
 
-static int build_bay(shapes_t *s, uint64_t seed, int64_t k, double clutter)
+/* Edges of the room of bays kmin..kmax; the bars go to *bars (indices into
+ * sh, front-most last). 0, or -1 when memory runs out. */
+static int room_edges(edges_t *E, const sw_shapes_t *sh, int64_t kmin, int64_t kmax,
+                      int **bars, int *nbars)
 {
-    rng_t r;
-    double bx = BAY_W * (double)k, cw, c0, c1, lum, f0, f1, w, x0;
-    int e = 0, kind, n, i;
+    double xlo = SW_BAY_W * (double)kmin, xhi = SW_BAY_W * (double)(kmax + 1);
+    double *xs = NULL, *ys = NULL;
+    int *ord = NULL, *cov = NULL, nord = 0, nx = 0, i, k, rc = -1;
+    run_t *ra = NULL, *rb = NULL;
+    int na = 0;
 
-    rng_seed2(&r, seed, 0x524F4F4DULL, k);
-    /* column: full height, dark (mostly) or light, with a shaded side */
-    cw = rng_range(&r, 0.24, 0.42);
-    c0 = bx + rng_range(&r, 0.0, 0.22);
-    c1 = c0 + cw;
-    lum = rng_u(&r) < 0.75 ? rng_range(&r, 45.0, 75.0) : rng_range(&r, 225.0, 240.0);
-    {
-        double sw = cw * rng_range(&r, 0.28, 0.45);
-        if (rng_u(&r) < 0.5) {
-            e |= add_rect(s, 3, c0, c0 + sw, FLOOR_Y, TALL, lum * 0.72);
-            e |= add_rect(s, 3, c0 + sw, c1, FLOOR_Y, TALL, lum);
-        } else {
-            e |= add_rect(s, 3, c0, c1 - sw, FLOOR_Y, TALL, lum);
-            e |= add_rect(s, 3, c1 - sw, c1, FLOOR_Y, TALL, lum * 0.72);
-        }
+    *bars = malloc((size_t)(sh->n + 1) * sizeof **bars);
+    ord = malloc((size_t)(sh->n + 1) * sizeof *ord);
+    cov = malloc((size_t)(sh->n + 1) * sizeof *cov);
+    xs = malloc((size_t)(2 * sh->n + 2) * sizeof *xs);
+    ys = malloc((size_t)(2 * sh->n + 3) * sizeof *ys);
+    ra = malloc((size_t)(2 * sh->n + 3) * sizeof *ra);
+    rb = malloc((size_t)(2 * sh->n + 3) * sizeof *rb);
+    if (!*bars || !ord || !cov || !xs || !ys || !ra || !rb)
+        goto out;
+    *nbars = 0;
+    for (i = 0; i < sh->n; i++)
+        if (sh->v[i].type == SW_BAR)
+            (*bars)[(*nbars)++] = i;
+        else
+            ord[nord++] = i;
+    /* bars back to front: the first appended is drawn last */
+    for (i = 0; i < *nbars / 2; i++) {
+        int t = (*bars)[i];
+        (*bars)[i] = (*bars)[*nbars - 1 - i];
+        (*bars)[*nbars - 1 - i] = t;
     }
-    /* free wall between this column and the next bay */
-    f0 = c1 + 0.12;
-    f1 = bx + BAY_W - 0.08;
-    kind = (int)(rng_u(&r) * 4.0); /* 0 door, 1 window, 2 whiteboard, 3 two narrow windows */
-    if (kind == 0) {
-        w = rng_range(&r, 0.85, 1.0);
-        x0 = f0 + rng_range(&r, 0.0, f1 - f0 - w);
-        e |= add_frame(s, 2, x0, x0 + w, FLOOR_Y, FLOOR_Y + 2.15, 0.07,
-                       rng_range(&r, 40.0, 70.0), 0);
-        e |= add_rect(s, 1, x0, x0 + w, FLOOR_Y, FLOOR_Y + 2.15,
-                      rng_range(&r, 105.0, 135.0));
-        /* door handle */
-        e |= add_rect(s, 2, x0 + w - 0.16, x0 + w - 0.12, FLOOR_Y + 0.95,
-                      FLOOR_Y + 1.1, 215.0);
-    } else if (kind == 1 || kind == 3) {
-        int nw = kind == 1 ? 1 : 2, j;
-        double gap = 0.15, top = rng_range(&r, 1.15, 1.45), bot = rng_range(&r, -0.45, -0.2);
-        double frame = rng_range(&r, 45.0, 75.0), pane = rng_range(&r, 205.0, 240.0);
-        w = (f1 - f0 - (nw - 1) * gap) / nw;
-        for (j = 0; j < nw; j++) {
-            double a = f0 + j * (w + gap), m = a + 0.5 * w;
-            e |= add_frame(s, 2, a, a + w, bot, top, 0.07, frame, 1);
-            e |= add_rect(s, 2, m - 0.03, m + 0.03, bot, top, frame); /* mullion */
-            e |= add_rect(s, 2, a, a + w, top - 0.45, top - 0.4, frame); /* transom */
-            e |= add_rect(s, 1, a, a + w, bot, top, pane);
-        }
-    } else {
-        double top = rng_range(&r, 0.8, 1.0), bot = rng_range(&r, -0.35, -0.2);
-        w = rng_range(&r, 0.9, f1 - f0);
-        x0 = f0 + rng_range(&r, 0.0, f1 - f0 - w);
-        e |= add_frame(s, 2, x0, x0 + w, bot, top, 0.03, 140.0, 1);
-        e |= add_rect(s, 1, x0, x0 + w, bot, top, 238.0);
-        /* marker tray */
-        e |= add_rect(s, 2, x0 + 0.1 * w, x0 + 0.9 * w, bot - 0.03, bot, 120.0);
+    g_sort_shapes = sh->v;
+    qsort(ord, (size_t)nord, sizeof *ord, cmp_front);
+    xs[nx++] = xlo;
+    xs[nx++] = xhi;
+    for (i = 0; i < nord; i++) {
+        const sw_shape_t *s = &sh->v[ord[i]];
+        if (s->x0 > xlo && s->x0 < xhi)
+            xs[nx++] = s->x0;
+        if (s->x1 > xlo && s->x1 < xhi)
+            xs[nx++] = s->x1;
     }
-
-    /* clutter: weaker contrast, shorter */
-    n = (int)floor(clutter * 3.0 + rng_u(&r) * clutter * 1.5 + 1e-9);
-    for (i = 0; i < n; i++) {
-        double t = rng_u(&r), lx = bx + rng_range(&r, 0.0, BAY_W);
-        double d = rng_u(&r) < 0.5 ? -1.0 : 1.0;
-        if (t < 0.3) { /* table: top, legs, maybe a box on it */
-            double tw = rng_range(&r, 0.8, 1.6), ty = FLOOR_Y + rng_range(&r, 0.7, 0.78);
-            double tl = WALL_L + d * rng_range(&r, 25.0, 40.0);
-            e |= add_rect(s, 4, lx, lx + tw, ty - 0.04, ty, tl);
-            e |= add_rect(s, 4, lx + 0.05, lx + 0.09, FLOOR_Y, ty, tl);
-            e |= add_rect(s, 4, lx + tw - 0.09, lx + tw - 0.05, FLOOR_Y, ty, tl);
-            if (rng_u(&r) < 0.5) {
-                double bw = rng_range(&r, 0.15, 0.4);
-                e |= add_rect(s, 4, lx + 0.2, lx + 0.2 + bw, ty,
-                              ty + rng_range(&r, 0.08, 0.25),
-                              WALL_L - d * rng_range(&r, 20.0, 35.0));
+    nx = uniq(xs, nx);
+    for (k = 0; k + 1 < nx; k++) {
+        double xm = 0.5 * (xs[k] + xs[k + 1]);
+        int ny = 0, ncov = 0, nr = 0, j;
+        run_t *t;
+        ys[ny++] = -SW_TALL;
+        ys[ny++] = SW_TALL;
+        ys[ny++] = SW_FLOOR_Y;
+        for (i = 0; i < nord; i++) {
+            const sw_shape_t *s = &sh->v[ord[i]];
+            if (xm < s->x0 || xm >= s->x1)
+                continue;
+            cov[ncov++] = ord[i];
+            if (s->y0 > -SW_TALL && s->y0 < SW_TALL)
+                ys[ny++] = s->y0;
+            if (s->y1 > -SW_TALL && s->y1 < SW_TALL)
+                ys[ny++] = s->y1;
+        }
+        ny = uniq(ys, ny);
+        for (j = 0; j + 1 < ny; j++) {
+            double ym = 0.5 * (ys[j] + ys[j + 1]);
+            double l = ym < SW_FLOOR_Y ? SW_FLOOR_L : SW_WALL_L;
+            for (i = 0; i < ncov; i++) {
+                const sw_shape_t *s = &sh->v[cov[i]];
+                if (ym >= s->y0 && ym < s->y1) {
+                    l = s->luma;
+                    break;
+                }
             }
-        } else if (t < 0.6) { /* wall shelf */
-            double sw = rng_range(&r, 0.5, 1.1), sy = rng_range(&r, -0.4, 1.3);
-            e |= add_rect(s, 2, lx, lx + sw, sy, sy + 0.03,
-                          WALL_L + d * rng_range(&r, 25.0, 40.0));
-        } else if (t < 0.85) { /* diagonal rail / leaning board */
-            double ang = rng_range(&r, 20.0, 70.0) * (rng_u(&r) < 0.5 ? 1.0 : -1.0);
-            double len = rng_range(&r, 0.5, 1.1);
-            e |= add_bar(s, 4, lx, rng_range(&r, -0.9, 1.0), len,
-                         rng_range(&r, 0.03, 0.06), ang,
-                         WALL_L + d * rng_range(&r, 25.0, 40.0));
-        } else { /* low cabinet / box on the floor */
-            double bw = rng_range(&r, 0.3, 0.7), bh = rng_range(&r, 0.2, 0.5);
-            e |= add_rect(s, 4, lx, lx + bw, FLOOR_Y, FLOOR_Y + bh,
-                          WALL_L + d * rng_range(&r, 20.0, 35.0));
+            if (nr > 0 && rb[nr - 1].l == l) {
+                rb[nr - 1].y1 = ys[j + 1];
+            } else {
+                rb[nr].y0 = ys[j];
+                rb[nr].y1 = ys[j + 1];
+                rb[nr].l = l;
+                nr++;
+            }
+        }
+        /* horizontal edges: bottom, between runs, top */
+        if (push_edge(E, xs[k], -SW_TALL, xs[k + 1], -SW_TALL, rb[0].l) ||
+            push_edge(E, xs[k], SW_TALL, xs[k + 1], SW_TALL, -rb[nr - 1].l))
+            goto out;
+        for (j = 0; j + 1 < nr; j++)
+            if (push_edge(E, xs[k], rb[j].y1, xs[k + 1], rb[j].y1, rb[j + 1].l - rb[j].l))
+                goto out;
+        if (emit_vertical(E, xs[k], ra, na, rb, nr))
+            goto out;
+        t = ra;
+        ra = rb;
+        rb = t;
+        na = nr;
+    }
+    if (emit_vertical(E, xs[nx - 1], ra, na, rb, 0))
+        goto out;
+    rc = 0;
+out:
+    free(ord);
+    free(cov);
+    free(xs);
+    free(ys);
+    free(ra);
+    free(rb);
+    return rc;
+}
+
+/* composite bar s over buf (band rows, W wide) with its exact coverage;
+ * R->acc is scratch */
+static void draw_bar(const raster_t *R, const xform_t *X, const sw_shape_t *s, double *buf)
+{
+    double px[4], py[4], cmin = 1e300, cmax = -1e300, rmin = 1e300, rmax = -1e300;
+    double nx = -s->uy, ny = s->ux;
+    int i, r, r0, r1, c0, c1, c;
+    for (i = 0; i < 4; i++) { /* counter-clockwise: u, then n = u turned +90 */
+        double a = (i == 1 || i == 2) ? s->hl : -s->hl, b = i >= 2 ? s->hw : -s->hw;
+        to_pixel(X, s->cx + a * s->ux + b * nx, s->cy + a * s->uy + b * ny, &px[i], &py[i]);
+        cmin = px[i] < cmin ? px[i] : cmin;
+        cmax = px[i] > cmax ? px[i] : cmax;
+        rmin = py[i] < rmin ? py[i] : rmin;
+        rmax = py[i] > rmax ? py[i] : rmax;
+    }
+    if (cmax <= 0.0 || cmin >= (double)R->W || rmax <= (double)R->rb0 || rmin >= (double)R->rb1)
+        return;
+    r0 = rmin < (double)R->rb0 ? R->rb0 : (int)floor(rmin);
+    r1 = rmax > (double)R->rb1 ? R->rb1 : (int)ceil(rmax);
+    c0 = cmin < 0.0 ? 0 : (int)floor(cmin);
+    c1 = cmax > (double)R->W ? R->W : (int)floor(cmax);
+    for (r = r0; r < r1; r++)
+        memset(R->acc + (long)(r - R->rb0) * R->astr + c0, 0,
+               (size_t)(c1 + 2 - c0) * sizeof *R->acc);
+    for (i = 0; i < 4; i++)
+        raster_edge(R, px[i], py[i], px[(i + 1) % 4], py[(i + 1) % 4], 1.0);
+    for (r = r0; r < r1; r++) {
+        const double *a = R->acc + (long)(r - R->rb0) * R->astr;
+        double *d = buf + (long)(r - R->rb0) * R->W, cov = 0.0;
+        for (c = c0; c < c1 + 1 && c < R->W; c++) {
+            double al;
+            cov += a[c];
+            al = cov < 0.0 ? 0.0 : cov > 1.0 ? 1.0 : cov;
+            d[c] += al * (s->luma - d[c]);
+        }
+    }
+}
+
+/* ---- tablet ------------------------------------------------------------ */
+
+static int tablet_edges(edges_t *E, const sw_tablet_t *tb)
+{
+    int q, j, m, e = 0;
+    for (q = 0; q < tb->nq; q++) {
+        double xc = (double)(tb->q0 + q) * tb->period;
+        e |= push_rect(E, xc - tb->hw, xc + tb->hw, -tb->hh, tb->hh, SW_PAGE_L - SW_DESK_L);
+        for (j = 0; j < tb->nl; j++) {
+            double yc = tb->top - ((double)j + 0.5) * SW_LINE_SP;
+            for (m = tb->lstart[q * tb->nl + j]; m < tb->lstart[q * tb->nl + j + 1]; m++)
+                e |= push_rect(E, xc + (double)tb->w[3 * m], xc + (double)tb->w[3 * m + 1],
+                               yc - 0.5 * SW_STROKE_H, yc + 0.5 * SW_STROKE_H,
+                               (double)tb->w[3 * m + 2] - SW_PAGE_L);
         }
     }
     return e ? -1 : 0;
 }
 
+/* ---- texture: value-noise octaves from lattice tables ------------------ */
+
+#define OCT_MAX_TABLE (1L << 22) /* larger footprints evaluate the noise directly */
+
 typedef struct {
-    shapes_t sh;
-    double bx0, inv_bw;
-    int nb;
-    int *start;                   /* nb + 1 offsets into idx */
-    int *idx;
-} room_t;
+    uint64_t seed;
+    double fx, fy;  /* lattice cells per world unit along X, Y */
+    int64_t ix0, iy0;
+    long nx, ny;
+    double *v;      /* ny rows of nx lattice values, or NULL: sw_vnoise */
+} oct_t;
 
-static void room_free(room_t *rm)
+/* the lattice of seed at (fx, fy) over the world box [x0, x1] x [y0, y1] */
+static int oct_init(oct_t *o, uint64_t seed, double fx, double fy, double x0, double x1,
+                    double y0, double y1)
 {
-    free(rm->sh.v);
-    free(rm->start);
-    free(rm->idx);
-}
-
-static int room_build(room_t *rm, uint64_t seed, double clutter, double xmin,
-                      double xmax)
-{
-    int64_t k, kmin = (int64_t)floor(xmin / BAY_W) - 2;
-    int64_t kmax = (int64_t)floor(xmax / BAY_W) + 2;
-    int i, b, total, layer;
-    int *fill;
-
-    memset(rm, 0, sizeof *rm);
-    for (k = kmin; k <= kmax; k++)
-        if (build_bay(&rm->sh, seed, k, clutter) != 0)
-            return -1;
-    rm->bx0 = BAY_W * (double)kmin;
-    rm->inv_bw = 1.0 / BUCKET_W;
-    rm->nb = (int)ceil(BAY_W * (double)(kmax - kmin + 1) / BUCKET_W);
-    rm->start = calloc((size_t)rm->nb + 1, sizeof *rm->start);
-    fill = calloc((size_t)rm->nb + 1, sizeof *fill);
-    if (!rm->start || !fill) {
-        free(fill);
+    long i, j;
+    o->seed = seed;
+    o->fx = fx;
+    o->fy = fy;
+    o->v = NULL;
+    o->ix0 = (int64_t)floor(x0 * fx) - 1;
+    o->iy0 = (int64_t)floor(y0 * fy) - 1;
+    o->nx = (long)((int64_t)floor(x1 * fx) - o->ix0 + 3);
+    o->ny = (long)((int64_t)floor(y1 * fy) - o->iy0 + 3);
+    if (o->nx <= 0 || o->ny <= 0 || o->nx > OCT_MAX_TABLE / o->ny)
+        return 0;
+    o->v = malloc((size_t)o->nx * (size_t)o->ny * sizeof *o->v);
+    if (!o->v)
         return -1;
-    }
-    /* count, then fill front layers first */
-    for (i = 0; i < rm->sh.n; i++) {
-        int b0 = (int)floor((rm->sh.v[i].x0 - rm->bx0) * rm->inv_bw);
-        int b1 = (int)floor((rm->sh.v[i].x1 - rm->bx0) * rm->inv_bw);
-        if (b0 < 0)
-            b0 = 0;
-        if (b1 > rm->nb - 1)
-            b1 = rm->nb - 1;
-        for (b = b0; b <= b1; b++)
-            rm->start[b + 1]++;
-    }
-    for (b = 0; b < rm->nb; b++)
-        rm->start[b + 1] += rm->start[b];
-    total = rm->start[rm->nb];
-    rm->idx = malloc((size_t)(total > 0 ? total : 1) * sizeof *rm->idx);
-    if (!rm->idx) {
-        free(fill);
-        return -1;
-    }
-    for (layer = LAYER_MAX; layer >= 0; layer--) {
-        for (i = 0; i < rm->sh.n; i++) {
-            int b0, b1;
-            if (rm->sh.v[i].layer != layer)
-                continue;
-            b0 = (int)floor((rm->sh.v[i].x0 - rm->bx0) * rm->inv_bw);
-            b1 = (int)floor((rm->sh.v[i].x1 - rm->bx0) * rm->inv_bw);
-            if (b0 < 0)
-                b0 = 0;
-            if (b1 > rm->nb - 1)
-                b1 = rm->nb - 1;
-            for (b = b0; b <= b1; b++)
-                rm->idx[rm->start[b] + fill[b]++] = i;
-        }
-    }
-    free(fill);
+    for (j = 0; j < o->ny; j++)
+        for (i = 0; i < o->nx; i++)
+            o->v[j * o->nx + i] = sw_lattice(seed, o->ix0 + i, o->iy0 + j);
     return 0;
 }
 
-static double room_sample(const room_t *rm, double x, double y)
+/* sw_vnoise(seed, x * fx, y * fy), the same arithmetic */
+static inline double oct_eval(const oct_t *o, double x, double y)
 {
-    int b = (int)floor((x - rm->bx0) * rm->inv_bw), j;
-    if (b >= 0 && b < rm->nb) {
-        for (j = rm->start[b]; j < rm->start[b + 1]; j++) {
-            const shape_t *s = &rm->sh.v[rm->idx[j]];
-            if (x < s->x0 || x >= s->x1 || y < s->y0 || y >= s->y1)
-                continue;
-            if (s->type == SH_BAR) {
-                double dx = x - s->cx, dy = y - s->cy;
-                if (fabs(dx * s->ux + dy * s->uy) > s->hl ||
-                    fabs(dy * s->ux - dx * s->uy) > s->hw)
-                    continue;
-            }
-            return s->luma;
+    double u = x * o->fx, v = y * o->fy, fu, fv, tx, ty, a, b, c, d;
+    const double *p;
+    if (!o->v)
+        return sw_vnoise(o->seed, u, v);
+    fu = floor(u);
+    fv = floor(v);
+    tx = u - fu;
+    ty = v - fv;
+    p = o->v + (long)((int64_t)fv - o->iy0) * o->nx + (long)((int64_t)fu - o->ix0);
+    a = p[0];
+    b = p[1];
+    c = p[o->nx];
+    d = p[o->nx + 1];
+    tx = tx * tx * (3.0 - 2.0 * tx);
+    ty = ty * ty * (3.0 - 2.0 * ty);
+    return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
+}
+
+/* ---- sensor noise ------------------------------------------------------ */
+
+#define NZ_BITS 16
+static float nz_tab[1 << NZ_BITS]; /* standard normal quantiles at (k + 0.5) / 2^16 */
+static int nz_ready;
+
+static void nz_init(void)
+{
+    const int n = 1 << NZ_BITS;
+    double z = 0.0;
+    int k, it;
+    for (k = n / 2; k < n; k++) { /* Newton on Phi(z) = p from the previous root */
+        double p = ((double)k + 0.5) / (double)n;
+        for (it = 0; it < 60; it++) {
+            double f = 0.5 * erfc(-z / sqrt(2.0)) - p;
+            double step = f / (exp(-0.5 * z * z) / sqrt(2.0 * SCENE_PI));
+            z -= step;
+            if (fabs(step) < 1e-13)
+                break;
         }
+        nz_tab[k] = (float)z;
+        nz_tab[n - 1 - k] = (float)-z;
     }
-    return y < FLOOR_Y ? FLOOR_L : WALL_L;
-}
-
-/* per-pixel texture at world point (x, y): plaster grain, floor grain,
- * smooth lighting */
-static double room_texture(uint64_t tseed, double x, double y)
-{
-    double t = 4.0 * vnoise(tseed, x * 16.0, y * 16.0) +
-               8.0 * vnoise(tseed ^ 0x1111ULL, x * 1.5, y * 1.5);
-    if (y < FLOOR_Y)
-        t += 5.0 * vnoise(tseed ^ 0x2222ULL, x * 25.0, y * 8.0);
-    return t;
-}
-
-/* ---- tablet ------------------------------------------------------------ */
-
-#define PAGE_GAP 0.12
-#define LINE_SP (1.0 / 18.0)
-#define STROKE_H (0.42 * LINE_SP)
-#define PAGE_L 226.0
-#define DESK_L 48.0
-
-typedef struct {
-    double hw, hh, period, top, margin;
-    int q0, nq, nl;               /* pages q0 .. q0 + nq - 1, lines per page */
-    int *lstart;                  /* (nq * nl + 1) offsets into w */
-    float *w;                     /* word strokes: x0, x1, luma triples (page-local x) */
-} tablet_t;
-
-static void tablet_free(tablet_t *tb)
-{
-    free(tb->lstart);
-    free(tb->w);
-}
-
-static int tablet_build(tablet_t *tb, uint64_t seed, double half_diag,
-                        double xmin, double xmax)
-{
-    int q, j, nw = 0, cap = 4096;
-
-    memset(tb, 0, sizeof *tb);
-    /* pages fill most of the view at any roll */
-    tb->hw = 0.85 * half_diag;
-    tb->hh = 0.85 * half_diag;
-    if (tb->hh < 0.62)
-        tb->hh = 0.62;
-    if (tb->hw < 0.62)
-        tb->hw = 0.62;
-    tb->period = 2.0 * tb->hw + PAGE_GAP;
-    tb->margin = 0.06;
-    tb->top = tb->hh - tb->margin;
-    tb->nl = (int)floor((2.0 * (tb->hh - tb->margin)) / LINE_SP);
-    if (tb->nl < 1)
-        tb->nl = 1;
-    tb->q0 = (int)floor((xmin + 0.5 * tb->period) / tb->period) - 1;
-    tb->nq = (int)floor((xmax + 0.5 * tb->period) / tb->period) + 1 - tb->q0 + 1;
-    tb->lstart = malloc(((size_t)tb->nq * (size_t)tb->nl + 1) * sizeof *tb->lstart);
-    tb->w = malloc((size_t)cap * 3 * sizeof *tb->w);
-    if (!tb->lstart || !tb->w)
-        return -1;
-    for (q = 0; q < tb->nq; q++) {
-        rng_t r;
-        int para_left = 0;
-        rng_seed2(&r, seed, 0x5441424CULL, (int64_t)(tb->q0 + q));
-        for (j = 0; j < tb->nl; j++) {
-            double x = -tb->hw + tb->margin, xend = tb->hw - tb->margin;
-            tb->lstart[q * tb->nl + j] = nw;
-            if (para_left == 0) { /* paragraph break: blank line, indent */
-                para_left = 3 + (int)(rng_u(&r) * 7.0);
-                continue;
-            }
-            if (--para_left == 0) /* last line of a paragraph is short */
-                xend = x + (xend - x) * rng_range(&r, 0.2, 0.8);
-            if (para_left > 0 && j > 0 && tb->lstart[q * tb->nl + j - 1] == nw)
-                x += 0.08; /* indent after a blank line */
-            while (1) {
-                double len = rng_range(&r, 0.012, 0.11);
-                if (x + len > xend)
-                    break;
-                if (nw == cap) {
-                    float *nv = realloc(tb->w, (size_t)cap * 2 * 3 * sizeof *nv);
-                    if (!nv)
-                        return -1;
-                    tb->w = nv;
-                    cap *= 2;
-                }
-                tb->w[3 * nw] = (float)x;
-                tb->w[3 * nw + 1] = (float)(x + len);
-                tb->w[3 * nw + 2] = (float)rng_range(&r, 25.0, 70.0);
-                nw++;
-                x += len + rng_range(&r, 0.015, 0.025);
-            }
-        }
-    }
-    tb->lstart[tb->nq * tb->nl] = nw;
-    return 0;
-}
-
-static double tablet_sample(const tablet_t *tb, double x, double y)
-{
-    double qf = floor((x + 0.5 * tb->period) / tb->period);
-    double lx = x - qf * tb->period, d, dy;
-    int q = (int)qf - tb->q0, j, lo, hi;
-    if (fabs(lx) > tb->hw || fabs(y) > tb->hh || q < 0 || q >= tb->nq)
-        return DESK_L;
-    d = (tb->top - y) / LINE_SP;
-    if (d < 0.0 || d >= (double)tb->nl)
-        return PAGE_L;
-    j = (int)d;
-    dy = (d - (double)j - 0.5) * LINE_SP;
-    if (fabs(dy) > 0.5 * STROKE_H)
-        return PAGE_L;
-    /* last word with x0 <= lx */
-    lo = tb->lstart[q * tb->nl + j];
-    hi = tb->lstart[q * tb->nl + j + 1];
-    while (hi - lo > 1) {
-        int m = (lo + hi) / 2;
-        if ((double)tb->w[3 * m] <= lx)
-            lo = m;
-        else
-            hi = m;
-    }
-    if (lo < tb->lstart[q * tb->nl + j + 1] && (double)tb->w[3 * lo] <= lx &&
-        lx < (double)tb->w[3 * lo + 1])
-        return (double)tb->w[3 * lo + 2];
-    return PAGE_L;
-}
-
-/* paper grain and lighting; a coarser grain on the desk around the pages */
-static double tablet_texture(const tablet_t *tb, uint64_t tseed, double x, double y)
-{
-    double t = 2.0 * vnoise(tseed, x * 120.0, y * 120.0) +
-               6.0 * vnoise(tseed ^ 0x3333ULL, x * 1.2, y * 1.2);
-    double lx = x - floor((x + 0.5 * tb->period) / tb->period) * tb->period;
-    if (fabs(lx) > tb->hw || fabs(y) > tb->hh)
-        t += 5.0 * vnoise(tseed ^ 0x4444ULL, x * 30.0, y * 30.0);
-    return t;
+    nz_ready = 1;
 }
 
 /* ---- public ------------------------------------------------------------ */
@@ -517,39 +555,14 @@ void scene_opts_default(scene_opts_t *o)
     o->shift = 0.0;
 }
 
-static int geom_ok(const scene_opts_t *o)
-{
-    return o && o->width >= 1 && o->height >= 1 && o->width <= SCENE_MAX_DIM &&
-           o->height <= SCENE_MAX_DIM &&
-           (o->kind == SCENE_ROOM || o->kind == SCENE_TABLET) &&
-           isfinite(o->theta_g) && isfinite(o->shift) && fabs(o->shift) <= 1e6;
-}
-
-typedef struct {
-    double p;                     /* pixel pitch, world units */
-    double ax, bx, ay, by;        /* world = (shift, 0) + x * (ax, ay) + y * (bx, by) */
-} geom_t;
-
-static void make_geom(const scene_opts_t *o, geom_t *g)
-{
-    double t = o->theta_g * PI_D / 180.0;
-    double s = sin(t), c = cos(t);
-    g->p = (o->kind == SCENE_ROOM ? 3.0 : 1.0) / (double)o->height;
-    /* xh = (sin t, cos t), yh = (-cos t, sin t), scaled by the pitch */
-    g->ax = g->p * s;
-    g->ay = g->p * c;
-    g->bx = -g->p * c;
-    g->by = g->p * s;
-}
-
 int scene_pixel_to_world(const scene_opts_t *o, double col, double row,
                          double *wx, double *wy)
 {
-    geom_t g;
+    sw_geom_t g;
     double x, y;
-    if (!geom_ok(o) || !wx || !wy || !isfinite(col) || !isfinite(row))
+    if (!sw_geom_ok(o) || !wx || !wy || !isfinite(col) || !isfinite(row))
         return -1;
-    make_geom(o, &g);
+    sw_make_geom(o, &g);
     x = col - 0.5 * o->width;
     y = 0.5 * o->height - row;
     *wx = o->shift + x * g.ax + y * g.bx;
@@ -557,125 +570,197 @@ int scene_pixel_to_world(const scene_opts_t *o, double col, double row,
     return 0;
 }
 
-/* in-place 1 4 6 4 1 / 16 filter of n values v[0], v[step], ...; tmp holds n */
-static void blur_line(double *v, size_t step, int n, double *tmp)
+/* 1 4 6 4 1 / 16 along a row of n, ends clamped (sw_blur_line's arithmetic) */
+static void blur_row(double *v, int n, double *tmp)
 {
     int i;
-    for (i = 0; i < n; i++)
-        tmp[i] = v[(size_t)i * step];
-    for (i = 0; i < n; i++) {
-        int a = i - 2 < 0 ? 0 : i - 2, b = i - 1 < 0 ? 0 : i - 1;
-        int d = i + 1 > n - 1 ? n - 1 : i + 1, e = i + 2 > n - 1 ? n - 1 : i + 2;
-        v[(size_t)i * step] =
-            (tmp[a] + 4.0 * tmp[b] + 6.0 * tmp[i] + 4.0 * tmp[d] + tmp[e]) * (1.0 / 16.0);
+    if (n < 5) {
+        sw_blur_line(v, 1, n, tmp);
+        return;
     }
+    memcpy(tmp, v, (size_t)n * sizeof *v);
+    v[0] = (tmp[0] + 4.0 * tmp[0] + 6.0 * tmp[0] + 4.0 * tmp[1] + tmp[2]) * (1.0 / 16.0);
+    v[1] = (tmp[0] + 4.0 * tmp[0] + 6.0 * tmp[1] + 4.0 * tmp[2] + tmp[3]) * (1.0 / 16.0);
+    for (i = 2; i < n - 2; i++)
+        v[i] = (tmp[i - 2] + 4.0 * tmp[i - 1] + 6.0 * tmp[i] + 4.0 * tmp[i + 1] + tmp[i + 2]) *
+               (1.0 / 16.0);
+    v[n - 2] = (tmp[n - 4] + 4.0 * tmp[n - 3] + 6.0 * tmp[n - 2] + 4.0 * tmp[n - 1] +
+                tmp[n - 1]) * (1.0 / 16.0);
+    v[n - 1] = (tmp[n - 3] + 4.0 * tmp[n - 2] + 6.0 * tmp[n - 1] + 4.0 * tmp[n - 1] +
+                tmp[n - 1]) * (1.0 / 16.0);
 }
 
-int scene_render(const scene_opts_t *o, uint8_t *img, size_t stride)
+int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, size_t stride)
 {
-    geom_t g;
-    room_t rm;
-    tablet_t tb;
-    double half_diag, xmin, xmax;
-    uint64_t tseed;
-    rng_t nr;
-    int r, c, i, rc = 0, room;
-    int have_spare = 0;
-    double spare = 0.0, *buf = NULL, *tmp = NULL;
+    sw_geom_t g;
+    xform_t X;
+    raster_t R;
+    edges_t E = {NULL, 0, 0};
+    sw_shapes_t sh = {NULL, 0, 0};
+    sw_tablet_t tb;
+    oct_t oc[3];
+    int noct = 0, W, H, rb0, rb1, nb, r, c, i, rc = -1, room, *bars = NULL, nbars = 0;
+    double half_diag, xmin, xmax, *buf = NULL, *buf2 = NULL, *tmp = NULL, *wxs, *wys, *tex;
+    uint64_t tseed, nseed;
 
-    if (!geom_ok(o) || !img || stride < (size_t)o->width ||
-        !isfinite(o->clutter) || o->clutter < 0.0 || o->clutter > 1.0 ||
-        !isfinite(o->noise) || o->noise < 0.0)
+    if (!sw_opts_ok(o) || !img || stride < (size_t)o->width || row0 < 0 || nrows < 1 ||
+        row0 > o->height - nrows)
         return -1;
-    make_geom(o, &g);
+    if (!nz_ready)
+        nz_init();
+    W = o->width;
+    H = o->height;
+    sw_make_geom(o, &g);
+    make_xform(o, &g, &X);
     room = o->kind == SCENE_ROOM;
-    /* world X range of the view: a disc of the half diagonal, plus a margin */
-    half_diag = 0.5 * sqrt((double)o->width * o->width + (double)o->height * o->height) * g.p;
+    memset(&tb, 0, sizeof tb);
+    memset(oc, 0, sizeof oc);
+    /* the rows drawn: the asked ones and 2 more each side for the blur */
+    rb0 = row0 - 2 < 0 ? 0 : row0 - 2;
+    rb1 = row0 + nrows + 2 > H ? H : row0 + nrows + 2;
+    nb = rb1 - rb0;
+    half_diag = 0.5 * sqrt((double)W * W + (double)H * H) * g.p;
     xmin = o->shift - half_diag - g.p;
     xmax = o->shift + half_diag + g.p;
-    memset(&rm, 0, sizeof rm);
-    memset(&tb, 0, sizeof tb);
-    if (room ? room_build(&rm, o->seed, o->clutter, xmin, xmax)
-             : tablet_build(&tb, o->seed, half_diag, xmin, xmax)) {
-        rc = -1;
-        goto out;
-    }
-    tseed = mix64(o->seed ^ 0x7E7E7E7EULL);
-    nr.s = mix64(o->seed ^ 0x4E4F495345ULL) ^ mix64(dbl_bits(o->theta_g)) ^
-           mix64(dbl_bits(o->shift) + 0x51ULL);
 
-    buf = malloc((size_t)o->width * (size_t)o->height * sizeof *buf);
-    tmp = malloc((size_t)(o->width > o->height ? o->width : o->height) * sizeof *tmp);
-    if (!buf || !tmp) {
-        rc = -1;
+    R.W = W;
+    R.rb0 = rb0;
+    R.rb1 = rb1;
+    R.astr = W + 2;
+    R.acc = calloc((size_t)nb * (size_t)R.astr, sizeof *R.acc);
+    buf = malloc((size_t)nb * (size_t)W * sizeof *buf);
+    buf2 = malloc((size_t)nb * (size_t)W * sizeof *buf2);
+    tmp = malloc((size_t)(W > H ? W : H) * 4 * sizeof *tmp);
+    if (!R.acc || !buf || !buf2 || !tmp)
+        goto out;
+
+    /* 1. geometry: exact pixel areas */
+    if (room) {
+        int64_t kmin, kmax;
+        sw_room_bays(xmin, xmax, &kmin, &kmax);
+        if (sw_room_shapes(&sh, o->seed, o->clutter, kmin, kmax) ||
+            room_edges(&E, &sh, kmin, kmax, &bars, &nbars))
+            goto out;
+    } else if (sw_tablet_build(&tb, o->seed, half_diag, xmin, xmax) || tablet_edges(&E, &tb)) {
         goto out;
     }
-    /* 1. geometry, 4 x 4 = 16 samples per pixel (area antialiasing) on a
-     * sheared grid: sample (sx, sy) at ((4 sx + sy + 0.5) / 16,
-     * (4 sy + sx + 0.5) / 16), so that the 16 samples have 16 distinct
-     * columns and 16 distinct rows and near-axis edges get 16 coverage
-     * levels rather than 4. */
-    for (r = 0; r < o->height; r++) {
-        double *brow = buf + (size_t)r * (size_t)o->width;
-        double yv[SS * SS];
-        for (i = 0; i < SS * SS; i++)
-            yv[i] = 0.5 * o->height - ((double)r + ((double)(4 * (i / SS) + i % SS) + 0.5) / 16.0);
-        for (c = 0; c < o->width; c++) {
-            double acc = 0.0, wx, wy, xb = (double)c - 0.5 * o->width;
-            for (i = 0; i < SS * SS; i++) {
-                double x = xb + ((double)(4 * (i % SS) + i / SS) + 0.5) / 16.0;
-                double y = yv[i];
-                wx = o->shift + x * g.ax + y * g.bx;
-                wy = x * g.ay + y * g.by;
-                acc += room ? room_sample(&rm, wx, wy) : tablet_sample(&tb, wx, wy);
-            }
-            brow[c] = acc * (1.0 / (SS * SS));
+    raster_edges(&R, &X, &E);
+    for (r = 0; r < nb; r++) {
+        const double *a = R.acc + (long)r * R.astr;
+        double *d = buf + (long)r * W, v = room ? 0.0 : SW_DESK_L;
+        for (c = 0; c < W; c++) {
+            v += a[c];
+            d[c] = v;
         }
     }
-    /* 2. lens blur: binomial 1 4 6 4 1 / 16 (sigma 1 px) along rows and
-     * columns, edges clamped. Without it the Sobel angle of a sharp edge
-     * a few degrees off an axis is pulled toward the axis. */
-    for (r = 0; r < o->height; r++)
-        blur_line(buf + (size_t)r * (size_t)o->width, 1, o->width, tmp);
-    for (c = 0; c < o->width; c++)
-        blur_line(buf + c, (size_t)o->width, o->height, tmp);
-    /* 3. texture, noise, rounding */
-    for (r = 0; r < o->height; r++) {
-        uint8_t *row = img + (size_t)r * stride;
-        const double *brow = buf + (size_t)r * (size_t)o->width;
-        for (c = 0; c < o->width; c++) {
-            double v = brow[c], wx, wy;
-            double xc = (double)c + 0.5 - 0.5 * o->width;
-            double yc = 0.5 * o->height - ((double)r + 0.5);
-            wx = o->shift + xc * g.ax + yc * g.bx;
-            wy = xc * g.ay + yc * g.by;
-            v += room ? room_texture(tseed, wx, wy) : tablet_texture(&tb, tseed, wx, wy);
-            if (o->noise > 0.0) {
-                double z;
-                if (have_spare) {
-                    z = spare;
-                    have_spare = 0;
-                } else {
-                    double u1 = rng_u(&nr), u2 = rng_u(&nr), m;
-                    if (u1 < 1e-300)
-                        u1 = 1e-300;
-                    m = sqrt(-2.0 * log(u1));
-                    z = m * cos(2.0 * PI_D * u2);
-                    spare = m * sin(2.0 * PI_D * u2);
-                    have_spare = 1;
-                }
-                v += o->noise * z;
+    for (i = 0; i < nbars; i++)
+        draw_bar(&R, &X, &sh.v[bars[i]], buf);
+
+    /* 2. lens blur, 1 4 6 4 1 / 16 along rows, then columns (edges clamped
+     * at the image's borders; the band's extra rows absorb the rest) */
+    for (r = 0; r < nb; r++)
+        blur_row(buf + (long)r * W, W, tmp);
+    for (r = 0; r < nb; r++) {
+        const double *pa = buf + (long)(r - 2 < 0 ? 0 : r - 2) * W;
+        const double *pb = buf + (long)(r - 1 < 0 ? 0 : r - 1) * W;
+        const double *pc = buf + (long)r * W;
+        const double *pd = buf + (long)(r + 1 > nb - 1 ? nb - 1 : r + 1) * W;
+        const double *pe = buf + (long)(r + 2 > nb - 1 ? nb - 1 : r + 2) * W;
+        double *out = buf2 + (long)r * W;
+        for (c = 0; c < W; c++)
+            out[c] = (pa[c] + 4.0 * pb[c] + 6.0 * pc[c] + 4.0 * pd[c] + pe[c]) * (1.0 / 16.0);
+    }
+
+    /* 3. texture, noise, rounding, for the asked rows */
+    wxs = tmp + (W > H ? W : H);
+    wys = wxs + (W > H ? W : H);
+    tex = wys + (W > H ? W : H);
+    tseed = sw_texture_seed(o);
+    nseed = sw_noise_seed(o);
+    {
+        double wx0 = 1e300, wx1 = -1e300, wy0 = 1e300, wy1 = -1e300;
+        for (i = 0; i < 4; i++) { /* world box of the pixel centres */
+            double xc = (i & 1 ? (double)W - 0.5 : 0.5) - 0.5 * W;
+            double yc = 0.5 * H - ((i & 2 ? (double)(row0 + nrows - 1) : (double)row0) + 0.5);
+            double wx = o->shift + xc * g.ax + yc * g.bx, wy = xc * g.ay + yc * g.by;
+            wx0 = wx < wx0 ? wx : wx0;
+            wx1 = wx > wx1 ? wx : wx1;
+            wy0 = wy < wy0 ? wy : wy0;
+            wy1 = wy > wy1 ? wy : wy1;
+        }
+        if (room) {
+            if (oct_init(&oc[noct++], tseed, 16.0, 16.0, wx0, wx1, wy0, wy1) ||
+                oct_init(&oc[noct++], tseed ^ 0x1111ULL, 1.5, 1.5, wx0, wx1, wy0, wy1) ||
+                oct_init(&oc[noct++], tseed ^ 0x2222ULL, 25.0, 8.0, wx0, wx1, wy0,
+                         wy1 < SW_FLOOR_Y ? wy1 : SW_FLOOR_Y))
+                goto out;
+        } else if (oct_init(&oc[noct++], tseed, 120.0, 120.0, wx0, wx1, wy0, wy1) ||
+                   oct_init(&oc[noct++], tseed ^ 0x3333ULL, 1.2, 1.2, wx0, wx1, wy0, wy1) ||
+                   oct_init(&oc[noct++], tseed ^ 0x4444ULL, 30.0, 30.0, wx0, wx1, wy0, wy1)) {
+            goto out;
+        }
+    }
+    for (r = row0; r < row0 + nrows; r++) {
+        uint8_t *row = img + (size_t)(r - row0) * stride;
+        const double *brow = buf2 + (long)(r - rb0) * W;
+        double yc = 0.5 * H - ((double)r + 0.5);
+        uint64_t pix = (uint64_t)r * (uint64_t)W, h = 0;
+        /* world points of the pixel centres, then one octave at a time
+         * (independent iterations the CPU can overlap) */
+        for (c = 0; c < W; c++) {
+            double xc = (double)c + 0.5 - 0.5 * W;
+            wxs[c] = o->shift + xc * g.ax + yc * g.bx;
+            wys[c] = xc * g.ay + yc * g.by;
+        }
+        if (room) {
+            for (c = 0; c < W; c++)
+                tex[c] = 4.0 * oct_eval(&oc[0], wxs[c], wys[c]);
+            for (c = 0; c < W; c++)
+                tex[c] += 8.0 * oct_eval(&oc[1], wxs[c], wys[c]);
+            for (c = 0; c < W; c++)
+                if (wys[c] < SW_FLOOR_Y)
+                    tex[c] += 5.0 * oct_eval(&oc[2], wxs[c], wys[c]);
+        } else {
+            for (c = 0; c < W; c++)
+                tex[c] = 2.0 * oct_eval(&oc[0], wxs[c], wys[c]);
+            for (c = 0; c < W; c++)
+                tex[c] += 6.0 * oct_eval(&oc[1], wxs[c], wys[c]);
+            for (c = 0; c < W; c++) {
+                double wx = wxs[c], wy = wys[c];
+                double lx = wx - floor((wx + 0.5 * tb.period) / tb.period) * tb.period;
+                if (fabs(lx) > tb.hw || fabs(wy) > tb.hh)
+                    tex[c] += 5.0 * oct_eval(&oc[2], wx, wy);
+            }
+        }
+        for (c = 0; c < W; c++, pix++) {
+            double v = brow[c] + tex[c];
+            if (o->noise > 0.0) { /* 16 bits of one hash per pixel, 4 pixels a hash */
+                if (c == 0 || (pix & 3) == 0)
+                    h = sw_mix64(nseed + (pix >> 2));
+                v += o->noise * (double)nz_tab[(h >> (16 * (pix & 3))) & 0xFFFF];
             }
             v = floor(v + 0.5);
             row[c] = (uint8_t)(v < 0.0 ? 0.0 : v > 255.0 ? 255.0 : v);
         }
     }
+    rc = 0;
 out:
+    for (i = 0; i < noct; i++)
+        free(oc[i].v);
+    free(R.acc);
     free(buf);
+    free(buf2);
     free(tmp);
-    if (room)
-        room_free(&rm);
-    else
-        tablet_free(&tb);
+    free(E.v);
+    free(sh.v);
+    free(bars);
+    sw_tablet_free(&tb);
     return rc;
+}
+
+int scene_render(const scene_opts_t *o, uint8_t *img, size_t stride)
+{
+    if (!o)
+        return -1;
+    return scene_render_rows(o, 0, o->height, img, stride);
 }

@@ -37,10 +37,14 @@
  * the text lines dominate the edges, so the edge direction is theta_g - 90
  * (folded to [0, 180)), not theta_g. `clutter` is not used.
  *
- * Pixels: 4 x 4 supersampling per pixel (area antialiasing), texture, then
+ * Pixels: the exact area average of the scene over each pixel square
+ * (analytic antialiasing; the supersampled renderer it replaced is kept as
+ * scene_ref.h, docs/scene.md compares them), a lens blur, texture, then
  * Gaussian sensor noise (std-dev `noise`), rounded and clamped to 0..255.
- * Deterministic: the same opts give the same bytes. The noise stream is
- * seeded from seed, theta_g and shift, so frames of a video differ in noise.
+ * Deterministic: the same opts give the same bytes. The noise is seeded from
+ * seed, theta_g and shift, so frames of a video differ in noise; each
+ * pixel's draw depends only on that seed and its index, so a band of rows
+ * (scene_render_rows) equals the same rows of the whole frame.
  */
 #ifndef HOST_SIM_SCENE_H
 #define HOST_SIM_SCENE_H
@@ -71,6 +75,11 @@ void scene_opts_default(scene_opts_t *o);
  * stride < width, unknown kind, non-finite theta_g or shift, clutter outside
  * 0..1, negative or non-finite noise) or when memory runs out. */
 int scene_render(const scene_opts_t *o, uint8_t *img, size_t stride);
+
+/* Rows row0 .. row0 + nrows - 1 of the frame scene_render(o) draws, byte
+ * for byte, into img (row row0 at img); the cost grows with nrows. Returns
+ * 0, or -1 as scene_render, or for a row range outside 0 .. height. */
+int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, size_t stride);
 
 /* World-plane point (*wx, *wy) shown at image position (col, row) in pixel
  * units (pixel centres at col + 0.5, row + 0.5). Only width, height,
