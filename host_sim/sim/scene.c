@@ -27,8 +27,8 @@
  * Texture: the same value noise as before, from per-frame tables of the
  * lattice values the frame needs (bit-identical to evaluating the noise).
  * Sensor noise: counter-based (pixel index and frame seed), an inverse
- * normal CDF table indexed by 16 random bits, so any band of rows can be
- * drawn on its own.
+ * normal CDF table of 4096 quantiles indexed by 12 random bits, so any band
+ * of rows can be drawn on its own (the old Box-Muller stream was sequential).
  */
 #include "scene.h"
 
@@ -492,18 +492,25 @@ static int oct_init(oct_t *o, uint64_t seed, double fx, double fy, double x0, do
     return 0;
 }
 
-/* sw_vnoise(seed, x * fx, y * fy), the same arithmetic */
+/* sw_vnoise(seed, x * fx, y * fy), the same arithmetic but for the cell
+ * look-up: the coordinates relative to the table are positive, so
+ * truncation is floor (no branches); at a cell boundary both cells give
+ * the same value (the noise is continuous), so the last-bit differences
+ * of the fractions are all that changes (< 1e-9 gray levels). */
 static inline double oct_eval(const oct_t *o, double x, double y)
 {
-    double u = x * o->fx, v = y * o->fy, fu, fv, tx, ty, a, b, c, d;
+    double u = x * o->fx, v = y * o->fy, tx, ty, a, b, c, d;
     const double *p;
+    long iu, iv;
     if (!o->v)
         return sw_vnoise(o->seed, u, v);
-    fu = floor(u);
-    fv = floor(v);
-    tx = u - fu;
-    ty = v - fv;
-    p = o->v + (long)((int64_t)fv - o->iy0) * o->nx + (long)((int64_t)fu - o->ix0);
+    u -= (double)o->ix0;
+    v -= (double)o->iy0;
+    iu = (long)u;
+    iv = (long)v;
+    tx = u - (double)iu;
+    ty = v - (double)iv;
+    p = o->v + iv * o->nx + iu;
     a = p[0];
     b = p[1];
     c = p[o->nx];
@@ -513,10 +520,36 @@ static inline double oct_eval(const oct_t *o, double x, double y)
     return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
 }
 
+/* amp times the smooth lighting octave o along a row of n pixels, into t:
+ * exact at every COARSE_STEP-th pixel and the last, linear in between. Its
+ * cells are 1 / 1.5 m (room, 28 px at 128 rows) or 1 / 1.2 image heights
+ * (tablet, 107 px) wide, so the interpolation is off by at most
+ * amp * 12 / cell^2 * COARSE_STEP^2 / 8 gray levels (0.24 for the room at
+ * 128 rows, less at more rows; bound from the smoothstep's curvature). */
+#define COARSE_STEP 4
+static void coarse_row(const oct_t *o, double amp, const double *wx, const double *wy, int n,
+                       double *t)
+{
+    int c, k;
+    for (c = 0; c < n; c += COARSE_STEP) {
+        int e = c + COARSE_STEP < n ? c + COARSE_STEP : n - 1;
+        double a = amp * oct_eval(o, wx[c], wy[c]), b, d;
+        t[c] = a;
+        if (e == c)
+            break;
+        b = amp * oct_eval(o, wx[e], wy[e]);
+        d = (b - a) / (double)(e - c);
+        for (k = 1; k < e - c; k++)
+            t[c + k] = a + d * (double)k;
+        t[e] = b;
+    }
+}
+
 /* ---- sensor noise ------------------------------------------------------ */
 
-#define NZ_BITS 16
-static float nz_tab[1 << NZ_BITS]; /* standard normal quantiles at (k + 0.5) / 2^16 */
+#define NZ_BITS 12                 /* 4096 quantiles (16 kB, stays in L1); |z| <= 3.35 */
+#define NZ_PER_HASH 5              /* 12-bit draws per 64-bit hash */
+static float nz_tab[1 << NZ_BITS]; /* standard normal quantiles at (k + 0.5) / 2^NZ_BITS */
 static int nz_ready;
 
 static void nz_init(void)
@@ -713,18 +746,16 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
             wys[c] = xc * g.ay + yc * g.by;
         }
         if (room) {
+            coarse_row(&oc[1], 8.0, wxs, wys, W, tex);
             for (c = 0; c < W; c++)
-                tex[c] = 4.0 * oct_eval(&oc[0], wxs[c], wys[c]);
-            for (c = 0; c < W; c++)
-                tex[c] += 8.0 * oct_eval(&oc[1], wxs[c], wys[c]);
+                tex[c] += 4.0 * oct_eval(&oc[0], wxs[c], wys[c]);
             for (c = 0; c < W; c++)
                 if (wys[c] < SW_FLOOR_Y)
                     tex[c] += 5.0 * oct_eval(&oc[2], wxs[c], wys[c]);
         } else {
+            coarse_row(&oc[1], 6.0, wxs, wys, W, tex);
             for (c = 0; c < W; c++)
-                tex[c] = 2.0 * oct_eval(&oc[0], wxs[c], wys[c]);
-            for (c = 0; c < W; c++)
-                tex[c] += 6.0 * oct_eval(&oc[1], wxs[c], wys[c]);
+                tex[c] += 2.0 * oct_eval(&oc[0], wxs[c], wys[c]);
             for (c = 0; c < W; c++) {
                 double wx = wxs[c], wy = wys[c];
                 double lx = wx - floor((wx + 0.5 * tb.period) / tb.period) * tb.period;
@@ -734,13 +765,14 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
         }
         for (c = 0; c < W; c++, pix++) {
             double v = brow[c] + tex[c];
-            if (o->noise > 0.0) { /* 16 bits of one hash per pixel, 4 pixels a hash */
-                if (c == 0 || (pix & 3) == 0)
-                    h = sw_mix64(nseed + (pix >> 2));
-                v += o->noise * (double)nz_tab[(h >> (16 * (pix & 3))) & 0xFFFF];
+            if (o->noise > 0.0) { /* pixel i: draw i % 5 of hash i / 5 */
+                unsigned k = (unsigned)(pix % NZ_PER_HASH);
+                if (c == 0 || k == 0)
+                    h = sw_mix64(nseed + pix / NZ_PER_HASH);
+                v += o->noise * (double)nz_tab[(h >> (NZ_BITS * k)) & ((1u << NZ_BITS) - 1)];
             }
-            v = floor(v + 0.5);
-            row[c] = (uint8_t)(v < 0.0 ? 0.0 : v > 255.0 ? 255.0 : v);
+            /* floor(v + 0.5) clamped to 0..255 (truncation is floor here) */
+            row[c] = v <= -0.5 ? 0 : v >= 254.5 ? 255 : (uint8_t)(int)(v + 0.5);
         }
     }
     rc = 0;

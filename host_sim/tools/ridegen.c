@@ -449,27 +449,33 @@ static int write_imu(ride_t *r, ride_stats_t *st)
     return 0;
 }
 
-/* Render one frame at time t into img (room[] as scratch for WAD): 0 or -1. */
-static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img, uint8_t *room)
+/* The head-fixed tablet frame of WAD (theta_g 90, shift 0: the same bytes
+ * at every frame, noise included, so it is drawn once): 0 or -1. */
+static int render_tablet(scene_opts_t so, uint8_t *tablet)
+{
+    so.kind = SCENE_TABLET;
+    so.theta_g = 90.0;
+    so.shift = 0;
+    return scene_render(&so, tablet, (size_t)so.width);
+}
+
+/* Render one frame at time t into img: LAD the room; WAD the room's top
+ * rows (only those are drawn: scene_render_rows) over the tablet frame
+ * (tablet, from render_tablet). 0 or -1. */
+static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img,
+                        const uint8_t *tablet)
 {
     int width = so->width, room_rows = (int)floor(WAD_ROOM_FRAC * so->height + 0.5);
+    size_t npix = (size_t)width * (size_t)so->height;
     double pan, tg = true_theta_g(r, t, &pan);
     so->kind = SCENE_ROOM;
     so->theta_g = tg;
     so->shift = -WALL_D * pan;
-    if (scene_render(so, r->cond == WAD ? room : img, (size_t)width)) {
-        return -1;
+    if (r->cond == LAD) {
+        return scene_render(so, img, (size_t)width);
     }
-    if (r->cond == WAD) {
-        so->kind = SCENE_TABLET;
-        so->theta_g = 90.0;
-        so->shift = 0;
-        if (scene_render(so, img, (size_t)width)) {
-            return -1;
-        }
-        memcpy(img, room, (size_t)room_rows * (size_t)width);
-    }
-    return 0;
+    memcpy(img, tablet, npix);
+    return room_rows > 0 ? scene_render_rows(so, 0, room_rows, img, (size_t)width) : 0;
 }
 
 /* Open and write the video (finished, not yet committed): 0, or -1 with
@@ -478,7 +484,7 @@ static int write_video(const ride_t *r, const opts_t *o)
 {
     scene_opts_t so;
     size_t npix = (size_t)o->width * (size_t)o->height;
-    uint8_t *img, *room;
+    uint8_t *img, *tablet;
     long k, nframes;
     int rc = 0;
     FILE *fv;
@@ -487,11 +493,11 @@ static int write_video(const ride_t *r, const opts_t *o)
     }
     fv = video_out.fp;
     img = malloc(npix);
-    room = malloc(npix);
-    if (!img || !room) {
+    tablet = malloc(npix);
+    if (!img || !tablet) {
         fprintf(stderr, "ridegen: out of memory\n");
         free(img);
-        free(room);
+        free(tablet);
         return -1;
     }
     fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", o->width, o->height, o->fps);
@@ -500,8 +506,12 @@ static int write_video(const ride_t *r, const opts_t *o)
     so.width = o->width;
     so.height = o->height;
     so.seed = o->seed;
+    if (r->cond == WAD && render_tablet(so, tablet) != 0) {
+        fprintf(stderr, "ridegen: scene_render failed (tablet)\n");
+        rc = -1;
+    }
     for (k = 0; k < nframes && rc == 0; k++) {
-        if (render_frame(r, &so, (double)k / o->fps, img, room) != 0) {
+        if (render_frame(r, &so, (double)k / o->fps, img, tablet) != 0) {
             fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
             rc = -1;
         } else if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
@@ -511,7 +521,7 @@ static int write_video(const ride_t *r, const opts_t *o)
         }
     }
     free(img);
-    free(room);
+    free(tablet);
     if (rc == 0 && outfile_finish(&video_out) != 0) {
         rc = -1;
     }
