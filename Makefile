@@ -3,7 +3,7 @@
 #   make          build the host tools into build/host/
 #   make demo     replay the built-in synthetic rides through msisim
 #   make test     install missing Debian packages (as root), build, run all tests
-#   make bench    benchmarks: model step, VVP frame, msisim realtime factor
+#   make bench    benchmarks: model step, VVP frame, renderer frames/s, msisim realtime factor
 #   make firmware BOARD=stm32f407-helmet|qemu-netduinoplus2   board images
 #   make budget   flash/RAM/stack/instruction budgets of the images
 #   make flash    write the helmet image with openocd (or st-flash)
@@ -147,6 +147,7 @@ include tests/fuzz/fuzz.mk
 # benchmarks (make bench)
 $(eval $(call BIN,host,build/host/bench_model,host_sim/bench/bench_model.c,$(HOST_LIBS)))
 $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LIBS)))
+$(eval $(call BIN,host,build/host/bench_render,host_sim/bench/bench_render.c,sim))
 
 # Debian packages the tests need (installed by host_sim/scripts/deps.sh
 # when missing), and the demo's
@@ -259,12 +260,13 @@ demo:
 	@$(MAKE) --no-print-directory -j2 all
 	@host_sim/scripts/demo.sh $(DEMO_DIR)
 
-bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp
+bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp build/host/bench_render
 bench:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory -j2 bench-build
 	@build/host/bench_model
 	@build/host/bench_vvp
+	@build/host/bench_render
 	@host_sim/scripts/bench_msisim.sh
 
 budget:

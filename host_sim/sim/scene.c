@@ -530,18 +530,24 @@ static inline double oct_eval(const oct_t *o, double x, double y)
 static void coarse_row(const oct_t *o, double amp, const double *wx, const double *wy, int n,
                        double *t)
 {
-    int c, k;
-    for (c = 0; c < n; c += COARSE_STEP) {
-        int e = c + COARSE_STEP < n ? c + COARSE_STEP : n - 1;
-        double a = amp * oct_eval(o, wx[c], wy[c]), b, d;
+    int c = 0;
+    double a = amp * oct_eval(o, wx[0], wy[0]);
+    for (; c + COARSE_STEP < n; c += COARSE_STEP) {
+        double b = amp * oct_eval(o, wx[c + 4], wy[c + 4]), d = (b - a) * 0.25;
         t[c] = a;
-        if (e == c)
-            break;
-        b = amp * oct_eval(o, wx[e], wy[e]);
-        d = (b - a) / (double)(e - c);
-        for (k = 1; k < e - c; k++)
+        t[c + 1] = a + d;
+        t[c + 2] = a + 2.0 * d;
+        t[c + 3] = a + 3.0 * d;
+        a = b;
+    }
+    if (c == n - 1) {
+        t[c] = a;
+    } else { /* the last knot is the last pixel */
+        double b = amp * oct_eval(o, wx[n - 1], wy[n - 1]), d = (b - a) / (double)(n - 1 - c);
+        int k;
+        for (k = 0; c + k < n - 1; k++)
             t[c + k] = a + d * (double)k;
-        t[e] = b;
+        t[n - 1] = b;
     }
 }
 
@@ -570,6 +576,29 @@ static void nz_init(void)
         nz_tab[n - 1 - k] = (float)-z;
     }
     nz_ready = 1;
+}
+
+/* ---- scratch ----------------------------------------------------------- */
+
+/* Work buffers kept from frame to frame (a video's frames have one size):
+ * no page faults and zeroing by the kernel per frame. This, and the noise
+ * table, make scene_render not reentrant (the tools are single-threaded). */
+typedef struct {
+    double *v;
+    size_t n;
+} scratch_t;
+static scratch_t g_acc, g_buf, g_tmp;
+
+static double *scratch(scratch_t *s, size_t n)
+{
+    if (n > s->n) {
+        double *nv = realloc(s->v, n * sizeof *nv);
+        if (!nv)
+            return NULL;
+        s->v = nv;
+        s->n = n;
+    }
+    return s->v;
 }
 
 /* ---- public ------------------------------------------------------------ */
@@ -633,7 +662,7 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     sw_tablet_t tb;
     oct_t oc[3];
     int noct = 0, W, H, rb0, rb1, nb, r, c, i, rc = -1, room, *bars = NULL, nbars = 0;
-    double half_diag, xmin, xmax, *buf = NULL, *buf2 = NULL, *tmp = NULL, *wxs, *wys, *tex;
+    double half_diag, xmin, xmax, *buf, *tmp, *wxs, *wys, *tex, *vrow;
     uint64_t tseed, nseed;
 
     if (!sw_opts_ok(o) || !img || stride < (size_t)o->width || row0 < 0 || nrows < 1 ||
@@ -660,12 +689,12 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     R.rb0 = rb0;
     R.rb1 = rb1;
     R.astr = W + 2;
-    R.acc = calloc((size_t)nb * (size_t)R.astr, sizeof *R.acc);
-    buf = malloc((size_t)nb * (size_t)W * sizeof *buf);
-    buf2 = malloc((size_t)nb * (size_t)W * sizeof *buf2);
-    tmp = malloc((size_t)(W > H ? W : H) * 4 * sizeof *tmp);
-    if (!R.acc || !buf || !buf2 || !tmp)
+    R.acc = scratch(&g_acc, (size_t)nb * (size_t)R.astr);
+    buf = scratch(&g_buf, (size_t)nb * (size_t)W);
+    tmp = scratch(&g_tmp, (size_t)(W > H ? W : H) * 5);
+    if (!R.acc || !buf || !tmp)
         goto out;
+    memset(R.acc, 0, (size_t)nb * (size_t)R.astr * sizeof *R.acc);
 
     /* 1. geometry: exact pixel areas */
     if (room) {
@@ -689,25 +718,17 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     for (i = 0; i < nbars; i++)
         draw_bar(&R, &X, &sh.v[bars[i]], buf);
 
-    /* 2. lens blur, 1 4 6 4 1 / 16 along rows, then columns (edges clamped
-     * at the image's borders; the band's extra rows absorb the rest) */
+    /* 2. lens blur, 1 4 6 4 1 / 16 along rows, then (row by row in step 3)
+     * along columns, edges clamped at the image's borders; the band's extra
+     * rows absorb the rest */
     for (r = 0; r < nb; r++)
         blur_row(buf + (long)r * W, W, tmp);
-    for (r = 0; r < nb; r++) {
-        const double *pa = buf + (long)(r - 2 < 0 ? 0 : r - 2) * W;
-        const double *pb = buf + (long)(r - 1 < 0 ? 0 : r - 1) * W;
-        const double *pc = buf + (long)r * W;
-        const double *pd = buf + (long)(r + 1 > nb - 1 ? nb - 1 : r + 1) * W;
-        const double *pe = buf + (long)(r + 2 > nb - 1 ? nb - 1 : r + 2) * W;
-        double *out = buf2 + (long)r * W;
-        for (c = 0; c < W; c++)
-            out[c] = (pa[c] + 4.0 * pb[c] + 6.0 * pc[c] + 4.0 * pd[c] + pe[c]) * (1.0 / 16.0);
-    }
 
     /* 3. texture, noise, rounding, for the asked rows */
     wxs = tmp + (W > H ? W : H);
     wys = wxs + (W > H ? W : H);
     tex = wys + (W > H ? W : H);
+    vrow = tex + (W > H ? W : H);
     tseed = sw_texture_seed(o);
     nseed = sw_noise_seed(o);
     {
@@ -735,9 +756,19 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     }
     for (r = row0; r < row0 + nrows; r++) {
         uint8_t *row = img + (size_t)(r - row0) * stride;
-        const double *brow = buf2 + (long)(r - rb0) * W;
+        const double *brow = vrow;
         double yc = 0.5 * H - ((double)r + 0.5);
         uint64_t pix = (uint64_t)r * (uint64_t)W, h = 0;
+        int rr = r - rb0;
+        {
+            const double *pa = buf + (long)(rr - 2 < 0 ? 0 : rr - 2) * W;
+            const double *pb = buf + (long)(rr - 1 < 0 ? 0 : rr - 1) * W;
+            const double *pc = buf + (long)rr * W;
+            const double *pd = buf + (long)(rr + 1 > nb - 1 ? nb - 1 : rr + 1) * W;
+            const double *pe = buf + (long)(rr + 2 > nb - 1 ? nb - 1 : rr + 2) * W;
+            for (c = 0; c < W; c++)
+                vrow[c] = (pa[c] + 4.0 * pb[c] + 6.0 * pc[c] + 4.0 * pd[c] + pe[c]) * (1.0 / 16.0);
+        }
         /* world points of the pixel centres, then one octave at a time
          * (independent iterations the CPU can overlap) */
         for (c = 0; c < W; c++) {
@@ -779,10 +810,6 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
 out:
     for (i = 0; i < noct; i++)
         free(oc[i].v);
-    free(R.acc);
-    free(buf);
-    free(buf2);
-    free(tmp);
     free(E.v);
     free(sh.v);
     free(bars);

@@ -1,0 +1,98 @@
+/*
+ * make bench: frames per second of the head-camera renderer
+ * (host_sim/sim/scene.c) per riding condition and resolution, drawn as
+ * ridegen draws them: LAD a room frame at a changing roll and pan; WAD the
+ * head-fixed tablet frame (drawn once) under the room's top 20 % of rows
+ * (scene_render_rows). Also the supersampled reference renderer it replaced
+ * (scene_ref.c) on a few 320x128 frames, for the speed-up. One core;
+ * process CPU time (clock_gettime CLOCK_PROCESS_CPUTIME_ID), so other load
+ * on the machine slows the figures less than wall time. Prints figures;
+ * asserts nothing. docs/scene.md, "Speed".
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../sim/scene.h"
+#include "../sim/scene_ref.h"
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* frame i of a ride-like sequence: roll within +-8 deg, panning 2 m/s */
+static void frame_opts(scene_opts_t *o, int i)
+{
+    o->kind = SCENE_ROOM;
+    o->theta_g = 90.0 + 8.0 * sin(0.05 * i) + 2.0 * sin(0.31 * i);
+    o->shift = -0.066 * i;
+}
+
+/* frames per second of n frames of condition wad (0 LAD, 1 WAD) at w x h,
+ * with the reference renderer when ref; *sum gets a checksum */
+static double run(int wad, int ref, int w, int h, int n, unsigned long *sum)
+{
+    scene_opts_t o;
+    size_t npix = (size_t)w * (size_t)h;
+    uint8_t *img = malloc(npix), *tablet = malloc(npix);
+    int i, room_rows = (int)floor(0.2 * h + 0.5);
+    double t0, t = 0.0;
+    if (!img || !tablet) {
+        fprintf(stderr, "bench_render: out of memory\n");
+        exit(1);
+    }
+    scene_opts_default(&o);
+    o.width = w;
+    o.height = h;
+    t0 = cpu_now();
+    if (wad) {
+        o.kind = SCENE_TABLET;
+        (ref ? scene_render_ref : scene_render)(&o, tablet, (size_t)w);
+    }
+    for (i = 0; i < n; i++) {
+        frame_opts(&o, i);
+        if (!wad) {
+            (ref ? scene_render_ref : scene_render)(&o, img, (size_t)w);
+        } else if (ref) { /* what ridegen did before: a whole room frame */
+            scene_render_ref(&o, img, (size_t)w);
+            memcpy(img + (size_t)room_rows * w, tablet + (size_t)room_rows * w,
+                   npix - (size_t)room_rows * w);
+        } else {
+            memcpy(img, tablet, npix);
+            scene_render_rows(&o, 0, room_rows, img, (size_t)w);
+        }
+        *sum += img[(size_t)(i % h) * w + (size_t)(i % w)];
+    }
+    t = cpu_now() - t0;
+    free(img);
+    free(tablet);
+    return (double)n / t;
+}
+
+int main(void)
+{
+    static const int res[2][2] = {{320, 128}, {1000, 400}};
+    static const int frames[2] = {2000, 200};
+    unsigned long sum = 0;
+    int c, r;
+    printf("bench_render: frames/s on one core (CPU time), ride-like roll and pan\n");
+    printf("  %-4s %-9s %12s %12s\n", "cond", "size", "frames/s", "ms/frame");
+    for (c = 0; c < 2; c++)
+        for (r = 0; r < 2; r++) {
+            double fps = run(c, 0, res[r][0], res[r][1], frames[r], &sum);
+            printf("  %-4s %4dx%-4d %12.0f %12.3f\n", c ? "WAD" : "LAD", res[r][0], res[r][1],
+                   fps, 1e3 / fps);
+        }
+    for (c = 0; c < 2; c++) {
+        double fps = run(c, 1, 320, 128, 20, &sum);
+        printf("  %-4s %4dx%-4d %12.1f %12.3f   (scene_ref.c, the renderer before)\n",
+               c ? "WAD" : "LAD", 320, 128, fps, 1e3 / fps);
+    }
+    printf("  (checksum %lu)\n", sum);
+    return 0;
+}
