@@ -2,7 +2,8 @@
  * Tests of the synthetic head-camera scenes (host_sim/sim/scene.c): determinism,
  * the roll sign convention (world verticals at theta_g, text lines at
  * theta_g - 90), coverage of the corners at strong rolls, panning, and
- * argument checks.
+ * argument checks; the exact-area renderer against the supersampled one it
+ * replaced (scene_ref.c), pixel by pixel; bands of rows against whole frames.
  *
  * Edge orientation is measured as docs/vvp.md does it: Sobel gx, gr on the
  * frame, edge angle atan2(gx, gr) folded to [0, 180), a magnitude-weighted
@@ -10,6 +11,7 @@
  */
 #include "harness.h"
 #include "../host_sim/sim/scene.h"
+#include "../host_sim/sim/scene_ref.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -343,6 +345,80 @@ static void test_bad_args(void)
     CHECK(scene_pixel_to_world(NULL, 1.0, 1.0, &x, &y) == -1, "map: NULL opts");
 }
 
+/* The renderer against the supersampled reference on a handful of
+ * noise-free 320x128 frames (room at rolls 45..130 and pans, tablet pages
+ * at 60..104): the two differ only in how edges are antialiased (exact pixel
+ * area against 16 point samples, so up to 1/32 of an edge's contrast before
+ * the blur, more where a 3-pixel word stroke's samples happen to miss),
+ * the lighting octave's interpolation (< 0.25 gray) and which of a table and
+ * a rail is in front where they cross. Bounds: the figures measured when
+ * the renderer was written (room max 8, mean 0.26; tablet max 9, mean
+ * 0.76), with some room: docs/scene.md. */
+static void test_vs_reference(void)
+{
+    static const double th[2][4] = {{45.0, 75.0, 104.0, 130.0}, {60.0, 75.0, 90.0, 104.0}};
+    static const double max_ok[2] = {10.0, 12.0}, mean_ok[2] = {0.4, 1.0};
+    enum { W = 320, H = 128 };
+    static uint8_t a[W * H], b[W * H];
+    int k, i, j;
+    for (k = 0; k < 2; k++) {
+        int mx = 0;
+        double mean = 0.0;
+        for (i = 0; i < 4; i++) {
+            scene_opts_t o;
+            scene_opts_default(&o);
+            o.width = W;
+            o.height = H;
+            o.kind = k ? SCENE_TABLET : SCENE_ROOM;
+            o.theta_g = th[k][i];
+            o.shift = 0.37 * i;
+            o.seed = (uint64_t)(1 + i);
+            o.noise = 0.0;
+            CHECK(scene_render_ref(&o, a, W) == 0 && scene_render(&o, b, W) == 0, "render");
+            for (j = 0; j < W * H; j++) {
+                int d = abs((int)a[j] - (int)b[j]);
+                mx = d > mx ? d : mx;
+                mean += d;
+            }
+        }
+        mean /= 4.0 * W * H;
+        printf("  %s vs supersampled reference, 4 frames 320x128: max |diff| %d, mean %.3f gray\n",
+               k ? "tablet" : "room  ", mx, mean);
+        CHECK(mx <= max_ok[k], "%s: max |diff| %d <= %g", k ? "tablet" : "room", mx, max_ok[k]);
+        CHECK(mean <= mean_ok[k], "%s: mean |diff| %.3f <= %g", k ? "tablet" : "room", mean,
+              mean_ok[k]);
+    }
+}
+
+/* scene_render_rows gives the same bytes as the same rows of the frame */
+static void test_rows(void)
+{
+    enum { W = 120, H = 50 };
+    static const int band[][2] = {{0, 1}, {0, 10}, {1, 3}, {20, 7}, {47, 3}, {49, 1}, {0, H}};
+    static uint8_t full[W * H], part[W * H];
+    int k, i;
+    for (k = 0; k < 2; k++) {
+        scene_opts_t o;
+        scene_opts_default(&o);
+        o.width = W;
+        o.height = H;
+        o.kind = k ? SCENE_TABLET : SCENE_ROOM;
+        o.theta_g = 104.0;
+        o.shift = -2.5;
+        CHECK(scene_render(&o, full, W) == 0, "full frame");
+        for (i = 0; i < (int)(sizeof band / sizeof band[0]); i++) {
+            memset(part, 0, sizeof part);
+            CHECK(scene_render_rows(&o, band[i][0], band[i][1], part, W) == 0, "band");
+            CHECK(memcmp(part, full + band[i][0] * W, (size_t)band[i][1] * W) == 0,
+                  "kind %d rows %d..%d equal the frame's", k, band[i][0],
+                  band[i][0] + band[i][1] - 1);
+        }
+        CHECK(scene_render_rows(&o, -1, 2, part, W) == -1, "row0 < 0");
+        CHECK(scene_render_rows(&o, 0, 0, part, W) == -1, "no rows");
+        CHECK(scene_render_rows(&o, 45, 6, part, W) == -1, "rows past the bottom");
+    }
+}
+
 static void test_speed(void)
 {
     scene_opts_t o;
@@ -373,6 +449,8 @@ int main(void)
     test_pan();
     test_noise_and_stride();
     test_bad_args();
+    test_vs_reference();
+    test_rows();
     test_speed();
     return th_done("test_scene");
 }
