@@ -589,6 +589,19 @@ typedef struct {
 } scratch_t;
 static scratch_t g_acc, g_buf, g_tmp;
 
+/* The room's edges for the last seed, clutter and bays: the frames of a
+ * video mostly see the same bays, so their shapes are resolved into tiles
+ * once (the bays in view change every dozen frames or so at full yaw). */
+static struct {
+    int valid;
+    uint64_t seed;
+    double clutter;
+    int64_t kmin, kmax;
+    sw_shapes_t sh;
+    edges_t E;
+    int *bars, nbars; /* rails, back to front */
+} g_room;
+
 static double *scratch(scratch_t *s, size_t n)
 {
     if (n > s->n) {
@@ -658,10 +671,9 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     xform_t X;
     raster_t R;
     edges_t E = {NULL, 0, 0};
-    sw_shapes_t sh = {NULL, 0, 0};
     sw_tablet_t tb;
     oct_t oc[3];
-    int noct = 0, W, H, rb0, rb1, nb, r, c, i, rc = -1, room, *bars = NULL, nbars = 0;
+    int noct = 0, W, H, rb0, rb1, nb, r, c, i, rc = -1, room;
     double half_diag, xmin, xmax, *buf, *tmp, *wxs, *wys, *tex, *vrow;
     uint64_t tseed, nseed;
 
@@ -700,13 +712,27 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     if (room) {
         int64_t kmin, kmax;
         sw_room_bays(xmin, xmax, &kmin, &kmax);
-        if (sw_room_shapes(&sh, o->seed, o->clutter, kmin, kmax) ||
-            room_edges(&E, &sh, kmin, kmax, &bars, &nbars))
+        if (!g_room.valid || g_room.seed != o->seed || g_room.clutter != o->clutter ||
+            g_room.kmin != kmin || g_room.kmax != kmax) {
+            free(g_room.E.v);
+            free(g_room.sh.v);
+            free(g_room.bars);
+            memset(&g_room, 0, sizeof g_room);
+            if (sw_room_shapes(&g_room.sh, o->seed, o->clutter, kmin, kmax) ||
+                room_edges(&g_room.E, &g_room.sh, kmin, kmax, &g_room.bars, &g_room.nbars))
+                goto out;
+            g_room.seed = o->seed;
+            g_room.clutter = o->clutter;
+            g_room.kmin = kmin;
+            g_room.kmax = kmax;
+            g_room.valid = 1;
+        }
+        raster_edges(&R, &X, &g_room.E);
+    } else {
+        if (sw_tablet_build(&tb, o->seed, half_diag, xmin, xmax) || tablet_edges(&E, &tb))
             goto out;
-    } else if (sw_tablet_build(&tb, o->seed, half_diag, xmin, xmax) || tablet_edges(&E, &tb)) {
-        goto out;
+        raster_edges(&R, &X, &E);
     }
-    raster_edges(&R, &X, &E);
     for (r = 0; r < nb; r++) {
         const double *a = R.acc + (long)r * R.astr;
         double *d = buf + (long)r * W, v = room ? 0.0 : SW_DESK_L;
@@ -715,8 +741,8 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
             d[c] = v;
         }
     }
-    for (i = 0; i < nbars; i++)
-        draw_bar(&R, &X, &sh.v[bars[i]], buf);
+    for (i = 0; room && i < g_room.nbars; i++)
+        draw_bar(&R, &X, &g_room.sh.v[g_room.bars[i]], buf);
 
     /* 2. lens blur, 1 4 6 4 1 / 16 along rows, then (row by row in step 3)
      * along columns, edges clamped at the image's borders; the band's extra
@@ -811,8 +837,6 @@ out:
     for (i = 0; i < noct; i++)
         free(oc[i].v);
     free(E.v);
-    free(sh.v);
-    free(bars);
     sw_tablet_free(&tb);
     return rc;
 }
