@@ -465,6 +465,7 @@ static sim_t sim;
 static int sim_open(sim_t *m, const args_t *a)
 {
     char err[512];
+    int piped = a->video && !strcmp(a->video, "-"); /* the video comes down a pipe */
     m->fixed = a->engine == ENGINE_FIXED;
     m->n = 0;
     m->imu_name = a->imu ? a->imu : a->acc;
@@ -483,9 +484,15 @@ static int sim_open(sim_t *m, const args_t *a)
             return EXIT_USAGE;
         }
         hal_linux_init(&m->hal);
-        if (hal_linux_open_imu_stream(&m->hal, m->imu_name, a->gyro, &a->io, &a->so) != 0 ||
-            (a->video && hal_linux_open_camera(&m->hal, a->video, a->video_list, a->video_t0,
-                                               video_clock(a)) != 0)) {
+        /* a video on stdin first: its writer (ridegen --video -) commits the
+         * IMU file before the first frame, so the header's arrival means the
+         * IMU file is there */
+        if ((piped && hal_linux_open_camera(&m->hal, a->video, a->video_list, a->video_t0,
+                                            video_clock(a)) != 0) ||
+            hal_linux_open_imu_stream(&m->hal, m->imu_name, a->gyro, &a->io, &a->so) != 0 ||
+            (a->video && !piped &&
+             hal_linux_open_camera(&m->hal, a->video, a->video_list, a->video_t0,
+                                   video_clock(a)) != 0)) {
             fprintf(stderr, "msisim: %s\n", m->hal.err);
             hal_linux_close(&m->hal);
             return EXIT_INPUT;
@@ -510,11 +517,18 @@ static int sim_open(sim_t *m, const args_t *a)
         fprintf(stderr, "msisim: model options out of range\n");
         return EXIT_USAGE;
     }
-    if (imu_stream_open(&m->r, m->imu_name, a->gyro, &a->io, &a->so, err, sizeof err) != 0) {
+    if (piped && video_open(&m->vid, a, err, sizeof err) != 0) { /* as above */
         fprintf(stderr, "msisim: %s\n", err);
+        video_close(&m->vid);
         return EXIT_INPUT;
     }
-    if (video_open(&m->vid, a, err, sizeof err) != 0) {
+    if (imu_stream_open(&m->r, m->imu_name, a->gyro, &a->io, &a->so, err, sizeof err) != 0) {
+        fprintf(stderr, "msisim: %s\n", err);
+        if (piped)
+            video_close(&m->vid);
+        return EXIT_INPUT;
+    }
+    if (!piped && video_open(&m->vid, a, err, sizeof err) != 0) {
         fprintf(stderr, "msisim: %s\n", err);
         imu_stream_close(&m->r);
         video_close(&m->vid);

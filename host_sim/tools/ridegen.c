@@ -41,7 +41,10 @@
  * Output files are written as FILE.partial and renamed to FILE only when
  * both (IMU and video) are complete; on any failure the .partial files are
  * removed and an earlier FILE is left unchanged (io/outfile.h; FILE "-" is
- * standard output, for one of the two). Exit status: 0 ok,
+ * standard output, for one of the two). Streaming, `--video -` with an IMU
+ * FILE: the IMU file is committed as soon as it is complete, before the
+ * first frame, so that a reader at the other end of the pipe (msisim --imu
+ * FILE --video -) can open it; a later video failure then leaves it. Exit status: 0 ok,
  * 1 a speed/acceleration limit was violated, 2 usage error, 3 an output
  * could not be written.
  */
@@ -550,6 +553,9 @@ int main(int argc, char **argv)
                 st.max_v, st.max_a);
         outfile_abort(&imu_out);
         return 1;
+    }
+    if (o.video_path && !strcmp(o.video_path, "-") && outfile_commit(&imu_out) != 0) {
+        return write_failed(); /* streaming: the reader needs the IMU first */
     }
     if (o.video_path && write_video(&r, &o) != 0) {
         return write_failed();
