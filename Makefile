@@ -166,7 +166,7 @@ SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_f
                 tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
                 tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
-                tests/test_stream.sh
+                tests/test_stream.sh tests/test_msistudy_rides.sh
 SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
                 tests/test_bad_input.sh build/asan/tests/test_model

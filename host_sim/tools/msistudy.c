@@ -19,13 +19,25 @@
  *   with MISC for everybody: the confusion matrix of MSI against MISC
  *   (positive = LAD < WAD), accuracy, precision, recall, F1, for mean and
  *   max, excluding participants whose MISC is 0 throughout.
+ * Ride manifests (a column "seed" instead of "imu"):
+ *   participant,group,condition,seed[,minutes,drive_minutes,width,height]
+ *   each trial is generated on the fly: ridegen --video - piped into
+ *   msisim --video - (no video file). Results go to a study directory
+ *   (--out-dir, default MANIFEST without .csv plus ".study"); a trial whose
+ *   files and key (a hash of its parameters, the options and the ridegen
+ *   and msisim binaries) are there is kept when the study is run again, so
+ *   an interrupted study resumes; a missing or mismatching one is redone.
+ *   docs/study.md.
  * Exit status: 0 ok, 1 a trial failed, 2 usage error, 3 bad manifest.
  */
+#include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -41,6 +53,13 @@ typedef struct {
     char imu[1024], video[1024], misc[1024], out[1100];
     int line;
     pid_t pid;
+    /* ride manifests: ridegen's parameters, the trial's files in the study
+     * directory (stem: DIR/participant-COND), its key (hash of everything
+     * the result depends on) and whether a kept result was found */
+    unsigned long long seed;
+    double minutes, drive_min;
+    int width, height, kept;
+    char stem[1100], key[17];
     /* results */
     double msi_mean[2], msi_max[2], r, misc_mean, misc_max;
     int misc_all_zero, have_misc;
@@ -87,14 +106,63 @@ static int exists(const char *p)
     return stat(p, &st) == 0 && S_ISREG(st.st_mode);
 }
 
+/* A number in [lo, hi] (integer when integral): 0, or -1. */
+static int parse_num(const char *s, double lo, double hi, int integral, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(*v) || *v < lo || *v > hi) return -1;
+    return integral && *v != floor(*v) ? -1 : 0;
+}
+
+static int ride_mode; /* the manifest gives ridegen parameters, not files */
+
+enum { C_PART, C_GROUP, C_COND, C_IMU, C_VIDEO, C_MISC, C_SEED, C_MIN, C_DRIVE, C_W, C_H, NCOL };
+
+/* Ride parameters of row f into t: 0, or 3 with the message printed. */
+static int ride_params(trial_t *t, char **f, int nf, const int *col, const char *where)
+{
+    double v;
+    char *end;
+    const char *sd = f[col[C_SEED]];
+    errno = 0;
+    t->seed = strtoull(sd, &end, 10);
+    if (errno || end == sd || *end || sd[0] == '-') return fail(3, "%s: seed \"%s\" is not a non-negative integer", where, sd);
+    t->minutes = 25;
+    t->drive_min = 20;
+    t->width = 320;
+    t->height = 128;
+    if (col[C_MIN] >= 0 && col[C_MIN] < nf && *f[col[C_MIN]]) {
+        if (parse_num(f[col[C_MIN]], 0.01, 1e4, 0, &v)) return fail(3, "%s: minutes \"%s\" not in 0.01..10000", where, f[col[C_MIN]]);
+        t->minutes = v;
+    }
+    if (col[C_DRIVE] >= 0 && col[C_DRIVE] < nf && *f[col[C_DRIVE]]) {
+        if (parse_num(f[col[C_DRIVE]], 0, 1e4, 0, &v)) return fail(3, "%s: drive_minutes \"%s\" not in 0..10000", where, f[col[C_DRIVE]]);
+        t->drive_min = v;
+    }
+    if (t->drive_min > t->minutes) t->drive_min = t->minutes;
+    if (col[C_W] >= 0 && col[C_W] < nf && *f[col[C_W]]) {
+        if (parse_num(f[col[C_W]], 8, 1280, 1, &v)) return fail(3, "%s: width \"%s\" not an integer in 8..1280", where, f[col[C_W]]);
+        t->width = (int)v;
+    }
+    if (col[C_H] >= 0 && col[C_H] < nf && *f[col[C_H]]) {
+        if (parse_num(f[col[C_H]], 8, 720, 1, &v)) return fail(3, "%s: height \"%s\" not an integer in 8..720", where, f[col[C_H]]);
+        t->height = (int)v;
+    }
+    return 0;
+}
+
 static int read_manifest(const char *path)
 {
     char line[4096], dir[1024], *f[16], where[1200];
-    int col[6] = {-1, -1, -1, -1, -1, -1}, nf, i, ln = 0;
-    static const char *names[6] = {"participant", "group", "condition", "imu", "video", "misc"};
+    int col[NCOL], nf, i, ln = 0, rc;
+    static const char *names[NCOL] = {"participant", "group", "condition", "imu", "video", "misc",
+                                      "seed", "minutes", "drive_minutes", "width", "height"};
     FILE *fp = fopen(path, "r");
     const char *slash = strrchr(path, '/');
     if (!fp) return fail(3, "%s: %s", path, strerror(errno));
+    for (i = 0; i < NCOL; i++) col[i] = -1;
     snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
     if (!fgets(line, sizeof line, fp)) {
         fclose(fp);
@@ -104,17 +172,31 @@ static int read_manifest(const char *path)
     nf = split(line, f, 16);
     for (i = 0; i < nf; i++) {
         int k;
-        for (k = 0; k < 6; k++) if (!strcmp(f[i], names[k])) col[k] = i;
+        for (k = 0; k < NCOL && strcmp(f[i], names[k]); k++) {
+        }
+        if (k == NCOL) { fclose(fp); return fail(3, "%s:1: unknown column \"%s\"", path, f[i]); }
+        if (col[k] >= 0) { fclose(fp); return fail(3, "%s:1: column \"%s\" twice", path, f[i]); }
+        col[k] = i;
     }
+    ride_mode = col[C_SEED] >= 0; /* a ride manifest has seed where a file one has imu */
     for (i = 0; i < 4; i++) {
-        if (col[i] < 0) {
+        if (col[i] < 0 && !(i == C_IMU && ride_mode)) {
             fclose(fp);
             return fail(3, "%s:1: missing column \"%s\"", path, names[i]);
+        }
+    }
+    for (i = C_IMU; i < NCOL; i++) {
+        int ride_col = i >= C_SEED;
+        if (col[i] >= 0 && ride_col != ride_mode && i != C_MISC) {
+            fclose(fp);
+            return fail(3, "%s:1: column \"%s\" cannot be mixed with \"seed\"/\"imu\" (ride or file manifest)", path,
+                        names[i]);
         }
     }
     while (fgets(line, sizeof line, fp)) {
         trial_t *t;
         const char *g, *c;
+        int need[4] = {C_PART, C_GROUP, C_COND, C_IMU};
         ln++;
         if (line[0] == '\n' || line[0] == '\r') continue;
         snprintf(where, sizeof where, "%s:%d", path, ln);
@@ -123,8 +205,9 @@ static int read_manifest(const char *path)
         t = &tr[ntr];
         memset(t, 0, sizeof *t);
         t->line = ln;
+        if (ride_mode) need[3] = C_SEED;
         for (i = 0; i < 4; i++) {
-            if (col[i] >= nf || !*f[col[i]]) { fclose(fp); return fail(3, "%s: empty %s", where, names[i]); }
+            if (col[need[i]] >= nf || !*f[col[need[i]]]) { fclose(fp); return fail(3, "%s: empty %s", where, names[need[i]]); }
         }
         snprintf(t->participant, sizeof t->participant, "%s", f[col[0]]);
         g = f[col[1]];
@@ -135,12 +218,23 @@ static int read_manifest(const char *path)
         if (!strcmp(c, "LAD")) t->cond = 0;
         else if (!strcmp(c, "WAD")) t->cond = 1;
         else { fclose(fp); return fail(3, "%s: condition \"%s\" is not LAD or WAD", where, c); }
+        if (col[C_MISC] >= 0 && col[C_MISC] < nf) join(t->misc, sizeof t->misc, dir, f[col[C_MISC]]);
+        if (*t->misc && !exists(t->misc)) { fclose(fp); return fail(3, "%s: MISC file %s not found", where, t->misc); }
+        if (ride_mode) {
+            const char *q;
+            for (q = t->participant; *q; q++)
+                if (!(isalnum((unsigned char)*q) || *q == '_' || *q == '-' || *q == '.')) {
+                    fclose(fp);
+                    return fail(3, "%s: participant \"%s\": use letters, digits, _ - . (it names files)", where, t->participant);
+                }
+            if ((rc = ride_params(t, f, nf, col, where)) != 0) { fclose(fp); return rc; }
+            ntr++;
+            continue;
+        }
         join(t->imu, sizeof t->imu, dir, f[col[3]]);
         if (col[4] >= 0 && col[4] < nf) join(t->video, sizeof t->video, dir, f[col[4]]);
-        if (col[5] >= 0 && col[5] < nf) join(t->misc, sizeof t->misc, dir, f[col[5]]);
         if (!exists(t->imu)) { fclose(fp); return fail(3, "%s: IMU file %s not found", where, t->imu); }
         if (*t->video && !exists(t->video)) { fclose(fp); return fail(3, "%s: video file %s not found", where, t->video); }
-        if (*t->misc && !exists(t->misc)) { fclose(fp); return fail(3, "%s: MISC file %s not found", where, t->misc); }
         ntr++;
     }
     fclose(fp);
@@ -253,16 +347,31 @@ static int read_result(trial_t *t)
     return 0;
 }
 
-static void progress(int done, int total)
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double t_start;
+
+/* done of total trials, ran of them in this run (the others were kept):
+ * a bar on a terminal, else a plain line; elapsed time and, once a trial
+ * has run, the time left at this run's rate. */
+static void progress(int done, int total, int ran)
 {
     int w = 30, k = total ? done * w / total : w, i;
+    double el = now_s() - t_start, left = ran > 0 ? el / ran * (total - done) : -1;
+    char eta[48] = "";
+    if (left >= 0 && done < total) snprintf(eta, sizeof eta, ", about %.0f s left", left);
     if (!isatty(2)) {
-        fprintf(stderr, "msistudy: %d/%d trials done\n", done, total);
+        fprintf(stderr, "msistudy: %d/%d trials done, %.0f s elapsed%s\n", done, total, el, eta);
         return;
     }
     fputs("\r[", stderr);
     for (i = 0; i < w; i++) fputc(i < k ? '#' : '.', stderr);
-    fprintf(stderr, "] %d/%d trials", done, total);
+    fprintf(stderr, "] %d/%d trials, %.0f s elapsed%s   ", done, total, el, eta);
     if (done == total) fputc('\n', stderr);
 }
 
@@ -283,8 +392,8 @@ static void print_anova(const char *what, const double *lad, const double *wad, 
 
 /* The command line. */
 typedef struct {
-    const char *manifest, *msisim;
-    char self[1024]; /* default msisim: next to this program */
+    const char *manifest, *msisim, *ridegen, *outdir;
+    char self[1024], selfrg[1024], dirbuf[1100]; /* defaults: next to this program */
     char kbuf[8];    /* --decimate, passed on as given */
     int jobs;
 } opts_t;
@@ -298,15 +407,22 @@ static int parse_args(int argc, char **argv, opts_t *o)
     snprintf(o->kbuf, sizeof o->kbuf, "2");
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
-            puts("usage: msistudy [-j N] [--msisim PATH] [--decimate K] MANIFEST.csv\n"
-                 "MANIFEST: participant,group,condition,imu,video,misc (see the source header\n"
-                 "or docs/study.md). Exit: 0 ok, 1 a trial failed, 2 usage, 3 bad manifest.");
+            puts("usage: msistudy [-j N] [--msisim PATH] [--ridegen PATH] [--decimate K]\n"
+                 "                [--out-dir DIR] MANIFEST.csv\n"
+                 "MANIFEST: participant,group,condition,imu,video,misc (recorded rides) or\n"
+                 "participant,group,condition,seed[,minutes,drive_minutes,width,height] (rides\n"
+                 "generated by ridegen, results kept in DIR, resumable); docs/study.md.\n"
+                 "Exit: 0 ok, 1 a trial failed, 2 usage, 3 bad manifest.");
             exit(0);
         } else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
             o->jobs = atoi(argv[++i]);
             if (o->jobs < 1 || o->jobs > 64) return fail(2, "-j %s: need 1..64%s", argv[i], "");
         } else if (!strcmp(argv[i], "--msisim") && i + 1 < argc) {
             o->msisim = argv[++i];
+        } else if (!strcmp(argv[i], "--ridegen") && i + 1 < argc) {
+            o->ridegen = argv[++i];
+        } else if (!strcmp(argv[i], "--out-dir") && i + 1 < argc) {
+            o->outdir = argv[++i];
         } else if (!strcmp(argv[i], "--decimate") && i + 1 < argc) {
             snprintf(o->kbuf, sizeof o->kbuf, "%s", argv[++i]);
         } else if (argv[i][0] == '-') {
@@ -318,10 +434,19 @@ static int parse_args(int argc, char **argv, opts_t *o)
         }
     }
     if (!o->manifest) return fail(2, "usage: msistudy [-j N] MANIFEST.csv%s%s", "", "");
-    if (!o->msisim) {
+    {
         const char *sl = strrchr(argv[0], '/');
-        snprintf(o->self, sizeof o->self, "%.*smsisim", sl ? (int)(sl - argv[0] + 1) : 0, argv[0]);
-        o->msisim = o->self;
+        int n = sl ? (int)(sl - argv[0] + 1) : 0;
+        snprintf(o->self, sizeof o->self, "%.*smsisim", n, argv[0]);
+        snprintf(o->selfrg, sizeof o->selfrg, "%.*sridegen", n, argv[0]);
+        if (!o->msisim) o->msisim = o->self;
+        if (!o->ridegen) o->ridegen = o->selfrg;
+    }
+    if (!o->outdir) {
+        size_t l = strlen(o->manifest);
+        if (l > 4 && !strcmp(o->manifest + l - 4, ".csv")) l -= 4;
+        snprintf(o->dirbuf, sizeof o->dirbuf, "%.*s.study", (int)l, o->manifest);
+        o->outdir = o->dirbuf;
     }
     return 0;
 }
@@ -341,17 +466,140 @@ static int load_study(const char *manifest)
     return 0;
 }
 
-/* Start msisim on trial t (child process, output to t->out): 0 or -1. */
+/* ---- ride trials: keys, the streamed run, resume ---- */
+
+/* FNV-1a, 64 bits */
+static unsigned long long fnv(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    while (n--) h = (h ^ *c++) * 0x100000001B3ULL;
+    return h;
+}
+#define FNV0 0xCBF29CE484222325ULL
+
+/* FNV-1a of a file's bytes into *h: 0, or -1 when it cannot be read */
+static int fnv_file(const char *path, unsigned long long *h)
+{
+    char buf[65536];
+    size_t n;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return -1;
+    *h = FNV0;
+    while ((n = fread(buf, 1, sizeof buf, fp)) > 0) *h = fnv(*h, buf, n);
+    n = (size_t)ferror(fp);
+    fclose(fp);
+    return n ? -1 : 0;
+}
+
+/* ridegen's argument values of trial t, in order */
+static void ride_args(const trial_t *t, char v[5][32])
+{
+    snprintf(v[0], 32, "%.17g", t->minutes);
+    snprintf(v[1], 32, "%.17g", t->drive_min);
+    snprintf(v[2], 32, "%llu", t->seed);
+    snprintf(v[3], 32, "%d", t->width);
+    snprintf(v[4], 32, "%d", t->height);
+}
+
+/* The key of trial t: its ridegen parameters, msisim's options and the
+ * bytes of both programs (a rebuilt renderer or model redoes the trial). */
+static void trial_key(const opts_t *o, trial_t *t, unsigned long long bins)
+{
+    char v[5][32], buf[512];
+    int i, n;
+    unsigned long long h = FNV0;
+    ride_args(t, v);
+    n = snprintf(buf, sizeof buf, "msistudy trial 1|%s", t->cond ? "WAD" : "LAD");
+    h = fnv(h, buf, (size_t)n);
+    for (i = 0; i < 5; i++) h = fnv(fnv(h, "|", 1), v[i], strlen(v[i]));
+    n = snprintf(buf, sizeof buf, "|decimate %s|", o->kbuf);
+    h = fnv(fnv(h, buf, (size_t)n), &bins, sizeof bins);
+    snprintf(t->key, sizeof t->key, "%016llx", h);
+}
+
+/* A kept result: DIR/x.done holds "KEY RESULTHASH" and the result file
+ * still has that hash. 1 kept (results read), 0 to be run. */
+static int check_kept(trial_t *t)
+{
+    char path[1200], key[40], res[40], want[17];
+    unsigned long long h;
+    FILE *fp;
+    int ok;
+    snprintf(path, sizeof path, "%s.done", t->stem);
+    if (!(fp = fopen(path, "r"))) return 0;
+    ok = fscanf(fp, "%39s %39s", key, res) == 2;
+    fclose(fp);
+    if (!ok || strcmp(key, t->key) || fnv_file(t->out, &h) != 0) return 0;
+    snprintf(want, sizeof want, "%016llx", h);
+    return !strcmp(want, res) && read_result(t) == 0;
+}
+
+/* In the trial's child: ridegen --video - | msisim --video -, then the
+ * result under its name and the .done record. Exit status 0 or 1. */
+static int ride_child(const opts_t *o, const trial_t *t)
+{
+    char v[5][32], imu[1200], tmp[1200], log[1200], done[1200];
+    int pfd[2], st, rc = 0, fd;
+    pid_t a, b;
+    unsigned long long h;
+    FILE *fp;
+    ride_args(t, v);
+    snprintf(imu, sizeof imu, "%s.imu.csv", t->stem);
+    snprintf(tmp, sizeof tmp, "%s.partial", t->out);
+    snprintf(log, sizeof log, "%s.log", t->stem);
+    snprintf(done, sizeof done, "%s.done", t->stem);
+    remove(done);
+    if (pipe(pfd) != 0) return 1;
+    fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if ((a = fork()) == 0) {
+        const char *av[] = {o->ridegen, "--condition", t->cond ? "WAD" : "LAD", "--minutes", v[0],
+                            "--drive-minutes", v[1], "--seed", v[2], "--width", v[3], "--height", v[4],
+                            "--imu", imu, "--video", "-", NULL};
+        dup2(pfd[1], 1);
+        if (fd >= 0) dup2(fd, 2);
+        close(pfd[0]);
+        close(pfd[1]);
+        execv(o->ridegen, (char *const *)av);
+        fprintf(stderr, "msistudy: cannot run %s: %s\n", o->ridegen, strerror(errno));
+        _exit(127);
+    }
+    if ((b = fork()) == 0) {
+        const char *av[] = {o->msisim, "--imu", imu, "--video", "-", "--decimate", o->kbuf, "--out", tmp, NULL};
+        dup2(pfd[0], 0);
+        if (fd >= 0) dup2(fd, 2);
+        close(pfd[0]);
+        close(pfd[1]);
+        if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        execv(o->msisim, (char *const *)av);
+        fprintf(stderr, "msistudy: cannot run %s: %s\n", o->msisim, strerror(errno));
+        _exit(127);
+    }
+    close(pfd[0]);
+    close(pfd[1]);
+    if (fd >= 0) close(fd);
+    if (a < 0 || b < 0) return 1;
+    if (waitpid(a, &st, 0) != a || !WIFEXITED(st) || WEXITSTATUS(st) != 0) rc = 1;
+    if (waitpid(b, &st, 0) != b || !WIFEXITED(st) || WEXITSTATUS(st) != 0) rc = 1;
+    if (rc || rename(tmp, t->out) != 0 || fnv_file(t->out, &h) != 0) return 1;
+    if (!(fp = fopen(tmp, "w"))) return 1; /* the record, committed by rename too */
+    fprintf(fp, "%s %016llx\n", t->key, h);
+    if (fclose(fp) != 0 || rename(tmp, done) != 0) return 1;
+    return 0;
+}
+
+/* Start trial t (child process, output to t->out): 0 or -1. */
 static int start_trial(const opts_t *o, trial_t *t)
 {
     pid_t p = fork();
-    if (p == 0) {
+    if (p == 0 && ride_mode) {
+        _exit(ride_child(o, t));
+    } else if (p == 0) {
         const char *av[12];
         int k = 0;
         av[k++] = o->msisim; av[k++] = "--imu"; av[k++] = t->imu;
         if (*t->video) { av[k++] = "--video"; av[k++] = t->video; av[k++] = "--decimate"; av[k++] = o->kbuf; }
         av[k++] = "--out"; av[k++] = t->out; av[k] = NULL;
-        freopen("/dev/null", "w", stdout);
+        if (!freopen("/dev/null", "w", stdout)) _exit(127);
         execv(o->msisim, (char *const *)av);
         fprintf(stderr, "msistudy: cannot run %s: %s\n", o->msisim, strerror(errno));
         _exit(127);
@@ -372,9 +620,10 @@ static int reap_trial(const char *manifest)
             if (!WIFEXITED(st) || WEXITSTATUS(st) != 0 || read_result(&tr[i]) != 0) {
                 char ln[16];
                 snprintf(ln, sizeof ln, "%d", tr[i].line);
-                fprintf(stderr, "\nmsistudy: %s:%s: trial %s %s failed (msisim exit %d)\n", manifest,
-                        ln, tr[i].participant, tr[i].cond ? "WAD" : "LAD",
-                        WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+                fprintf(stderr, "\nmsistudy: %s:%s: trial %s %s failed (%s exit %d%s%s)\n", manifest,
+                        ln, tr[i].participant, tr[i].cond ? "WAD" : "LAD", ride_mode ? "ridegen | msisim" : "msisim",
+                        WIFEXITED(st) ? WEXITSTATUS(st) : -1, ride_mode ? "; log " : "",
+                        ride_mode ? tr[i].stem : "");
                 failed++;
             }
         }
@@ -382,18 +631,57 @@ static int reap_trial(const char *manifest)
     return failed;
 }
 
+/* Ride manifests: the study directory, each trial's files and key, and
+ * which trials are kept. Returns the number kept, or -1 (message printed). */
+static int prepare_rides(const opts_t *o)
+{
+    unsigned long long hr, hm, bins;
+    int i, kept = 0;
+    if (strlen(o->outdir) > 900) {
+        fprintf(stderr, "msistudy: --out-dir: path too long\n");
+        return -1;
+    }
+    if (mkdir(o->outdir, 0755) != 0 && errno != EEXIST) {
+        fprintf(stderr, "msistudy: %s: %s\n", o->outdir, strerror(errno));
+        return -1;
+    }
+    if (fnv_file(o->ridegen, &hr) != 0 || fnv_file(o->msisim, &hm) != 0) {
+        fprintf(stderr, "msistudy: cannot read %s or %s\n", o->ridegen, o->msisim);
+        return -1;
+    }
+    bins = fnv(fnv(FNV0, &hr, sizeof hr), &hm, sizeof hm);
+    for (i = 0; i < ntr; i++) {
+        trial_t *t = &tr[i];
+        snprintf(t->stem, sizeof t->stem, "%.900s/%.63s-%s", o->outdir, t->participant, t->cond ? "WAD" : "LAD");
+        snprintf(t->out, sizeof t->out, "%.1080s.msi.csv", t->stem);
+        trial_key(o, t, bins);
+        t->kept = check_kept(t);
+        kept += t->kept;
+    }
+    if (kept) fprintf(stderr, "msistudy: %d of %d trials already complete in %s, kept\n", kept, ntr, o->outdir);
+    return kept;
+}
+
 /* Run every trial, up to -j at a time, with the progress bar: 0, or 1
  * when a trial failed (message printed). */
 static int run_trials(const opts_t *o)
 {
     char tmpl[] = "/tmp/msistudyXXXXXX";
-    int i, running = 0, next = 0, done = 0, failed = 0;
-    if (!mkdtemp(tmpl)) return fail(1, "mkdtemp: %s%s", strerror(errno), "");
-    for (i = 0; i < ntr; i++) snprintf(tr[i].out, sizeof tr[i].out, "%s/trial%03d.csv", tmpl, i);
-
-    progress(0, ntr);
+    int i, running = 0, next = 0, done = 0, failed = 0, ran = 0;
+    t_start = now_s();
+    if (ride_mode) {
+        if ((done = prepare_rides(o)) < 0) return 1;
+    } else {
+        if (!mkdtemp(tmpl)) return fail(1, "mkdtemp: %s%s", strerror(errno), "");
+        for (i = 0; i < ntr; i++) snprintf(tr[i].out, sizeof tr[i].out, "%s/trial%03d.csv", tmpl, i);
+    }
+    progress(done, ntr, 0);
     while (done < ntr) {
         while (running < o->jobs && next < ntr) {
+            if (tr[next].kept) {
+                next++;
+                continue;
+            }
             if (start_trial(o, &tr[next]) != 0) return fail(1, "fork: %s%s", strerror(errno), "");
             next++;
             running++;
@@ -401,10 +689,13 @@ static int run_trials(const opts_t *o)
         failed += reap_trial(o->manifest);
         running--;
         done++;
-        progress(done, ntr);
+        ran++;
+        progress(done, ntr, ran);
     }
-    for (i = 0; i < ntr; i++) remove(tr[i].out);
-    rmdir(tmpl);
+    if (!ride_mode) {
+        for (i = 0; i < ntr; i++) remove(tr[i].out);
+        rmdir(tmpl);
+    }
     return failed ? 1 : 0;
 }
 
