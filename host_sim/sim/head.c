@@ -36,11 +36,12 @@ void head_angles(const head_params_t *c, const head_random_t *k, double t, doubl
             c->roll_amp[1] * DEG * a[1] * sin(2 * PI * 0.83 * t + p[1]) +
             c->roll_amp[2] * DEG * a[2] * sin(2 * PI * 1.7 * t + p[2]) +
             c->glance_roll * DEG * c->glance_scale * sin(2 * PI * t / 53.0 + p[10]) * glance;
-    *pitch = c->pitch_long * DEG * along + 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
-             1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
-             0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]) + c->pitch_offset;
-    *yaw = 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
-           2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
+    /* sway leads each product, so that sway 1 gives the same bits as before */
+    *pitch = c->pitch_long * DEG * along + c->sway * 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
+             c->sway * 1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
+             c->sway * 0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]) + c->pitch_offset;
+    *yaw = c->sway * 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
+           c->sway * 2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
            c->glance_yaw * DEG * c->glance_scale * glance;
 }
 

@@ -38,6 +38,7 @@ typedef struct {
     double glance_yaw;    /* deg of yaw during a glance */
     double glance_scale;  /* both glance sizes times this (1: as given) */
     double pitch_offset;  /* rad, constant (e.g. looking down at a tablet) */
+    double sway;          /* own pitch and yaw motion times this (1: as coded in head.c) */
 } head_params_t;
 
 /* Draw the random part from seed (any value) and a per-generator salt;

@@ -56,9 +56,9 @@ typedef struct {
     /* ride manifests: ridegen's parameters, the trial's files in the study
      * directory (stem: DIR/participant-COND), its key (hash of everything
      * the result depends on) and whether a kept result was found */
-    unsigned long long seed;
+    unsigned long long seed, person; /* person: ridegen --participant, if has_person */
     double minutes, drive_min;
-    int width, height, kept;
+    int width, height, kept, has_person;
     char stem[1100], key[17];
     /* results */
     double msi_mean[2], msi_max[2], r, misc_mean, misc_max;
@@ -118,7 +118,7 @@ static int parse_num(const char *s, double lo, double hi, int integral, double *
 
 static int ride_mode; /* the manifest gives ridegen parameters, not files */
 
-enum { C_PART, C_GROUP, C_COND, C_IMU, C_VIDEO, C_MISC, C_SEED, C_MIN, C_DRIVE, C_W, C_H, NCOL };
+enum { C_PART, C_GROUP, C_COND, C_IMU, C_VIDEO, C_MISC, C_SEED, C_MIN, C_DRIVE, C_W, C_H, C_PERSON, NCOL };
 
 /* Ride parameters of row f into t: 0, or 3 with the message printed. */
 static int ride_params(trial_t *t, char **f, int nf, const int *col, const char *where)
@@ -146,6 +146,13 @@ static int ride_params(trial_t *t, char **f, int nf, const int *col, const char 
         if (parse_num(f[col[C_W]], 8, 1280, 1, &v)) return fail(3, "%s: width \"%s\" not an integer in 8..1280", where, f[col[C_W]]);
         t->width = (int)v;
     }
+    if (col[C_PERSON] >= 0 && col[C_PERSON] < nf && *f[col[C_PERSON]]) {
+        const char *ps = f[col[C_PERSON]];
+        errno = 0;
+        t->person = strtoull(ps, &end, 10);
+        if (errno || end == ps || *end || ps[0] == '-') return fail(3, "%s: person \"%s\" is not a non-negative integer", where, ps);
+        t->has_person = 1;
+    }
     if (col[C_H] >= 0 && col[C_H] < nf && *f[col[C_H]]) {
         if (parse_num(f[col[C_H]], 8, 720, 1, &v)) return fail(3, "%s: height \"%s\" not an integer in 8..720", where, f[col[C_H]]);
         t->height = (int)v;
@@ -158,7 +165,7 @@ static int read_manifest(const char *path)
     char line[4096], dir[1024], *f[16], where[1200];
     int col[NCOL], nf, i, ln = 0, rc;
     static const char *names[NCOL] = {"participant", "group", "condition", "imu", "video", "misc",
-                                      "seed", "minutes", "drive_minutes", "width", "height"};
+                                      "seed", "minutes", "drive_minutes", "width", "height", "person"};
     FILE *fp = fopen(path, "r");
     const char *slash = strrchr(path, '/');
     if (!fp) return fail(3, "%s: %s", path, strerror(errno));
@@ -270,6 +277,11 @@ static int pair_up(const char *manifest)
         if (pl[j] < 0 || pw[j] < 0) {
             fprintf(stderr, "msistudy: %s: participant %s has no %s trial (both conditions are needed)\n",
                     manifest, tr[pl[j] >= 0 ? pl[j] : pw[j]].participant, pl[j] < 0 ? "LAD" : "WAD");
+            return 3;
+        }
+        if (tr[pl[j]].has_person != tr[pw[j]].has_person || tr[pl[j]].person != tr[pw[j]].person) {
+            fprintf(stderr, "msistudy: %s:%d: participant %s is two persons (person differs from line %d)\n",
+                    manifest, tr[pw[j]].line, tr[pl[j]].participant, tr[pl[j]].line);
             return 3;
         }
         if (tr[pl[j]].group != tr[pw[j]].group) {
@@ -492,8 +504,9 @@ static int fnv_file(const char *path, unsigned long long *h)
 }
 
 /* ridegen's argument values of trial t, in order */
-static void ride_args(const trial_t *t, char v[5][32])
+static void ride_args(const trial_t *t, char v[6][32])
 {
+    snprintf(v[5], 32, "%llu", t->person);
     snprintf(v[0], 32, "%.17g", t->minutes);
     snprintf(v[1], 32, "%.17g", t->drive_min);
     snprintf(v[2], 32, "%llu", t->seed);
@@ -505,13 +518,13 @@ static void ride_args(const trial_t *t, char v[5][32])
  * bytes of both programs (a rebuilt renderer or model redoes the trial). */
 static void trial_key(const opts_t *o, trial_t *t, unsigned long long bins)
 {
-    char v[5][32], buf[512];
+    char v[6][32], buf[512];
     int i, n;
     unsigned long long h = FNV0;
     ride_args(t, v);
-    n = snprintf(buf, sizeof buf, "msistudy trial 1|%s", t->cond ? "WAD" : "LAD");
+    n = snprintf(buf, sizeof buf, "msistudy trial 1|%s|person %d", t->cond ? "WAD" : "LAD", t->has_person);
     h = fnv(h, buf, (size_t)n);
-    for (i = 0; i < 5; i++) h = fnv(fnv(h, "|", 1), v[i], strlen(v[i]));
+    for (i = 0; i < 6; i++) h = fnv(fnv(h, "|", 1), v[i], strlen(v[i]));
     n = snprintf(buf, sizeof buf, "|decimate %s|", o->kbuf);
     h = fnv(fnv(h, buf, (size_t)n), &bins, sizeof bins);
     snprintf(t->key, sizeof t->key, "%016llx", h);
@@ -538,7 +551,7 @@ static int check_kept(trial_t *t)
  * result under its name and the .done record. Exit status 0 or 1. */
 static int ride_child(const opts_t *o, const trial_t *t)
 {
-    char v[5][32], imu[1200], tmp[1200], log[1200], done[1200];
+    char v[6][32], imu[1200], tmp[1200], log[1200], done[1200];
     int pfd[2], st, rc = 0, fd;
     pid_t a, b;
     unsigned long long h;
@@ -554,7 +567,11 @@ static int ride_child(const opts_t *o, const trial_t *t)
     if ((a = fork()) == 0) {
         const char *av[] = {o->ridegen, "--condition", t->cond ? "WAD" : "LAD", "--minutes", v[0],
                             "--drive-minutes", v[1], "--seed", v[2], "--width", v[3], "--height", v[4],
-                            "--imu", imu, "--video", "-", NULL};
+                            "--imu", imu, "--video", "-", NULL, NULL, NULL};
+        if (t->has_person) {
+            av[17] = "--participant";
+            av[18] = v[5];
+        }
         dup2(pfd[1], 1);
         if (fd >= 0) dup2(fd, 2);
         close(pfd[0]);
@@ -731,6 +748,27 @@ static void print_anovas(void)
     }
 }
 
+/* Between participants: mean, SD and coefficient of variation (SD / mean)
+ * of each model's mean MSI per condition. */
+static void print_spread(void)
+{
+    int c, model, i;
+    printf("\nBetween participants (%d): mean MSI per trial, SD and coefficient of variation\n", np);
+    for (c = 0; c < 2; c++)
+        for (model = 0; model < 2; model++) {
+            double m = 0, v = 0;
+            for (i = 0; i < np; i++) m += tr[c ? pw[i] : pl[i]].msi_mean[model];
+            m /= np;
+            for (i = 0; i < np; i++) {
+                double d = tr[c ? pw[i] : pl[i]].msi_mean[model] - m;
+                v += d * d;
+            }
+            v = sqrt(v / (np - 1));
+            printf("  %-4s %-6s mean %9.4f%%  SD %9.4f%%  CV %.3f\n", c ? "WAD" : "LAD", model ? "SVC-VV" : "SVC",
+                   m, v, m > 0 ? v / m : NAN);
+        }
+}
+
 /* Paired t-test of r(theta_vv, theta_g), LAD vs WAD. */
 static void print_ttest(void)
 {
@@ -785,6 +823,7 @@ int main(int argc, char **argv)
     if ((rc = run_trials(&o)) != 0) return rc;
     print_trials();
     print_anovas();
+    print_spread();
     print_ttest();
     print_misc();
     return 0;

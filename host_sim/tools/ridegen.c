@@ -57,6 +57,7 @@
 
 #include "../io/outfile.h"
 #include "../sim/head.h"
+#include "../sim/participant.h"
 #include "../ref/svc_ref.h"
 #include "../sim/scene.h"
 
@@ -70,7 +71,6 @@
 #define RAMP_S 6.0           /* s */
 #define IMU_DT 0.01          /* s */
 #define WALL_D 3.0           /* m, pan distance */
-#define WAD_PITCH (-35.0 * DEG)
 #define WAD_ROOM_FRAC 0.2
 
 enum { LAD = 0, WAD = 1 };
@@ -82,6 +82,8 @@ typedef struct {
     int cond;
     double total_s, drive_s, V;
     head_params_t head;
+    participant_t person; /* the rider (participant_default unless --participant) */
+    int mounted;          /* --participant: the IMU has person's mounting error */
     head_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
 } ride_t;
 
@@ -209,19 +211,11 @@ static void chair(const ride_t *r, double t, double *psi, double *yr,
     *alat = v * v * k;
 }
 
-/* The rider: rolls away from the turn (passive response, 3 deg per m/s^2),
- * pitches with the longitudinal acceleration (2 deg per m/s^2), both 0.2 s
- * late; glances of 6 deg roll and 30 deg yaw (0.3 of that under WAD, which
- * also looks 35 deg down at the tablet). */
-static head_params_t rider(int cond)
-{
-    head_params_t p = {-3.0, 2.0, {2.5, 1.2, 0.4}, 6, 30, 1.0, 0.0};
-    if (cond == WAD) {
-        p.glance_scale = 0.3;
-        p.pitch_offset = WAD_PITCH;
-    }
-    return p;
-}
+/* The default rider (participant_default): rolls away from the turn
+ * (passive response, 3 deg per m/s^2), pitches with the longitudinal
+ * acceleration (2 deg per m/s^2), both 0.2 s late; glances of 6 deg roll
+ * and 30 deg yaw (0.3 of that under WAD, which also looks 35 deg down at
+ * the tablet). --participant N draws another person (sim/participant.h). */
 
 /* head attitude (head -> world, world y up); *pan = chair heading + head yaw */
 static void attitude(const ride_t *r, double t, double q[4], double *pan)
@@ -247,6 +241,10 @@ static void imu_sample(ride_t *r, double t, double f[3], double w[3])
     double psi, k, sp = speed(r, t);
     path_at(arclen(r, t), &k, &psi);
     head_imu_sample(attitude_at, r, t, psi, accel_long(r, t), sp * sp * k, &r->rnd, 1.0, f, w);
+    if (r->mounted) {
+        participant_mount(&r->person, f);
+        participant_mount(&r->person, w);
+    }
 }
 
 static double true_theta_g(const ride_t *r, double t, double *pan)
@@ -258,7 +256,7 @@ static double true_theta_g(const ride_t *r, double t, double *pan)
 }
 
 static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
-                      uint64_t seed)
+                      uint64_t seed, const uint64_t *person)
 {
     memset(r, 0, sizeof *r);
     r->cond = cond;
@@ -268,7 +266,13 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     if (r->V > V_MAX) {
         r->V = V_MAX;
     }
-    r->head = rider(cond);
+    if (person) {
+        participant_draw(&r->person, *person);
+        r->mounted = 1;
+    } else {
+        participant_default(&r->person);
+    }
+    participant_head(&r->person, cond == WAD, &r->head);
     head_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
 }
 
@@ -290,7 +294,8 @@ static int usage(const char *msg)
     }
     fprintf(stderr,
             "usage: ridegen --condition LAD|WAD [--minutes M] [--drive-minutes D]\n"
-            "               [--seed N] [--width W --height H] [--fps F] [--no-video]\n"
+            "               [--seed N] [--participant P] [--width W --height H] [--fps F]\n"
+            "               [--no-video]\n"
             "               --imu OUT.csv|- [--video OUT.y4m|-]   (at most one of them -, stdout)\n"
             "Exit status: 0 ok, 1 limit violated, 2 usage error, 3 output not written\n"
             "(outputs appear only when complete; see docs/study.md).\n");
@@ -314,7 +319,8 @@ static int parse_num(const char *s, double lo, double hi, double *out)
 typedef struct {
     int cond, width, height, fps;
     double minutes, drive_min;
-    uint64_t seed;
+    uint64_t seed, person;
+    int has_person;                    /* --participant given */
     const char *imu_path, *video_path; /* video_path NULL: no video */
 } opts_t;
 
@@ -330,6 +336,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->minutes = 25;
     o->drive_min = 20;
     o->seed = 1;
+    o->has_person = 0;
     o->imu_path = o->video_path = NULL;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -362,12 +369,19 @@ static int parse_args(int argc, char **argv, opts_t *o)
             if (parse_num(val, 0, 1e4, &o->drive_min)) {
                 return usage("bad --drive-minutes");
             }
-        } else if (!strcmp(a, "--seed")) {
+        } else if (!strcmp(a, "--seed") || !strcmp(a, "--participant")) {
             char *end;
+            uint64_t v64;
             errno = 0;
-            o->seed = strtoull(val, &end, 10);
+            v64 = strtoull(val, &end, 10);
             if (errno || end == val || *end || val[0] == '-') {
-                return usage("bad --seed");
+                return usage(a[2] == 's' ? "bad --seed" : "bad --participant");
+            }
+            if (a[2] == 's') {
+                o->seed = v64;
+            } else {
+                o->person = v64;
+                o->has_person = 1;
             }
         } else if (!strcmp(a, "--width") || !strcmp(a, "--height") ||
                    !strcmp(a, "--fps")) {
@@ -541,7 +555,8 @@ int main(int argc, char **argv)
     if ((rc = parse_args(argc, argv, &o)) != 0) {
         return rc;
     }
-    ride_init(&r, o.cond, o.minutes * 60.0, o.drive_min * 60.0, o.seed);
+    ride_init(&r, o.cond, o.minutes * 60.0, o.drive_min * 60.0, o.seed,
+              o.has_person ? &o.person : NULL);
     if (outfile_open(&imu_out, "ridegen", o.imu_path) != 0) {
         return 3;
     }

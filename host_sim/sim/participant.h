@@ -1,0 +1,50 @@
+/*
+ * Synthetic participants (host only): people differ in how they move their
+ * head, sit and wear the helmet. A participant is drawn from a seed
+ * (deterministic: the same seed, the same person on every machine) and
+ * turns ridegen's one default rider into that person, in both conditions.
+ * docs/study.md, "Participants", gives each range and why.
+ */
+#ifndef HOST_SIM_PARTICIPANT_H
+#define HOST_SIM_PARTICIPANT_H
+
+#include <stdint.h>
+
+#include "head.h"
+
+typedef struct {
+    double motion;      /* own head motion (roll, pitch, yaw sway) x this; 0.5 .. 2.0 */
+    double roll_lat;    /* deg of roll per m/s^2 of lateral acceleration; -5.5 .. -0.5 */
+    double pitch_long;  /* deg of pitch per m/s^2 of longitudinal acceleration; 0.5 .. 3.5 */
+    double look_around; /* glance size x this (LAD; WAD 0.3 x this); 0.3 .. 1.8 */
+    double wad_pitch;   /* deg, head pitch while working on the tablet (down < 0); -50 .. -20 */
+    double mount[3];    /* deg, IMU mounting error about head z (roll), x (pitch), y (yaw); -3 .. 3 */
+} participant_t;
+
+/* The documented ranges (inclusive), for the checks and the tests. */
+#define PART_MOTION_MIN 0.5
+#define PART_MOTION_MAX 2.0
+#define PART_ROLL_LAT_MIN (-5.5)
+#define PART_ROLL_LAT_MAX (-0.5)
+#define PART_PITCH_LONG_MIN 0.5
+#define PART_PITCH_LONG_MAX 3.5
+#define PART_LOOK_MIN 0.3
+#define PART_LOOK_MAX 1.8
+#define PART_WAD_PITCH_MIN (-50.0)
+#define PART_WAD_PITCH_MAX (-20.0)
+#define PART_MOUNT_MAX 3.0
+
+/* Draw participant seed. */
+void participant_draw(participant_t *p, uint64_t seed);
+
+/* ridegen's default rider: motion 1, roll -3, pitch 2, look-around 1, WAD
+ * pitch -35, no mounting error. */
+void participant_default(participant_t *p);
+
+/* The head parameters of p under WAD (wad 1) or LAD (0). */
+void participant_head(const participant_t *p, int wad, head_params_t *h);
+
+/* v (3) from the head frame into the IMU's frame, mounted with p's error. */
+void participant_mount(const participant_t *p, double v[3]);
+
+#endif
