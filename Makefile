@@ -2,6 +2,7 @@
 #
 #   make          build the host tools into build/host/
 #   make demo     replay the built-in synthetic rides through msisim
+#   make study    the paper's cohort (27 x LAD/WAD, 25 min), resumable: docs/study.md
 #   make test     install missing Debian packages (as root), build, run all tests
 #   make bench    benchmarks: model step, VVP frame, renderer frames/s, msisim realtime factor
 #   make firmware BOARD=stm32f407-helmet|qemu-netduinoplus2   board images
@@ -234,7 +235,7 @@ flash: $(HELMET)
 	else echo "flash: install openocd or stlink-tools (apt-get install -y openocd)" >&2; exit 2; fi
 
 # ---- entry points --------------------------------------------------------
-.PHONY: all demo test test-build bench bench-build deps clean print-flags
+.PHONY: all demo study test test-build bench bench-build deps clean print-flags
 all: $(TOOLS)
 
 deps:
@@ -260,6 +261,11 @@ demo:
 	@host_sim/scripts/deps.sh $(DEMO_DEPS)
 	@$(MAKE) --no-print-directory -j2 all
 	@host_sim/scripts/demo.sh $(DEMO_DIR)
+
+# the paper's cohort, generated and streamed, resumable (docs/study.md)
+study:
+	@$(MAKE) --no-print-directory -j2 all
+	@host_sim/scripts/study.sh build/study
 
 bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp build/host/bench_render
 bench:
