@@ -669,8 +669,11 @@ static int prepare_rides(const opts_t *o)
     bins = fnv(fnv(FNV0, &hr, sizeof hr), &hm, sizeof hm);
     for (i = 0; i < ntr; i++) {
         trial_t *t = &tr[i];
-        snprintf(t->stem, sizeof t->stem, "%.900s/%.63s-%s", o->outdir, t->participant, t->cond ? "WAD" : "LAD");
-        snprintf(t->out, sizeof t->out, "%.1080s.msi.csv", t->stem);
+        char name[64], stem[1100]; /* locals: the fields share the struct tr[] */
+        memcpy(name, t->participant, sizeof name);
+        snprintf(stem, sizeof stem, "%.900s/%.63s-%s", o->outdir, name, t->cond ? "WAD" : "LAD");
+        memcpy(t->stem, stem, sizeof stem);
+        snprintf(t->out, sizeof t->out, "%.1080s.msi.csv", stem);
         trial_key(o, t, bins);
         t->kept = check_kept(t);
         kept += t->kept;
