@@ -2,8 +2,9 @@
 #
 #   make          build the host tools into build/host/
 #   make demo     replay the built-in synthetic rides through msisim
+#   make study    the paper's cohort (27 x LAD/WAD, 25 min), resumable: docs/study.md
 #   make test     install missing Debian packages (as root), build, run all tests
-#   make bench    benchmarks: model step, VVP frame, msisim realtime factor
+#   make bench    benchmarks: model step, VVP frame, renderer frames/s, msisim realtime factor
 #   make firmware BOARD=stm32f407-helmet|qemu-netduinoplus2   board images
 #   make budget   flash/RAM/stack/instruction budgets of the images
 #   make flash    write the helmet image with openocd (or st-flash)
@@ -155,6 +156,7 @@ include tests/fuzz/fuzz.mk
 # benchmarks (make bench)
 $(eval $(call BIN,host,build/host/bench_model,host_sim/bench/bench_model.c,$(HOST_LIBS)))
 $(eval $(call BIN,host,build/host/bench_vvp,host_sim/bench/bench_vvp.c,$(HOST_LIBS)))
+$(eval $(call BIN,host,build/host/bench_render,host_sim/bench/bench_render.c,sim))
 
 # Debian packages the tests need (installed by host_sim/scripts/deps.sh
 # when missing), and the demo's
@@ -177,7 +179,7 @@ SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_f
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
                 tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
                 tests/test_cam_dropout.sh tests/test_video_sync.sh tests/test_bench_build.sh \
-                tests/qemu/test_qemu_vvp_fast.sh
+                tests/qemu/test_qemu_vvp_fast.sh tests/test_stream.sh tests/test_msistudy_rides.sh
 SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh tests/test_video_sync.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
                 tests/test_bad_input.sh build/asan/tests/test_model
@@ -245,7 +247,7 @@ flash: $(HELMET)
 	else echo "flash: install openocd or stlink-tools (apt-get install -y openocd)" >&2; exit 2; fi
 
 # ---- entry points --------------------------------------------------------
-.PHONY: all demo test test-build bench bench-build deps clean print-flags
+.PHONY: all demo study test test-build bench bench-build deps clean print-flags
 all: $(TOOLS)
 
 deps:
@@ -272,7 +274,12 @@ demo:
 	@$(MAKE) --no-print-directory -j2 all
 	@host_sim/scripts/demo.sh $(DEMO_DIR)
 
-bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp
+# the paper's cohort, generated and streamed, resumable (docs/study.md)
+study:
+	@$(MAKE) --no-print-directory -j2 all
+	@host_sim/scripts/study.sh build/study
+
+bench-build: $(TOOLS) build/host/bench_model build/host/bench_vvp build/host/bench_render
 bench:
 	@$(MAKE) --no-print-directory deps
 	@host_sim/scripts/deps.sh $(BENCH_DEPS)
@@ -280,6 +287,7 @@ bench:
 	@build/host/bench_model
 	@build/host/bench_vvp
 	@/usr/bin/python3 host_sim/bench/bench_opencv.py build/host/bench_vvp
+	@build/host/bench_render
 	@host_sim/scripts/bench_msisim.sh
 
 budget:

@@ -41,7 +41,10 @@
  * Output files are written as FILE.partial and renamed to FILE only when
  * both (IMU and video) are complete; on any failure the .partial files are
  * removed and an earlier FILE is left unchanged (io/outfile.h; FILE "-" is
- * standard output, for one of the two). Exit status: 0 ok,
+ * standard output, for one of the two). Streaming, `--video -` with an IMU
+ * FILE: the IMU file is committed as soon as it is complete, before the
+ * first frame, so that a reader at the other end of the pipe (msisim --imu
+ * FILE --video -) can open it; a later video failure then leaves it. Exit status: 0 ok,
  * 1 a speed/acceleration limit was violated, 2 usage error, 3 an output
  * could not be written.
  */
@@ -54,6 +57,7 @@
 
 #include "../io/outfile.h"
 #include "../sim/head.h"
+#include "../sim/participant.h"
 #include "../ref/svc_ref.h"
 #include "../sim/scene.h"
 
@@ -67,7 +71,6 @@
 #define RAMP_S 6.0           /* s */
 #define IMU_DT 0.01          /* s */
 #define WALL_D 3.0           /* m, pan distance */
-#define WAD_PITCH (-35.0 * DEG)
 #define WAD_ROOM_FRAC 0.2
 
 enum { LAD = 0, WAD = 1 };
@@ -79,6 +82,8 @@ typedef struct {
     int cond;
     double total_s, drive_s, V;
     head_params_t head;
+    participant_t person; /* the rider (participant_default unless --participant) */
+    int mounted;          /* --participant: the IMU has person's mounting error */
     head_random_t rnd; /* head-motion phases and amplitudes, IMU biases, noise stream */
 } ride_t;
 
@@ -206,19 +211,11 @@ static void chair(const ride_t *r, double t, double *psi, double *yr,
     *alat = v * v * k;
 }
 
-/* The rider: rolls away from the turn (passive response, 3 deg per m/s^2),
- * pitches with the longitudinal acceleration (2 deg per m/s^2), both 0.2 s
- * late; glances of 6 deg roll and 30 deg yaw (0.3 of that under WAD, which
- * also looks 35 deg down at the tablet). */
-static head_params_t rider(int cond)
-{
-    head_params_t p = {-3.0, 2.0, {2.5, 1.2, 0.4}, 6, 30, 1.0, 0.0};
-    if (cond == WAD) {
-        p.glance_scale = 0.3;
-        p.pitch_offset = WAD_PITCH;
-    }
-    return p;
-}
+/* The default rider (participant_default): rolls away from the turn
+ * (passive response, 3 deg per m/s^2), pitches with the longitudinal
+ * acceleration (2 deg per m/s^2), both 0.2 s late; glances of 6 deg roll
+ * and 30 deg yaw (0.3 of that under WAD, which also looks 35 deg down at
+ * the tablet). --participant N draws another person (sim/participant.h). */
 
 /* head attitude (head -> world, world y up); *pan = chair heading + head yaw */
 static void attitude(const ride_t *r, double t, double q[4], double *pan)
@@ -244,6 +241,10 @@ static void imu_sample(ride_t *r, double t, double f[3], double w[3])
     double psi, k, sp = speed(r, t);
     path_at(arclen(r, t), &k, &psi);
     head_imu_sample(attitude_at, r, t, psi, accel_long(r, t), sp * sp * k, &r->rnd, 1.0, f, w);
+    if (r->mounted) {
+        participant_mount(&r->person, f);
+        participant_mount(&r->person, w);
+    }
 }
 
 static double true_theta_g(const ride_t *r, double t, double *pan)
@@ -255,7 +256,7 @@ static double true_theta_g(const ride_t *r, double t, double *pan)
 }
 
 static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
-                      uint64_t seed)
+                      uint64_t seed, const uint64_t *person)
 {
     memset(r, 0, sizeof *r);
     r->cond = cond;
@@ -265,7 +266,13 @@ static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
     if (r->V > V_MAX) {
         r->V = V_MAX;
     }
-    r->head = rider(cond);
+    if (person) {
+        participant_draw(&r->person, *person);
+        r->mounted = 1;
+    } else {
+        participant_default(&r->person);
+    }
+    participant_head(&r->person, cond == WAD, &r->head);
     head_random_init(&r->rnd, seed, 0x7654321ULL + (uint64_t)cond, 1.0);
 }
 
@@ -287,7 +294,8 @@ static int usage(const char *msg)
     }
     fprintf(stderr,
             "usage: ridegen --condition LAD|WAD [--minutes M] [--drive-minutes D]\n"
-            "               [--seed N] [--width W --height H] [--fps F] [--no-video]\n"
+            "               [--seed N] [--participant P] [--width W --height H] [--fps F]\n"
+            "               [--no-video]\n"
             "               --imu OUT.csv|- [--video OUT.y4m|-]   (at most one of them -, stdout)\n"
             "Exit status: 0 ok, 1 limit violated, 2 usage error, 3 output not written\n"
             "(outputs appear only when complete; see docs/study.md).\n");
@@ -311,7 +319,8 @@ static int parse_num(const char *s, double lo, double hi, double *out)
 typedef struct {
     int cond, width, height, fps;
     double minutes, drive_min;
-    uint64_t seed;
+    uint64_t seed, person;
+    int has_person;                    /* --participant given */
     const char *imu_path, *video_path; /* video_path NULL: no video */
 } opts_t;
 
@@ -327,6 +336,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->minutes = 25;
     o->drive_min = 20;
     o->seed = 1;
+    o->has_person = 0;
     o->imu_path = o->video_path = NULL;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -359,12 +369,19 @@ static int parse_args(int argc, char **argv, opts_t *o)
             if (parse_num(val, 0, 1e4, &o->drive_min)) {
                 return usage("bad --drive-minutes");
             }
-        } else if (!strcmp(a, "--seed")) {
+        } else if (!strcmp(a, "--seed") || !strcmp(a, "--participant")) {
             char *end;
+            uint64_t v64;
             errno = 0;
-            o->seed = strtoull(val, &end, 10);
+            v64 = strtoull(val, &end, 10);
             if (errno || end == val || *end || val[0] == '-') {
-                return usage("bad --seed");
+                return usage(a[2] == 's' ? "bad --seed" : "bad --participant");
+            }
+            if (a[2] == 's') {
+                o->seed = v64;
+            } else {
+                o->person = v64;
+                o->has_person = 1;
             }
         } else if (!strcmp(a, "--width") || !strcmp(a, "--height") ||
                    !strcmp(a, "--fps")) {
@@ -449,27 +466,33 @@ static int write_imu(ride_t *r, ride_stats_t *st)
     return 0;
 }
 
-/* Render one frame at time t into img (room[] as scratch for WAD): 0 or -1. */
-static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img, uint8_t *room)
+/* The head-fixed tablet frame of WAD (theta_g 90, shift 0: the same bytes
+ * at every frame, noise included, so it is drawn once): 0 or -1. */
+static int render_tablet(scene_opts_t so, uint8_t *tablet)
+{
+    so.kind = SCENE_TABLET;
+    so.theta_g = 90.0;
+    so.shift = 0;
+    return scene_render(&so, tablet, (size_t)so.width);
+}
+
+/* Render one frame at time t into img: LAD the room; WAD the room's top
+ * rows (only those are drawn: scene_render_rows) over the tablet frame
+ * (tablet, from render_tablet). 0 or -1. */
+static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img,
+                        const uint8_t *tablet)
 {
     int width = so->width, room_rows = (int)floor(WAD_ROOM_FRAC * so->height + 0.5);
+    size_t npix = (size_t)width * (size_t)so->height;
     double pan, tg = true_theta_g(r, t, &pan);
     so->kind = SCENE_ROOM;
     so->theta_g = tg;
     so->shift = -WALL_D * pan;
-    if (scene_render(so, r->cond == WAD ? room : img, (size_t)width)) {
-        return -1;
+    if (r->cond == LAD) {
+        return scene_render(so, img, (size_t)width);
     }
-    if (r->cond == WAD) {
-        so->kind = SCENE_TABLET;
-        so->theta_g = 90.0;
-        so->shift = 0;
-        if (scene_render(so, img, (size_t)width)) {
-            return -1;
-        }
-        memcpy(img, room, (size_t)room_rows * (size_t)width);
-    }
-    return 0;
+    memcpy(img, tablet, npix);
+    return room_rows > 0 ? scene_render_rows(so, 0, room_rows, img, (size_t)width) : 0;
 }
 
 /* Open and write the video (finished, not yet committed): 0, or -1 with
@@ -478,7 +501,7 @@ static int write_video(const ride_t *r, const opts_t *o)
 {
     scene_opts_t so;
     size_t npix = (size_t)o->width * (size_t)o->height;
-    uint8_t *img, *room;
+    uint8_t *img, *tablet;
     long k, nframes;
     int rc = 0;
     FILE *fv;
@@ -487,11 +510,11 @@ static int write_video(const ride_t *r, const opts_t *o)
     }
     fv = video_out.fp;
     img = malloc(npix);
-    room = malloc(npix);
-    if (!img || !room) {
+    tablet = malloc(npix);
+    if (!img || !tablet) {
         fprintf(stderr, "ridegen: out of memory\n");
         free(img);
-        free(room);
+        free(tablet);
         return -1;
     }
     fprintf(fv, "YUV4MPEG2 W%d H%d F%d:1 Ip A1:1 Cmono\n", o->width, o->height, o->fps);
@@ -500,8 +523,12 @@ static int write_video(const ride_t *r, const opts_t *o)
     so.width = o->width;
     so.height = o->height;
     so.seed = o->seed;
+    if (r->cond == WAD && render_tablet(so, tablet) != 0) {
+        fprintf(stderr, "ridegen: scene_render failed (tablet)\n");
+        rc = -1;
+    }
     for (k = 0; k < nframes && rc == 0; k++) {
-        if (render_frame(r, &so, (double)k / o->fps, img, room) != 0) {
+        if (render_frame(r, &so, (double)k / o->fps, img, tablet) != 0) {
             fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
             rc = -1;
         } else if (fputs("FRAME\n", fv) == EOF || fwrite(img, 1, npix, fv) != npix) {
@@ -511,7 +538,7 @@ static int write_video(const ride_t *r, const opts_t *o)
         }
     }
     free(img);
-    free(room);
+    free(tablet);
     if (rc == 0 && outfile_finish(&video_out) != 0) {
         rc = -1;
     }
@@ -528,7 +555,8 @@ int main(int argc, char **argv)
     if ((rc = parse_args(argc, argv, &o)) != 0) {
         return rc;
     }
-    ride_init(&r, o.cond, o.minutes * 60.0, o.drive_min * 60.0, o.seed);
+    ride_init(&r, o.cond, o.minutes * 60.0, o.drive_min * 60.0, o.seed,
+              o.has_person ? &o.person : NULL);
     if (outfile_open(&imu_out, "ridegen", o.imu_path) != 0) {
         return 3;
     }
@@ -540,6 +568,9 @@ int main(int argc, char **argv)
                 st.max_v, st.max_a);
         outfile_abort(&imu_out);
         return 1;
+    }
+    if (o.video_path && !strcmp(o.video_path, "-") && outfile_commit(&imu_out) != 0) {
+        return write_failed(); /* streaming: the reader needs the IMU first */
     }
     if (o.video_path && write_video(&r, &o) != 0) {
         return write_failed();
