@@ -94,7 +94,7 @@ static void test_isqrt64_fast(void)
         }
     }
     for (i = 0; i < 3000000; i++) {
-        uint64_t k = rnd() >> (32 + rnd() % 33), c[6];
+        uint64_t k = (rnd() >> 32) >> (rnd() % 33), c[6];
         c[0] = k * k;
         c[1] = c[0] - 1;
         c[2] = c[0] + k;
@@ -150,7 +150,7 @@ static void test_udiv64(void)
         if (d == 0) {
             d = 1;
         }
-        q = rnd() >> (32 + rnd() % 33);
+        q = (rnd() >> 32) >> (rnd() % 33);
         for (j = 0; j < 3; j++, n++) {
             r = j == 0 ? 0 : (j == 1 ? d - 1 : rnd() % d);
             a = q * d + r;
@@ -200,8 +200,8 @@ static void test_sat_add(void)
             a32 = e32[i / 7];
             b32 = e32[i % 7];
         } else {
-            a = (int64_t)(rnd() >> (rnd() % 64)) * ((rnd() & 1) ? -1 : 1);
-            b = (int64_t)(rnd() >> (rnd() % 64)) * ((rnd() & 1) ? -1 : 1);
+            a = (int64_t)(rnd() >> (1 + rnd() % 63)) * ((rnd() & 1) ? -1 : 1);
+            b = (int64_t)(rnd() >> (1 + rnd() % 63)) * ((rnd() & 1) ? -1 : 1);
             a32 = (int32_t)(a >> 32);
             b32 = (int32_t)(b >> 32);
         }
@@ -247,7 +247,7 @@ static void test_sat_forms(void)
                          (int64_t)INT32_MAX, (int64_t)INT32_MAX + 1, (int64_t)INT32_MIN,
                          (int64_t)INT32_MIN - 1, 0, -1, 1, ((int64_t)1 << 31) - 1, -((int64_t)1 << 31)};
     for (i = 0; i < 3000000 + 15; i++, n += 3) {
-        int64_t v = i < 15 ? e[i] : (int64_t)(rnd() >> (rnd() % 64)) * ((rnd() & 1) ? -1 : 1);
+        int64_t v = i < 15 ? e[i] : (int64_t)(rnd() >> (1 + rnd() % 63)) * ((rnd() & 1) ? -1 : 1);
         int32_t a = (int32_t)(rnd() >> 32) >> (rnd() % 32), b = (int32_t)(rnd() >> 32) >> (rnd() % 32);
         unsigned sh = 1 + (unsigned)(rnd() % 40);
         uint32_t s1 = 0, s2 = 0;

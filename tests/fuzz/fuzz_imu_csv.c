@@ -138,11 +138,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             opt(&o, "imu-col", fusion_cols[i], errlen);
         }
         break;
-    case 2: /* ax's name for t: a duplicate, refused by imu_csv_open, unless
-             * the preset has no accelerometer columns (a Sensor Logger
-             * gyroscope file), where "ax" is just a column name for t */
+    case 2: /* t named "ax": a duplicate, refused by imu_csv_open, when a
+             * column that is read is also named "ax" (the default names);
+             * a preset that renames ax (a logger's header) or does not read
+             * it (a Sensor Logger gyroscope file) makes it just t's name */
         opt(&o, "imu-col", "t = ax", errlen);
-        bad_opt = !(o.cols_absent & 0x02u);
+        for (i = 1; i < IMU_CSV_NCOL; i++) {
+            if (!(o.cols_absent & (1u << i)) &&
+                ((o.col[i] && !strcmp(o.col[i], "ax")) || (o.col_alt[i] && !strcmp(o.col_alt[i], "ax")))) {
+                bad_opt = 1;
+            }
+        }
         break;
     case 3: opt(&o, "imu-col", colv, errlen); break;
     default: break;
