@@ -3,13 +3,15 @@
 #   host_sim/scripts/study.sh [DIR]     (default build/study)
 # 27 participants (P01..P14 LAD->WAD, P15..P27 WAD->LAD), each a different
 # person (ridegen --participant i), LAD and WAD rides of STUDY_MIN minutes
-# (STUDY_DRIVE of them driving), 320 x 128, msistudy -j STUDY_JOBS --decimate 2.
+# (STUDY_DRIVE of them driving), 320 x 128, msistudy -j STUDY_JOBS --decimate 2
+# --vv-scale STUDY_VV (paper, the default, or projected: docs/model.md).
 # Finished trials are kept in DIR/cohort.study, so running it again after an
 # interruption resumes. Report: DIR/report.txt.
 set -eu
 D=${1:-build/study}
 N=${STUDY_N:-27}; MIN=${STUDY_MIN:-25}; DRIVE=${STUDY_DRIVE:-20}; J=${STUDY_JOBS:-2}
-W=${STUDY_W:-320}; H=${STUDY_H:-128}
+W=${STUDY_W:-320}; H=${STUDY_H:-128}; VV=${STUDY_VV:-paper}
+R="$D/report.txt"; [ "$VV" = paper ] || R="$D/report_$VV.txt"
 mkdir -p "$D"
 m="$D/cohort.csv"
 {
@@ -22,7 +24,7 @@ m="$D/cohort.csv"
     done
 } >"$m.new"
 cmp -s "$m.new" "$m" 2>/dev/null && rm "$m.new" || mv "$m.new" "$m"
-echo "study: $N participants x LAD/WAD, $MIN min ($DRIVE driving), ${W}x$H, -j $J -> $D/report.txt" >&2
+echo "study: $N participants x LAD/WAD, $MIN min ($DRIVE driving), ${W}x$H, -j $J, vv-scale $VV -> $R" >&2
 t0=$(date +%s)
-build/host/msistudy -j "$J" --decimate 2 "$m" >"$D/report.txt"
-echo "study: done in $(( $(date +%s) - t0 )) s; report $D/report.txt" >&2
+build/host/msistudy -j "$J" --decimate 2 --vv-scale "$VV" "$m" >"$R"
+echo "study: done in $(( $(date +%s) - t0 )) s; report $R" >&2
