@@ -259,20 +259,20 @@ uint32_t fx_isqrt64(uint64_t x);
 /* The nodes of fx_isqrt32 (fx.c). */
 extern const uint32_t fx_sqrt_tab[193];
 
-/* round(sqrt(x)) with 32-bit arithmetic and no division. y = x 4^h in
- * [2^30, 2^32); sqrt(y) in Q.8 is interpolated linearly between the table
- * nodes at multiples of 2^24 (i = y >> 24, fraction f = 16 bits of y below
- * it): sqrt is concave, so the chord lies below it by at most
- * 2^48 / 8 x max |sqrt''| = 0.25 (at y = 2^30); the node rounding (1/512),
- * the floor of the product and the 8 bits of y dropped (1/256 each) make
- * the interpolant E fall short by less than 0.262 and never exceed sqrt(y)
- * by more than 1/512, so E + 69/256 lies in [sqrt(y), sqrt(y) + 0.273) and
- * r = floor((E + 69/256) / 2^h) is floor(sqrt(x)) or one above it: one
- * test r^2 > x gives the floor, then round to nearest as fx_isqrt64 (up
- * when x - r^2 > r), saturated at 65535. Equal to the bit-by-bit method for
- * every x (tests/test_fx.c checks every rounding threshold and random
- * inputs; the 2^32 inputs were compared once exhaustively,
- * docs/performance.md). */
+/* The even left shift s that puts x > 0 in [2^30, 2^32): both forms of
+ * fx_isqrt32 start from it. */
+static inline int fx_even_shift32(uint32_t x)
+{
+#if FX_GNUC
+    return __builtin_clz(x) & ~1;
+#else
+    int s;
+    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
+    }
+    return s;
+#endif
+}
+
 /* fx_isqrt32: round(sqrt(x)), 32-bit arithmetic only. Two forms with the
  * same results: with a hardware divide (__ARM_FEATURE_IDIV: Cortex-M3/M4,
  * where UDIV is one instruction), an 8-bit table estimate and two Newton
@@ -295,12 +295,7 @@ static inline uint16_t fx_isqrt32(uint32_t x)
     if (x == 0) {
         return 0;
     }
-#if FX_GNUC
-    s = __builtin_clz(x) & ~1; /* even shift: x << s in [2^30, 2^32) */
-#else
-    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
-    }
-#endif
+    s = fx_even_shift32(x);
     /* sqrt(x << s) ~ 16 sqrt(t) 2^8, t = top 8 bits; >= 1 */
     r = ((uint32_t)fx_sqrt_tab8[((x << s) >> 24) - 64] << 8) >> (s / 2);
     r = (r + x / r) >> 1;
@@ -317,6 +312,20 @@ static inline uint16_t fx_isqrt32(uint32_t x)
     return (uint16_t)r;
 }
 #else
+/* round(sqrt(x)) with 32-bit arithmetic and no division. y = x 4^h in
+ * [2^30, 2^32); sqrt(y) in Q.8 is interpolated linearly between the table
+ * nodes at multiples of 2^24 (i = y >> 24, fraction f = 16 bits of y below
+ * it): sqrt is concave, so the chord lies below it by at most
+ * 2^48 / 8 x max |sqrt''| = 0.25 (at y = 2^30); the node rounding (1/512),
+ * the floor of the product and the 8 bits of y dropped (1/256 each) make
+ * the interpolant E fall short by less than 0.262 and never exceed sqrt(y)
+ * by more than 1/512, so E + 69/256 lies in [sqrt(y), sqrt(y) + 0.273) and
+ * r = floor((E + 69/256) / 2^h) is floor(sqrt(x)) or one above it: one
+ * test r^2 > x gives the floor, then round to nearest as fx_isqrt64 (up
+ * when x - r^2 > r), saturated at 65535. Equal to the bit-by-bit method for
+ * every x (tests/test_fx.c checks every rounding threshold and random
+ * inputs; the 2^32 inputs were compared once exhaustively,
+ * docs/performance.md). */
 static inline uint16_t fx_isqrt32(uint32_t x)
 {
     uint32_t y, i, e, r;
@@ -324,12 +333,7 @@ static inline uint16_t fx_isqrt32(uint32_t x)
     if (x == 0) {
         return 0;
     }
-#if FX_GNUC
-    s = __builtin_clz(x) & ~1; /* even shift: x << s in [2^30, 2^32) */
-#else
-    for (s = 0; (x << s) < ((uint32_t)1 << 30); s += 2) {
-    }
-#endif
+    s = fx_even_shift32(x);
     y = x << s;
     i = (y >> 24) - 64;
     e = fx_sqrt_tab[i] + (((fx_sqrt_tab[i + 1] - fx_sqrt_tab[i]) * ((y >> 8) & 0xFFFFu)) >> 16) + 69u;
