@@ -133,6 +133,29 @@ $(foreach t,$(TOOL_NAMES),$(eval $(call BIN,asan,build/asan/host/$(t),host_sim/t
 TOOLS      := $(addprefix build/host/,$(TOOL_NAMES))
 ASAN_TOOLS := $(addprefix build/asan/host/,$(TOOL_NAMES))
 
+# ---- Octave/MATLAB MEX over libsvcvv (octave/, docs/octave.md) -----------
+# make octave: build/host/octave/svcvv_run.mex and svcvv_vvp.mex, with the
+# .m helpers beside them (one addpath). Each links build/host/libsvcvv.so
+# with the run path $ORIGIN/.. (the library one directory up, wherever the
+# build tree is), so the MEX runs exactly the library that Python and
+# msisim's parity tests use, and an ASan or newer libsvcvv.so is swapped in
+# without relinking; the C is plain mex.h (MATLAB: docs/octave.md).
+MKOCTFILE ?= mkoctfile
+OCT_DIR   := build/host/octave
+OCT_MEX   := $(OCT_DIR)/svcvv_run.mex $(OCT_DIR)/svcvv_vvp.mex
+OCT_M     := $(patsubst octave/%,$(OCT_DIR)/%,$(wildcard octave/*.m))
+OCT_CFLAGS := $(CSTD) $(WARN) -O2 -g
+$(OCT_DIR)/%.mex: octave/%.c octave/svcvv_mexutil.c octave/svcvv_mexutil.h host_sim/lib/svcvv.h \
+                  build/host/libsvcvv.so
+	@mkdir -p $(@D)
+	CFLAGS='$(OCT_CFLAGS)' $(MKOCTFILE) --mex -Ihost_sim/lib -o $@ $< octave/svcvv_mexutil.c \
+	    -Lbuild/host -lsvcvv '-Wl,-rpath,$$ORIGIN/..'
+$(OCT_DIR)/%.m: octave/%.m
+	@mkdir -p $(@D)
+	cp $< $@
+.PHONY: octave
+octave: $(OCT_MEX) $(OCT_M)
+
 # ---- tests ---------------------------------------------------------------
 UNIT_SRC  := $(wildcard tests/test_*.c)
 BOARD_SRC := $(wildcard tests/board/test_*.c)
@@ -163,7 +186,7 @@ $(eval $(call BIN,host,build/host/bench_render,host_sim/bench/bench_render.c,sim
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix python3-pandas can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
-             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev octave liboctave-dev
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 # make bench alone: the OpenCV float pipeline it compares the VVP with
@@ -179,7 +202,8 @@ SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_f
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
                 tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
                 tests/test_cam_dropout.sh tests/test_video_sync.sh tests/test_bench_build.sh \
-                tests/qemu/test_qemu_vvp_fast.sh tests/test_stream.sh tests/test_msistudy_rides.sh
+                tests/qemu/test_qemu_vvp_fast.sh tests/test_stream.sh tests/test_msistudy_rides.sh \
+                tests/test_octave.sh
 SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh tests/test_video_sync.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
                 tests/test_bad_input.sh build/asan/tests/test_model
@@ -256,7 +280,7 @@ deps:
 # everything the tests run, built in one pass (make -j)
 test-build: $(TOOLS) bench-build $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
             build/host/tests/can_socket_send build/host/tests/msisim_vg $(HELMET) $(QEMU_IMG) qemu-parts \
-            $(call lib,arm-m0,model) $(call lib,nofp,model)
+            $(call lib,arm-m0,model) $(call lib,nofp,model) $(OCT_MEX) $(OCT_M)
 
 # deps first and alone, then the build with both cores, then the tests
 test:

@@ -1,0 +1,50 @@
+function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
+  % The bad inputs of the MEX functions, each {error id, call, what}: for
+  % tests/octave/test_svcvv.m and the valgrind run (leak_svcvv.m). RT, RACC,
+  % RGYRO a good IMU recording (ridegen), FRAMES/FTIMES its video.
+  n = numel (rt);
+  c = cell (0, 3);
+  c(end + 1, :) = {'svcvv:nargin', @() svcvv_run (rt), 'two arguments'};
+  c(end + 1, :) = {'svcvv:badShape', @() svcvv_run (rt, racc(:, 1:2), rgyro), 'acc n x 2'};
+  c(end + 1, :) = {'svcvv:badShape', @() svcvv_run (rt, racc(1:end-1, :), rgyro), 'acc one row short'};
+  c(end + 1, :) = {'svcvv:badShape', @() svcvv_run ([rt rt], racc, rgyro), 't n x 2'};
+  c(end + 1, :) = {'svcvv:badShape', @() svcvv_run ([], racc, rgyro), 't empty'};
+  c(end + 1, :) = {'svcvv:badClass', @() svcvv_run (single (rt), racc, rgyro), 't single'};
+  c(end + 1, :) = {'svcvv:badClass', @() svcvv_run (rt, racc, int16 (rgyro)), 'gyro int16'};
+  c(end + 1, :) = {'svcvv:badClass', @() svcvv_run (rt, racc * 1i, rgyro), 'acc complex'};
+  a = racc; a(100, 2) = NaN;
+  c(end + 1, :) = {'svcvv:imu', @() svcvv_run (rt, a, rgyro), 'NaN in acc'};
+  g = rgyro; g(7, 3) = Inf;
+  c(end + 1, :) = {'svcvv:imu', @() svcvv_run (rt, racc, g), 'Inf in gyro'};
+  b = rt; b(50) = b(49) - 0.005;
+  c(end + 1, :) = {'svcvv:imu', @() svcvv_run (b, racc, rgyro), 'time going backwards'};
+  b = rt; b(50) = b(49);
+  c(end + 1, :) = {'svcvv:imu', @() svcvv_run (b, racc, rgyro), 'time repeated'};
+  b = rt; b(3) = NaN;
+  c(end + 1, :) = {'svcvv:imu', @() svcvv_run (b, racc, rgyro), 'NaN in t'};
+  c(end + 1, :) = {'svcvv:run', @() svcvv_run (rt, zeros (n, 3), rgyro), 'no gravity (f = 0)'};
+  c(end + 1, :) = {'svcvv:unknownOption', @() svcvv_run (rt, racc, rgyro, struct ('hilln', 2)), 'unknown option'};
+  c(end + 1, :) = {'svcvv:unknownOption', @() svcvv_run (rt, racc, rgyro, struct ('frame', frames)), 'unknown camera field'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('hill_n', 7)), 'hill_n 7'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('engine', 'quad')), 'engine quad'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('cf_gain', NaN)), 'cf_gain NaN'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('cf_gain', 1.5)), 'cf_gain 1.5'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('decimate', [1 2])), 'decimate [1 2]'};
+  c(end + 1, :) = {'svcvv:badOptions', @() svcvv_run (rt, racc, rgyro, 5), 'opts a number'};
+  c(end + 1, :) = {'svcvv:badOptions', @() svcvv_run (rt, racc, rgyro, struct ('engine', {'fixed', 'double'})), 'opts a struct array'};
+  c(end + 1, :) = {'svcvv:badFrame', @() svcvv_run (rt, racc, rgyro, struct ('frames', double (frames(:, :, 1:3)), 'frame_times', ftimes(1:3))), 'frames double'};
+  c(end + 1, :) = {'svcvv:badFrame', @() svcvv_run (rt, racc, rgyro, struct ('frames', zeros (4, 4, 2, 2, 'uint8'), 'frame_times', [0; 1])), 'frames 4-D'};
+  c(end + 1, :) = {'svcvv:frames', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(1:4, 1:4, 1:2), 'frame_times', [0; 0.1])), 'frames 4 x 4 (too small)'};
+  c(end + 1, :) = {'svcvv:badShape', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:3), 'frame_times', ftimes(1:2))), 'frame_times one short'};
+  c(end + 1, :) = {'svcvv:frames', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:3), 'frame_times', [0; 0.2; 0.1])), 'frame times backwards'};
+  c(end + 1, :) = {'svcvv:badOptions', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:3))), 'frames without times'};
+  c(end + 1, :) = {'svcvv:badOptions', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:2), 'frame_times', [0; 0.1], ...
+                                                                    'theta_vv', [90; 90], 'theta_vv_t', [0; 1])), 'frames and theta_vv'};
+  c(end + 1, :) = {'svcvv:thetaVV', @() svcvv_run (rt, racc, rgyro, struct ('theta_vv', [90; NaN], 'theta_vv_t', [0; 1])), 'theta_vv NaN'};
+  c(end + 1, :) = {'svcvv:nargin', @() svcvv_vvp (), 'svcvv_vvp no argument'};
+  c(end + 1, :) = {'svcvv:badFrame', @() svcvv_vvp (double (frames(:, :, 1))), 'svcvv_vvp double frame'};
+  c(end + 1, :) = {'svcvv:badFrame', @() svcvv_vvp (zeros (0, 5, 'uint8')), 'svcvv_vvp empty frame'};
+  c(end + 1, :) = {'svcvv:vvp', @() svcvv_vvp (frames(1:3, 1:3, 1)), 'svcvv_vvp 3 x 3 frame (too small)'};
+  c(end + 1, :) = {'svcvv:unknownOption', @() svcvv_vvp (frames(:, :, 1), struct ('hill_n', 2)), 'svcvv_vvp option of the model'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_vvp (frames(:, :, 1), struct ('decimate', 9)), 'svcvv_vvp decimate 9'};
+end

@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# The Octave/MATLAB MEX (octave/, docs/octave.md) over libsvcvv, in
+# octave-cli: svcvv_run gives msisim's --out rows (--out-format exact) in
+# every column on the x-io Fusion recording (read and converted in Octave
+# as msisim's seven import options do) and on a ridegen ride with video
+# (the Y4M read in Octave), fixed engine bit-identical and double within
+# 1e-12; svcvv_vvp gives the run's theta_vv; the lab's vertical test (In1)
+# within issue 2's tolerances; every bad input raises its error id and the
+# next run is identical (tests/octave/test_svcvv.m, bad_inputs.m). Then
+# valgrind on an octave-cli run of every path (tests/octave/leak_svcvv.m):
+# no memcheck error and no definite/indirect/possible leak whose stack
+# holds the MEX or the library (svcvv, smx_, mexFunction); Octave's own
+# leaks are not counted. tests/octave/leak_selftest.c leaks one run on
+# purpose: that leak must be seen, or the filter is blind.
+set -u
+cd "$(dirname "$0")/.."
+. tests/lib.sh
+if ! command -v octave-cli >/dev/null || ! command -v mkoctfile >/dev/null; then
+    bad "octave-cli or mkoctfile missing (apt-get install octave liboctave-dev)"; finish test_octave; exit 1
+fi
+make --no-print-directory -s lib octave build/host/msisim build/host/ridegen >"$tmp/make.log" 2>&1 \
+    || { bad "make lib octave: $(tail -n 20 "$tmp/make.log")"; finish test_octave; exit 1; }
+B=build/host
+M=$B/msisim
+# --no-history: Octave 7 otherwise reports an error at exit when $HOME is
+# not writable (the history file), with exit status 0
+OCT=(octave-cli --no-gui --norc --no-history --path "$PWD/$B/octave" --path "$PWD/tests/octave")
+
+# msisim's references: the Fusion recording with docs/msisim.md's options
+F=tests/data/fusion_sensor_data_slice.csv
+XIO=(--imu-col 't=Time (s)' --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)'
+     --imu-col 'az=Accelerometer Z (g)' --imu-col 'wx=Gyroscope X (deg/s)' --imu-col 'wy=Gyroscope Y (deg/s)'
+     --imu-col 'wz=Gyroscope Z (deg/s)' --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y)
+cp $F "$tmp/"
+ref() { # NAME msisim-options...
+    local name=$1; shift
+    $M "$@" --out "$tmp/$name.csv" --out-format exact >/dev/null 2>"$tmp/$name.err" \
+        && ok || bad "msisim $name: $(cat "$tmp/$name.err")"
+}
+ref fusion_fixed --imu $F "${XIO[@]}"
+ref fusion_double --imu $F "${XIO[@]}" --engine double
+ref fusion_opts --imu $F "${XIO[@]}" --gravity gyro-only --hill-n 1 --no-camera-vv upright --vv-scale projected
+ref fusion_cf --imu $F "${XIO[@]}" --cf-gain 0.05 --no-camera-vv upright
+# a 30 s LAD ride with a 160 x 64, 30 fps camera
+$B/ridegen --condition LAD --minutes 0.5 --seed 1 --width 160 --height 64 \
+    --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" 2>/dev/null && ok || bad "ridegen"
+ref ride_fixed --imu "$tmp/ride.csv" --video "$tmp/ride.y4m"
+ref ride_double --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" --engine double
+ref ride_opts --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" --decimate 1 --vvp-border reflect101
+
+# octave-counts LOG: add the script's "octave-checks: P passed, F failed"
+octave_counts() {
+    local line p f
+    line=$(grep -E '^octave-checks: [0-9]+ passed, [0-9]+ failed' "$1" | tail -n 1)
+    if [ -z "$line" ]; then bad "octave: no result line (crashed?): $(tail -n 20 "$1")"; return; fi
+    p=$(echo "$line" | sed -E 's/.*: ([0-9]+) passed.*/\1/'); f=$(echo "$line" | sed -E 's/.* ([0-9]+) failed.*/\1/')
+    pass=$((pass + p)); fail=$((fail + f))
+}
+t0=$(date +%s)
+"${OCT[@]}" tests/octave/test_svcvv.m "$tmp" >"$tmp/oct.log" 2>&1; rc=$?
+grep -v '^octave-checks:' "$tmp/oct.log"
+octave_counts "$tmp/oct.log"
+[ "$rc" = 0 ] && ok || bad "octave-cli test_svcvv.m: exit $rc"
+echo "  octave-cli test_svcvv.m: $(( $(date +%s) - t0 )) s"
+
+# ---- valgrind on octave-cli: a 6 s ride, every path once
+if ! command -v valgrind >/dev/null; then
+    bad "valgrind not installed (apt-get install valgrind)"; finish test_octave; exit 1
+fi
+mkdir -p "$tmp/vg"
+$B/ridegen --condition WAD --minutes 0.1 --drive-minutes 0.1 --seed 3 --width 48 --height 32 --fps 10 \
+    --imu "$tmp/vg/ride.csv" --video "$tmp/vg/ride.y4m" 2>/dev/null && ok || bad "ridegen (valgrind ride)"
+CFLAGS='-std=c99 -O2 -g -Wall -Wextra -Werror' mkoctfile --mex -Ihost_sim/lib -o "$tmp/vg/leak_selftest.mex" \
+    tests/octave/leak_selftest.c -L$B -lsvcvv "-Wl,-rpath,$PWD/$B" >"$tmp/vg/mk.log" 2>&1 \
+    && ok || bad "leak_selftest.mex: $(cat "$tmp/vg/mk.log")"
+t0=$(date +%s)
+valgrind --leak-check=full --show-leak-kinds=definite,indirect,possible --keep-debuginfo=yes \
+    --num-callers=40 --log-file="$tmp/vg/vg.log" \
+    "${OCT[@]}" --path "$tmp/vg" tests/octave/leak_svcvv.m "$tmp/vg" >"$tmp/vg/out.log" 2>&1; rc=$?
+cat "$tmp/vg/out.log"
+[ "$rc" = 0 ] && grep -q '^leak-run: .* rerun identical 1' "$tmp/vg/out.log" && ok \
+    || bad "octave-cli under valgrind: exit $rc: $(tail -n 5 "$tmp/vg/out.log")"
+nbad=$(sed -nE 's/.* ([0-9]+) of ([0-9]+) bad inputs raised.*/\1 \2/p' "$tmp/vg/out.log")
+set -- $nbad
+[ "${1:-0}" -gt 30 ] && [ "${1:-x}" = "${2:-y}" ] && ok || bad "under valgrind: bad inputs raised: $nbad"
+# split the log into records (blank-line separated) and sort ours out
+awk '
+    { sub(/^==[0-9]+== ?/, "") }
+    /^$/ { flush(); next }
+    { rec = rec $0 "\n" }
+    END { flush() }
+    function flush() {
+        if (rec ~ /svcvv|smx_|mexFunction/) {
+            if (rec ~ /are (definitely|indirectly|possibly) lost/) {
+                if (rec ~ /leak_selftest/) self++; else { leaks++; printf "%s\n", rec > "/dev/stderr" }
+            } else if (rec ~ /^(Invalid|Conditional jump|Use of uninitialised|Syscall param|Mismatched|Source and destination|Argument)/) {
+                errs++; printf "%s\n", rec > "/dev/stderr"
+            }
+        }
+        if (rec ~ /are (definitely|indirectly|possibly) lost/) all++
+        rec = ""
+    }
+    END { printf "%d %d %d %d\n", self + 0, leaks + 0, errs + 0, all + 0 }' "$tmp/vg/vg.log" >"$tmp/vg/counts" 2>"$tmp/vg/ours"
+read -r self leaks errs all <"$tmp/vg/counts"
+echo "  valgrind on octave-cli ($(( $(date +%s) - t0 )) s): $leaks leak records and $errs memcheck errors" \
+     "with svcvv/smx_/mexFunction in the stack ($all leak records in all, Octave's own;" \
+     "the deliberate leak_selftest leak seen $self time(s))"
+[ "$self" -ge 1 ] && ok || bad "valgrind filter did not see leak_selftest's deliberate leak"
+[ "$leaks" = 0 ] && [ "$errs" = 0 ] && ok || bad "valgrind: ours: $(head -c 3000 "$tmp/vg/ours")"
+grep -q 'ERROR SUMMARY' "$tmp/vg/vg.log" && ok || bad "valgrind log incomplete: $(tail -n 5 "$tmp/vg/vg.log")"
+
+finish test_octave
