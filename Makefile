@@ -48,7 +48,9 @@ FW_DEFS ?=
 
 # ---- the one home of each flavour's compiler and flags ------------------
 CC_host      = $(CC)
-CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS)
+# -fPIC: the same objects also make build/host/libsvcvv.so (make lib);
+# -fno-semantic-interposition keeps calls between them direct
+CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS) -fPIC -fno-semantic-interposition
 LDFLAGS_host =
 # FFmpeg's libraries (host_sim/io/video_ff.c) for the host and asan
 # binaries; the fuzz and ARM flavours never link them
@@ -61,7 +63,7 @@ LDLIBS_host  = $(FFMPEG_LIBS)
 # the parity tests and golden.sh compare them)
 build/host/obj/model/%.o: CFLAGS_host += -O3
 CC_asan      = $(CC)
-CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE)
+CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE) -fPIC
 LDFLAGS_asan = $(SANITIZE)
 LDLIBS_asan  = $(FFMPEG_LIBS)
 CC_fuzz      = $(FUZZ_CC)
@@ -88,20 +90,29 @@ SRC_hal_linux := $(wildcard hal/linux/*.c)
 SRC_hostio    := $(wildcard host_sim/io/*.c)
 SRC_replay    := $(wildcard host_sim/replay/*.c)
 SRC_sim       := $(wildcard host_sim/ref/*.c host_sim/sim/*.c host_sim/stats/*.c)
+# libsvcvv's API and the output rows msisim shares with it
+SRC_svcvv     := $(wildcard host_sim/lib/*.c)
 # the board drivers, built for the host against fake register files
 # (tests/board); the board's startup, port and main only run on the board
 SRC_board_drivers := $(filter-out hal/stm32f4/port.c hal/stm32f4/startup.c hal/stm32f4/main.c,\
                      $(wildcard hal/stm32f4/*.c))
 SRC_qemu      := $(filter-out hal/qemu/main.c,$(wildcard hal/qemu/*.c))
-LAYERS   := model firmware hal hal_linux hostio replay sim board_drivers qemu
+LAYERS   := model firmware hal hal_linux hostio replay sim svcvv board_drivers qemu
 # link order of all host layers (a library before those it uses)
-HOST_LIBS := sim replay hal_linux hostio firmware hal model
+HOST_LIBS := svcvv sim replay hal_linux hostio firmware hal model
 
 obj  = $(patsubst %.c,build/$(1)/obj/%.o,$(2))
 lib  = $(foreach l,$(2),build/$(1)/lib/lib$(l).a)
 
+# build/<flavour>/flags holds the flavour's compiler and flags, rewritten
+# only when they change: every object depends on it, so a change of flags
+# rebuilds the flavour instead of mixing old and new objects
+.PHONY: FORCE
 define FLAVOUR_RULES
-build/$(1)/obj/%.o: %.c
+build/$(1)/flags: FORCE
+	@mkdir -p $$(@D)
+	@echo '$$(CC_$(1)) $$(CFLAGS_$(1))' | cmp -s - $$@ || echo '$$(CC_$(1)) $$(CFLAGS_$(1))' > $$@
+build/$(1)/obj/%.o: %.c build/$(1)/flags
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $$(CFLAGS_$(1)) -MMD -MP -c -o $$@ $$<
 $(foreach l,$(LAYERS),
@@ -122,7 +133,7 @@ endef
 
 # ---- host tools ---------------------------------------------------------
 TOOL_NAMES := msisim msimon msistudy ridegen synthride
-LIBS_msisim    := sim replay hal_linux hostio firmware hal model
+LIBS_msisim    := svcvv sim replay hal_linux hostio firmware hal model
 LIBS_msimon    := hal_linux hostio firmware hal model
 LIBS_msistudy  := sim hostio
 LIBS_ridegen   := sim hostio model
@@ -147,6 +158,29 @@ build/host/tests/msisim_vg: build/host/obj/host_sim/tools/msisim.o build/host/ob
                             $(call lib,host,$(LIBS_msisim))
 	@mkdir -p $(@D)
 	$(CC_host) $(LDFLAGS_host) -o $@ $^ $(LDLIBS_host) -lm
+# libsvcvv (docs/interfaces.md section 7): the svcvv layer whole, and what
+# it uses; only the svcvv_* symbols are exported (host_sim/lib/svcvv.map)
+SVCVV_DEPS := sim hostio firmware hal model
+define SHLIB
+build/$(1)/libsvcvv.so: $(call lib,$(1),svcvv $(SVCVV_DEPS)) host_sim/lib/svcvv.map
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $$(LDFLAGS_$(1)) -shared -Wl,-soname,libsvcvv.so \
+	    -Wl,--version-script=host_sim/lib/svcvv.map -o $$@ \
+	    -Wl,--whole-archive build/$(1)/lib/libsvcvv.a -Wl,--no-whole-archive \
+	    $(call lib,$(1),$(SVCVV_DEPS)) $$(LDLIBS_$(1)) -lm
+endef
+$(foreach f,host asan,$(eval $(call SHLIB,$(f))))
+.PHONY: lib lib-asan
+lib: build/host/libsvcvv.so
+lib-asan: build/asan/libsvcvv.so
+# the test driver of tests/test_svcvv.sh, linked against the shared library
+# itself (its exported API), the readers from the static archive
+build/host/tests/svcvv_drive: build/host/obj/tests/svcvv_drive.o build/host/libsvcvv.so \
+                              $(call lib,host,hostio)
+	@mkdir -p $(@D)
+	$(CC_host) $(LDFLAGS_host) -o $@ $< $(call lib,host,hostio) -Lbuild/host -lsvcvv \
+	    -Wl,-rpath,'$$ORIGIN/..' $(LDLIBS_host) -lm
+
 UNIT_TESTS := $(patsubst tests/%.c,build/host/tests/%,$(UNIT_SRC) $(BOARD_SRC))
 ASAN_TESTS := $(patsubst tests/%.c,build/asan/tests/%,$(UNIT_SRC) $(BOARD_SRC))
 LONG_TESTS := build/host/tests/long/test_longrun
@@ -254,7 +288,7 @@ deps:
 	@host_sim/scripts/deps.sh $(TEST_DEPS)
 
 # everything the tests run, built in one pass (make -j)
-test-build: $(TOOLS) bench-build $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
+test-build: $(TOOLS) build/host/libsvcvv.so build/asan/libsvcvv.so build/host/tests/svcvv_drive bench-build $(UNIT_TESTS) $(ASAN_TESTS) $(ASAN_TOOLS) $(FUZZ_TARGETS) $(LONG_TESTS) \
             build/host/tests/can_socket_send build/host/tests/msisim_vg $(HELMET) $(QEMU_IMG) qemu-parts \
             $(call lib,arm-m0,model) $(call lib,nofp,model)
 

@@ -191,6 +191,14 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
     return rc == HAL_ERR ? -1 : 0;
 }
 
+void app_visual_vertical(app_t *a, int64_t t_us, int32_t theta_vv)
+{
+    a->theta_vv = theta_vv;
+    a->vvp_no_edges = 0;
+    a->t_cam_us = t_us;
+    fx_count(&a->frames);
+}
+
 static void send(app_t *a, const hal_t *h, int kind, const msi_can_signals_t *s,
                  const msi_can_health_t *hl, int64_t t)
 {

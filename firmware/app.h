@@ -127,6 +127,15 @@ void app_note_camera_errors(app_t *a, uint32_t n);
  * failed): one more imu_error (HEARTBEAT IMU_ERRORS), saturating. */
 void app_note_imu_error(app_t *a);
 
+/* A visual vertical measured outside the loop (a camera processor of its
+ * own, or libsvcvv's svcvv_theta_vv(): a VVP run elsewhere), taken exactly
+ * as a frame's result at t_us: theta_vv (Q9.22 deg, docs/interfaces.md
+ * section 1) holds from the next step on, the frame counters and the
+ * camera's time advance, no_edges clears. Call between app_poll()s, before
+ * the step of the first sample at or after t_us; cfg.camera must be 1 for
+ * the camera status bits to read it. */
+void app_visual_vertical(app_t *a, int64_t t_us, int32_t theta_vv);
+
 /* ---- Read-only view for the ports' logs and the host tools. */
 
 /* The loop's counters since app_init; each saturates at UINT32_MAX. */

@@ -16,6 +16,8 @@ headers) and must point at a layer the including layer may use:
   host_sim/stats/    stats
   host_sim/ref/      ref, io, model
   host_sim/sim/      sim, ref, io, model
+  host_sim/lib/      lib, ref, io, model, hal, firmware headers (libsvcvv:
+                     the firmware loop on a port of its own over memory)
   host_sim/tools/, host_sim/bench/   anything but tests/
   tests/             anything
 
@@ -37,6 +39,7 @@ ALLOWED = {
     'stats': {'stats'},
     'ref': {'ref', 'io', 'model'},
     'sim': {'sim', 'ref', 'io', 'model'},
+    'lib': {'lib', 'ref', 'io', 'model', 'hal', 'firmware'},
     'tools': None,  # anything but tests
     'tests': None,  # anything
 }
@@ -54,7 +57,7 @@ def layer(path):
         return 'hal' if len(parts) == 2 else 'port:' + parts[1]
     if top == 'host_sim' and len(parts) > 2:
         return {'io': 'io', 'ref': 'ref', 'sim': 'sim', 'stats': 'stats', 'replay': 'replay',
-                'tools': 'tools', 'bench': 'tools'}.get(parts[1])
+                'lib': 'lib', 'tools': 'tools', 'bench': 'tools'}.get(parts[1])
     if top == 'tests':
         return 'tests'
     return None

@@ -88,6 +88,50 @@ int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
     return 0;
 }
 
+int imu_stream_open_mem(imu_stream_t *s, const char *name, size_t n, const double *t,
+                        const double *f, const double *w, const imu_stream_opts_t *so,
+                        char *err, size_t errlen)
+{
+    imu_stream_src_t *c = &s->src[0];
+    memset(s, 0, sizeof *s);
+    s->o = *so;
+    if (!s->o.prog) {
+        s->o.prog = "imu_stream";
+    }
+    if (!name || !t || !f || !w) {
+        errmsg_set(err, errlen, "imu_stream_open_mem: NULL argument");
+        return -1;
+    }
+    s->nsrc = 1;
+    c->sensors = IMU_CSV_ACC | IMU_CSV_GYRO;
+    c->mem = 1;
+    c->mem_t = t;
+    c->mem_f = f;
+    c->mem_w = w;
+    c->mem_n = n;
+    snprintf(c->r.name, sizeof c->r.name, "%s", name);
+    return 0;
+}
+
+/* The next row of c's file, or of its arrays (imu_stream_open_mem). */
+static int src_next(imu_stream_src_t *c, imu_csv_row_t *row, char *err, size_t errlen)
+{
+    size_t i = (size_t)c->r.line, j;
+    if (!c->mem) {
+        return imu_csv_next(&c->r, row, err, errlen);
+    }
+    if (i == c->mem_n) {
+        return 0;
+    }
+    row->t = c->mem_t[i];
+    for (j = 0; j < 3; j++) {
+        row->f[j] = c->mem_f[3 * i + j];
+        row->w[j] = c->mem_w[3 * i + j];
+    }
+    c->r.line = (long)i + 1;
+    return 1;
+}
+
 static void warn(const imu_stream_t *s, const char *fmt, ...)
 {
     va_list ap;
@@ -125,7 +169,7 @@ static int src_load(imu_stream_t *s, imu_stream_src_t *c, char *err, size_t errl
     int rc, j;
     double *tmp;
     size_t i;
-    while ((rc = imu_csv_next(&c->r, &row, err, errlen)) == 1) {
+    while ((rc = src_next(c, &row, err, errlen)) == 1) {
         if (c->n > 0 && !(row.t > c->t[c->n - 1])) {
             const double *p = c->v + 6 * (c->n - 1);
             int same = row.t == c->t[c->n - 1];
@@ -195,9 +239,10 @@ static int src_load(imu_stream_t *s, imu_stream_src_t *c, char *err, size_t errl
                 c->gaps++;
                 if (g > s->gap_max) s->gap_max = g;
                 if (s->o.strict) {
-                    /* strict: no row was dropped, so row i is on line i + 2 */
+                    /* strict: no row was dropped, so row i is on line i + 2 (of the
+                     * arrays: row i + 1) */
                     errmsg_set(err, errlen, "%s:%zu: gap of %.3f s before this row "
-                               "(--strict)", c->r.name, i + 3, g);
+                               "(--strict)", c->r.name, c->mem ? i + 2 : i + 3, g);
                     return -1;
                 }
             }

@@ -87,6 +87,11 @@ typedef struct {
     size_t ci[2];      /* low-pass cache: indexes ... */
     double cv[2][6];   /* ... and their filtered values */
     int cn;
+    /* imu_stream_open_mem: the caller's arrays instead of a file (r then
+     * holds only the name and the row count, r.line) */
+    const double *mem_t, *mem_f, *mem_w;
+    size_t mem_n;
+    int mem;
 } imu_stream_src_t;
 
 typedef struct {
@@ -115,6 +120,16 @@ void imu_stream_opts_default(imu_stream_opts_t *o);
 int imu_stream_open(imu_stream_t *s, const char *acc, const char *gyro,
                     const imu_csv_opts_t *o, const imu_stream_opts_t *so,
                     char *err, size_t errlen);
+
+/* The same over samples in memory instead of a file (libsvcvv): n times
+ * t[] (s) with f[] (m/s^2) and w[] (rad/s), n x 3 row-major, head frame,
+ * all finite; name stands for the file in messages ("NAME:ROW: ...", ROW
+ * 1-based). The arrays are read at the first imu_stream_next() and must
+ * stay valid until then; the rows then go through exactly what a file's
+ * rows do (drops, gaps, gravity check, the grid). 0, or -1 with err. */
+int imu_stream_open_mem(imu_stream_t *s, const char *name, size_t n, const double *t,
+                        const double *f, const double *w, const imu_stream_opts_t *so,
+                        char *err, size_t errlen);
 
 /* With integer ns times in the (first) file: its first row's raw time in
  * ns, the stream's time 0, into *t0, returning 1 (after the first

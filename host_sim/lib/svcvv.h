@@ -92,6 +92,10 @@ const char *svcvv_error(const svcvv_t *s);
  *   vvp-border    interior | reflect101           (interior)
  *   vvp-kernel    sobel | scharr                  (sobel)
  *   vvp-bins      round | floor                   (round)
+ *   camera        auto | on | off                 (auto: on when camera input
+ *                                                  is given before the run
+ *                                                  starts; on: a camera whose
+ *                                                  frames start later)
  *   resample      auto | off                      (auto; batch only)
  *   strict        0 | 1                           (0; batch only)
  *   gravity-check on | off                        (on; batch only)

@@ -25,6 +25,7 @@
 #include "../ref/vvp_ref.h"
 #include "../io/camsrc.h"
 #include "../io/vsync.h"
+#include "../lib/simrow.h"
 
 #define EXIT_WRITE 1
 #define EXIT_USAGE CLI_EXIT_USAGE
@@ -83,6 +84,8 @@ static void usage(FILE *o)
         "                       (--engine double also selects the double VVP)\n"
         "  --out FILE|-         output CSV; '-' = standard output (then the\n"
         "                       summary goes to stderr)\n"
+        "  --out-format F       fixed6 (default: floats with 6 decimals) or exact\n"
+        "                       (%.17g: the doubles round-trip, as libsvcvv gives them)\n"
         "  --engine E           fixed (default: the firmware loop and fixed-point core)\n"
         "                       or double (the double-precision reference)\n"
         "  --gravity G          cf (default: quaternion complementary filter)\n"
@@ -135,6 +138,7 @@ typedef struct {
     long can_base;
     double video_t0;
     int decimate, border;
+    int out_exact;   /* --out-format exact: floats with %.17g */
     int no_camera_vv; /* APP_NOCAM_VV_* */
     engine_kind_t engine;
     engine_opts_t eo;
@@ -216,6 +220,14 @@ static int parse_args(int argc, char **argv, args_t *a)
             /* applied above */
         } else if (!strcmp(o, "--out")) {
             a->out = v;
+        } else if (!strcmp(o, "--out-format")) {
+            if (!strcmp(v, "fixed6")) {
+                a->out_exact = 0;
+            } else if (!strcmp(v, "exact")) {
+                a->out_exact = 1;
+            } else {
+                return usage_error("--out-format: '%s' is not fixed6 or exact", v);
+            }
         } else if (!strcmp(o, "--candump")) {
             a->candump = v;
         } else if (!strcmp(o, "--can")) {
@@ -496,15 +508,8 @@ static void video_close(video_t *w)
     w->frame = NULL;
 }
 
-/* One output row. */
-typedef struct {
-    double t, theta_vv, theta_g, msi[2], dv[2], g[3];
-    unsigned flags;
-    unsigned status; /* MSI_ST_* of this step (docs/can.md; CAN latches IMU_STALE, NO_TILT) */
-    double msdv;     /* m/s^1.5, ISO 2631-1 MSDV_z since start (docs/msdv.md) */
-    unsigned imu_flags; /* IMU_FLAG_* of the input sample (interpolated, held) */
-    int svcvv_na;       /* the SVC-VV MSI is not available (no live camera) */
-} row_t;
+/* One output row: host_sim/lib/simrow.h (libsvcvv builds its rows the same way). */
+typedef sim_row_t row_t;
 
 /* The simulation: the firmware loop on the Linux HAL (fixed engine), or the
  * double reference engine with the double VVP. */
@@ -517,7 +522,7 @@ typedef struct {
     engine_t e;
     video_t vid;
     long n;
-    double t_prev;
+    sim_dstate_t ds; /* the double engine's status state */
     const char *imu_name;
     int no_camera_vv; /* APP_NOCAM_VV_* (double engine; the loop has its own) */
 } sim_t;
@@ -531,6 +536,7 @@ static int sim_open(sim_t *m, const args_t *a)
     int piped = a->video && !strcmp(a->video, "-"); /* the video comes down a pipe */
     m->fixed = a->engine == ENGINE_FIXED;
     m->n = 0;
+    m->ds.n = 0;
     m->imu_name = a->imu ? a->imu : a->acc;
     m->no_camera_vv = a->no_camera_vv;
     if (m->fixed) {
@@ -613,7 +619,6 @@ static int sim_open(sim_t *m, const args_t *a)
 /* 1 row, 0 end, -1 error (message in err). */
 static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
 {
-    int i;
     if (m->fixed) {
         int rc;
         const app_t *a = &m->app;
@@ -633,24 +638,11 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
             }
             return -1;
         }
-        y->t = m->hal.last_t;
-        y->theta_vv = fxc_to(a->theta_vv, FX_DEG_FRAC);
-        y->theta_g = fxc_to(svc_theta_g(&a->out), FX_DEG_FRAC);
-        for (i = 0; i < 2; i++) {
-            y->msi[i] = fxc_to(a->out.msi[i], FX_PCT_FRAC);
-            y->dv[i] = fxc_to(a->out.dv_norm[i], FX_ACC_FRAC);
-        }
-        for (i = 0; i < 3; i++) {
-            y->g[i] = fxc_to(a->out.g[i], FX_ACC_FRAC);
-        }
-        y->flags = a->out.flags | ((unsigned)a->vvp_no_edges << 1);
-        y->status = a->status;
-        y->svcvv_na = a->svcvv_na;
-        y->msdv = ldexp((double)msdv_value(&a->msdv), -MSDV_VALUE_FRAC);
-        y->imu_flags = m->hal.last_flags;
+        sim_row_fixed(a, m->hal.last_t, m->hal.last_flags, y);
     } else {
         imu_stream_sample_t s;
         engine_out_t o;
+        sim_cam_t cam;
         int rc = imu_stream_next(&m->r, &s, err, n);
         if (rc <= 0) {
             return rc;
@@ -670,36 +662,12 @@ static int sim_next(sim_t *m, row_t *y, char *err, size_t n)
             return -1;
         }
         engine_step(&m->e, s.f, s.w, m->vid.theta, &o);
-        y->t = s.t;
-        y->theta_vv = m->vid.theta;
-        y->theta_g = o.theta_g;
-        for (i = 0; i < 2; i++) {
-            y->msi[i] = o.msi[i];
-            y->dv[i] = o.dv_norm[i];
-        }
-        for (i = 0; i < 3; i++) {
-            y->g[i] = o.g[i];
-        }
-        y->flags = o.flags | (m->vid.flags << 1);
-        y->msdv = o.msdv;
-        y->imu_flags = s.flags;
-        /* the firmware loop's status rules (firmware/app.c), for the
-         * double engine */
-        y->status = 0;
-        if (m->n < 1000) y->status |= MSI_ST_INIT;
-        if (m->n > 0 && s.t - m->t_prev > 0.050) y->status |= MSI_ST_IMU_STALE;
-        if (!m->vid.on) {
-            y->status |= MSI_ST_CAM_NONE;
-        } else if (m->vid.used == 0 || s.t - m->vid.c.last_t > 0.200) {
-            y->status |= MSI_ST_CAM_STALE;
-        }
-        if (m->vid.flags) y->status |= MSI_ST_CAM_NO_EDGES;
-        if (o.flags & SVC_FLAG_NO_TILT) y->status |= MSI_ST_NO_TILT;
-        /* and its SVC-VV availability rule (app.c, svcvv_na) */
-        y->svcvv_na = m->no_camera_vv == APP_NOCAM_VV_NA &&
-                      (!m->vid.on || m->vid.used == 0 ||
-                       llround(s.t * 1e6) - llround(m->vid.c.last_t * 1e6) > APP_CAM_VV_US);
-        m->t_prev = s.t;
+        cam.on = m->vid.on;
+        cam.used = m->vid.used;
+        cam.last_t = m->vid.c.last_t;
+        cam.theta = m->vid.theta;
+        cam.no_edges = m->vid.flags;
+        sim_row_double(&m->ds, &o, s.t, s.flags, &cam, m->no_camera_vv, y);
     }
     m->n++;
     return 1;
@@ -823,7 +791,7 @@ static int open_outputs(const args_t *a, outfile_t *out, outfile_t *dump)
 /* Step the simulation to the end of the recording, one CSV row per sample
  * (when out is open), and collect the summary's figures: 0 at the end, -1
  * on an input error (message in err). */
-static int run(outfile_t *out, run_t *s, char *err, size_t errlen)
+static int run(outfile_t *out, run_t *s, int exact, char *err, size_t errlen)
 {
     row_t y;
     int rc, j;
@@ -853,11 +821,17 @@ static int run(outfile_t *out, run_t *s, char *err, size_t errlen)
              * and numpy.genfromtxt read as missing (docs/interfaces.md) */
             char vv[32] = "";
             if (!y.svcvv_na) {
-                snprintf(vv, sizeof vv, "%.6f", y.msi[1]);
+                snprintf(vv, sizeof vv, exact ? "%.17g" : "%.6f", y.msi[1]);
             }
-            fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f,%u\n",
-                    y.t, y.theta_vv, y.theta_g, y.msi[0], vv, y.dv[0], y.dv[1],
-                    y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv, y.imu_flags);
+            if (exact) { /* round-trip exact: libsvcvv's doubles, bit for bit */
+                fprintf(out->fp, "%.17g,%.17g,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%u,%u,"
+                        "%.17g,%u\n", y.t, y.theta_vv, y.theta_g, y.msi[0], vv, y.dv[0], y.dv[1],
+                        y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv, y.imu_flags);
+            } else {
+                fprintf(out->fp, "%.6f,%.6f,%.6f,%.6f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%.6f,%u\n",
+                        y.t, y.theta_vv, y.theta_g, y.msi[0], vv, y.dv[0], y.dv[1],
+                        y.g[0], y.g[1], y.g[2], y.flags, y.status, y.msdv, y.imu_flags);
+            }
         }
         s->n++;
     }
@@ -1004,7 +978,7 @@ int main(int argc, char **argv)
         sim_close(&sim);
         return EXIT_WRITE;
     }
-    if ((rc = run(&out, &s, err, sizeof err)) != 0 || s.n == 0) {
+    if ((rc = run(&out, &s, a.out_exact, err, sizeof err)) != 0 || s.n == 0) {
         if (rc != 0) {
             fprintf(stderr, "msisim: %s\n", err);
         } else {
