@@ -144,29 +144,6 @@ $(foreach t,$(TOOL_NAMES),$(eval $(call BIN,asan,build/asan/host/$(t),host_sim/t
 TOOLS      := $(addprefix build/host/,$(TOOL_NAMES))
 ASAN_TOOLS := $(addprefix build/asan/host/,$(TOOL_NAMES))
 
-# ---- Octave/MATLAB MEX over libsvcvv (octave/, docs/octave.md) -----------
-# make octave: build/host/octave/svcvv_run.mex and svcvv_vvp.mex, with the
-# .m helpers beside them (one addpath). Each links build/host/libsvcvv.so
-# with the run path $ORIGIN/.. (the library one directory up, wherever the
-# build tree is), so the MEX runs exactly the library that Python and
-# msisim's parity tests use, and an ASan or newer libsvcvv.so is swapped in
-# without relinking; the C is plain mex.h (MATLAB: docs/octave.md).
-MKOCTFILE ?= mkoctfile
-OCT_DIR   := build/host/octave
-OCT_MEX   := $(OCT_DIR)/svcvv_run.mex $(OCT_DIR)/svcvv_vvp.mex
-OCT_M     := $(patsubst octave/%,$(OCT_DIR)/%,$(wildcard octave/*.m))
-OCT_CFLAGS := $(CSTD) $(WARN) -O2 -g
-$(OCT_DIR)/%.mex: octave/%.c octave/svcvv_mexutil.c octave/svcvv_mexutil.h host_sim/lib/svcvv.h \
-                  build/host/libsvcvv.so
-	@mkdir -p $(@D)
-	CFLAGS='$(OCT_CFLAGS)' $(MKOCTFILE) --mex -Ihost_sim/lib -o $@ $< octave/svcvv_mexutil.c \
-	    -Lbuild/host -lsvcvv '-Wl,-rpath,$$ORIGIN/..'
-$(OCT_DIR)/%.m: octave/%.m
-	@mkdir -p $(@D)
-	cp $< $@
-.PHONY: octave
-octave: $(OCT_MEX) $(OCT_M)
-
 # ---- tests ---------------------------------------------------------------
 UNIT_SRC  := $(wildcard tests/test_*.c)
 BOARD_SRC := $(wildcard tests/board/test_*.c)
@@ -196,6 +173,29 @@ $(foreach f,host asan,$(eval $(call SHLIB,$(f))))
 .PHONY: lib lib-asan
 lib: build/host/libsvcvv.so
 lib-asan: build/asan/libsvcvv.so
+# The Octave/MATLAB MEX over it (octave/, docs/octave.md).
+# make octave: build/host/octave/svcvv_run.mex and svcvv_vvp.mex, with the
+# .m helpers beside them (one addpath). Each links build/host/libsvcvv.so
+# with the run path $ORIGIN/.. (the library one directory up, wherever the
+# build tree is), so the MEX runs exactly the library that Python and
+# msisim's parity tests use, and an ASan or newer libsvcvv.so is swapped in
+# without relinking; the C is plain mex.h (MATLAB: docs/octave.md).
+# (mkoctfile hands its link line to a shell: hence \$ORIGIN)
+MKOCTFILE ?= mkoctfile
+OCT_DIR   := build/host/octave
+OCT_MEX   := $(OCT_DIR)/svcvv_run.mex $(OCT_DIR)/svcvv_vvp.mex
+OCT_M     := $(patsubst octave/%,$(OCT_DIR)/%,$(wildcard octave/*.m))
+OCT_CFLAGS := $(CSTD) $(WARN) -O2 -g
+$(OCT_DIR)/%.mex: octave/%.c octave/svcvv_mexutil.c octave/svcvv_mexutil.h host_sim/lib/svcvv.h \
+                  build/host/libsvcvv.so
+	@mkdir -p $(@D)
+	CFLAGS='$(OCT_CFLAGS)' $(MKOCTFILE) --mex -Ihost_sim/lib -o $@ $< octave/svcvv_mexutil.c \
+	    -Lbuild/host -lsvcvv '-Wl,-rpath,\$$ORIGIN/..'
+$(OCT_DIR)/%.m: octave/%.m
+	@mkdir -p $(@D)
+	cp $< $@
+.PHONY: octave
+octave: $(OCT_MEX) $(OCT_M)
 # the test driver of tests/test_svcvv.sh, linked against the shared library
 # itself (its exported API), the readers from the static archive
 build/host/tests/svcvv_drive: build/host/obj/tests/svcvv_drive.o build/host/libsvcvv.so \

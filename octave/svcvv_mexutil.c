@@ -132,14 +132,14 @@ static const char *option_of(const char *field, const char *const *allowed)
 }
 
 void smx_options(smx_ctx_t *c, const mxArray *opts, const char *const *allowed,
-                 const char *const *skip, const char *who)
+                 const char *const *skip)
 {
     int nf, i;
     if (opts == NULL || mxIsEmpty(opts)) {
         return;
     }
     if (!mxIsStruct(opts) || mxGetNumberOfElements(opts) != 1) {
-        smx_fail(c, "svcvv:badOptions", "%s: opts must be a scalar struct (got a %s)", who,
+        smx_fail(c, "svcvv:badOptions", "opts must be a scalar struct (got %s)",
                  mxGetClassName(opts));
     }
     nf = mxGetNumberOfFields(opts);
@@ -155,12 +155,12 @@ void smx_options(smx_ctx_t *c, const mxArray *opts, const char *const *allowed,
         if (name == NULL) {
             char names[512];
             list_names(allowed, skip, names, sizeof names);
-            smx_fail(c, "svcvv:unknownOption", "%s: unknown option '%s' (options: %s)", who,
-                     field, names);
+            smx_fail(c, "svcvv:unknownOption", "unknown option '%s' (options: %s)", field,
+                     names);
         }
         if (v != NULL && mxIsChar(v) && mxGetM(v) <= 1) {
             if (mxGetString(v, val, sizeof val) != 0) {
-                smx_fail(c, "svcvv:badOptionValue", "%s: opts.%s: the string is too long", who,
+                smx_fail(c, "svcvv:badOptionValue", "opts.%s: the string is too long",
                          field);
             }
         } else if (v != NULL && mxIsLogical(v) && mxGetNumberOfElements(v) == 1) {
@@ -174,17 +174,17 @@ void smx_options(smx_ctx_t *c, const mxArray *opts, const char *const *allowed,
                    mxGetNumberOfElements(v) == 1) {
             double d = mxGetScalar(v);
             if (!isfinite(d)) {
-                smx_fail(c, "svcvv:badOptionValue", "%s: opts.%s: not a finite number", who,
+                smx_fail(c, "svcvv:badOptionValue", "opts.%s: not a finite number",
                          field);
             }
             snprintf(val, sizeof val, "%.17g", d);
         } else {
             smx_fail(c, "svcvv:badOptionValue",
-                     "%s: opts.%s must be a string or a real scalar (got a %s)", who, field,
+                     "opts.%s must be a string or a real scalar (got %s)", field,
                      v != NULL ? mxGetClassName(v) : "nothing");
         }
         if (svcvv_set(c->run, name, val) != 0) {
-            smx_fail(c, "svcvv:badOptionValue", "%s: opts.%s = '%s': %s", who, field, val,
+            smx_fail(c, "svcvv:badOptionValue", "opts.%s = '%s': %s", field, val,
                      svcvv_error(c->run));
         }
     }
@@ -200,7 +200,7 @@ unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int 
     unsigned char *dst;
 
     if (!mxIsUint8(a) || mxIsComplex(a)) {
-        smx_fail(c, "svcvv:badFrame", "%s must be uint8 (h x w or h x w x n), got a %s%s", what,
+        smx_fail(c, "svcvv:badFrame", "%s must be uint8 (h x w or h x w x n), got %s%s", what,
                  mxIsComplex(a) ? "complex " : "", mxGetClassName(a));
     }
     nd = mxGetNumberOfDimensions(a);
@@ -242,7 +242,7 @@ const double *smx_vector(smx_ctx_t *c, const mxArray *a, const char *what, size_
                          int allow_empty)
 {
     if (!mxIsDouble(a) || mxIsComplex(a) || mxIsSparse(a)) {
-        smx_fail(c, "svcvv:badClass", "%s must be a real double vector, got a %s%s%s", what,
+        smx_fail(c, "svcvv:badClass", "%s must be a real double vector, got %s%s%s", what,
                  mxIsComplex(a) ? "complex " : "", mxIsSparse(a) ? "sparse " : "",
                  mxGetClassName(a));
     }

@@ -7,7 +7,9 @@
  * an Octave MEX (mkoctfile --mex) and a MATLAB MEX (mex): docs/octave.md.
  *
  * mexErrMsgIdAndTxt does not return (it longjmps back to the interpreter),
- * so nothing after it runs: smx_fail() frees first, then raises.
+ * so nothing after it runs: smx_fail() frees first, then raises. Messages
+ * do not name the function: Octave puts "svcvv_run: " before them, MATLAB
+ * "Error using svcvv_run" above them.
  */
 #ifndef SVCVV_MEXUTIL_H
 #define SVCVV_MEXUTIL_H
@@ -50,12 +52,12 @@ void smx_new_run(smx_ctx_t *c);
  * the same double) or a logical scalar ("1"/"0"; gravity_check: "on"/"off").
  * ALLOWED (NULL: every option of svcvv_option()) limits the option names;
  * SKIP lists field names the caller reads itself (NULL-terminated, or
- * NULL). WHO names the function in messages. Raises svcvv:badOptions (not
+ * NULL). Raises svcvv:badOptions (not
  * a scalar struct), svcvv:unknownOption, svcvv:badOptionValue (not a string
  * or scalar, or the library refused it: its message).
  */
 void smx_options(smx_ctx_t *c, const mxArray *opts, const char *const *allowed,
-                 const char *const *skip, const char *who);
+                 const char *const *skip);
 
 /* opts.NAME or NULL (opts NULL or [] : NULL). */
 const mxArray *smx_field(const mxArray *opts, const char *name);

@@ -45,12 +45,12 @@ static double *rows3(smx_ctx_t *c, const mxArray *a, const char *what, size_t n)
     double *out;
     size_t i, j;
     if (!mxIsDouble(a) || mxIsComplex(a) || mxIsSparse(a)) {
-        smx_fail(c, "svcvv:badClass", "svcvv_run: %s must be a real double n x 3 matrix, got a %s%s%s",
+        smx_fail(c, "svcvv:badClass", "%s must be a real double n x 3 matrix, got %s%s%s",
                  what, mxIsComplex(a) ? "complex " : "", mxIsSparse(a) ? "sparse " : "",
                  mxGetClassName(a));
     }
     if (mxGetNumberOfDimensions(a) != 2 || (size_t)mxGetM(a) != n || mxGetN(a) != 3) {
-        smx_fail(c, "svcvv:badShape", "svcvv_run: %s must be %zu x 3 (one row per time in t), got %zu x %zu%s",
+        smx_fail(c, "svcvv:badShape", "%s must be %zu x 3 (one row per time in t), got %zu x %zu%s",
                  what, n, (size_t)mxGetM(a), (size_t)mxGetN(a),
                  mxGetNumberOfDimensions(a) != 2 ? " x ..." : "");
     }
@@ -70,41 +70,41 @@ static void camera(smx_ctx_t *c, const mxArray *opts)
     const mxArray *tv = smx_field(opts, "theta_vv"), *tt = smx_field(opts, "theta_vv_t");
 
     if ((fr != NULL) != (ft != NULL)) {
-        smx_fail(c, "svcvv:badOptions", "svcvv_run: opts.frames and opts.frame_times go together");
+        smx_fail(c, "svcvv:badOptions", "opts.frames and opts.frame_times go together");
     }
     if ((tv != NULL) != (tt != NULL)) {
-        smx_fail(c, "svcvv:badOptions", "svcvv_run: opts.theta_vv and opts.theta_vv_t go together");
+        smx_fail(c, "svcvv:badOptions", "opts.theta_vv and opts.theta_vv_t go together");
     }
     if (fr != NULL && tv != NULL) {
         smx_fail(c, "svcvv:badOptions",
-                 "svcvv_run: give opts.frames or opts.theta_vv, not both (a run takes frames or "
+                 "give opts.frames or opts.theta_vv, not both (a run takes frames or "
                  "visual verticals)");
     }
     if (fr != NULL) {
         int w, h;
         size_t n, nt;
-        const unsigned char *luma = smx_frames(c, fr, "svcvv_run: opts.frames", &w, &h, &n);
-        const double *t = smx_vector(c, ft, "svcvv_run: opts.frame_times", &nt, 0);
+        const unsigned char *luma = smx_frames(c, fr, "opts.frames", &w, &h, &n);
+        const double *t = smx_vector(c, ft, "opts.frame_times", &nt, 0);
         if (nt != n) {
             smx_fail(c, "svcvv:badShape",
-                     "svcvv_run: opts.frame_times has %zu times for %zu frames", nt, n);
+                     "opts.frame_times has %zu times for %zu frames", nt, n);
         }
         /* not copied by the library: luma is ours until smx_free, after
          * svcvv_run */
         if (svcvv_frames(c->run, n, t, luma, w, h) != 0) {
-            smx_fail(c, "svcvv:frames", "svcvv_run: opts.frames: %s", svcvv_error(c->run));
+            smx_fail(c, "svcvv:frames", "opts.frames: %s", svcvv_error(c->run));
         }
     }
     if (tv != NULL) {
         size_t n, nt;
-        const double *th = smx_vector(c, tv, "svcvv_run: opts.theta_vv", &n, 0);
-        const double *t = smx_vector(c, tt, "svcvv_run: opts.theta_vv_t", &nt, 0);
+        const double *th = smx_vector(c, tv, "opts.theta_vv", &n, 0);
+        const double *t = smx_vector(c, tt, "opts.theta_vv_t", &nt, 0);
         if (nt != n) {
-            smx_fail(c, "svcvv:badShape", "svcvv_run: opts.theta_vv_t has %zu times for %zu values",
+            smx_fail(c, "svcvv:badShape", "opts.theta_vv_t has %zu times for %zu values",
                      nt, n);
         }
         if (svcvv_theta_vv(c->run, n, t, th) != 0) {
-            smx_fail(c, "svcvv:thetaVV", "svcvv_run: opts.theta_vv: %s", svcvv_error(c->run));
+            smx_fail(c, "svcvv:thetaVV", "opts.theta_vv: %s", svcvv_error(c->run));
         }
     }
 }
@@ -124,18 +124,18 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     if (nrhs < 3 || nrhs > 4 || nlhs > 1) {
         mexErrMsgIdAndTxt("svcvv:nargin", "usage: out = svcvv_run(t, acc, gyro[, opts])");
     }
-    t = smx_vector(&c, prhs[0], "svcvv_run: t", &n, 0);
+    t = smx_vector(&c, prhs[0], "t", &n, 0);
     f = rows3(&c, prhs[1], "acc", n);
     w = rows3(&c, prhs[2], "gyro", n);
 
     smx_new_run(&c);
-    smx_options(&c, opts, NULL, camera_fields, "svcvv_run");
+    smx_options(&c, opts, NULL, camera_fields);
     if (svcvv_imu(c.run, n, t, f, w) != 0) {
-        smx_fail(&c, "svcvv:imu", "svcvv_run: %s", svcvv_error(c.run));
+        smx_fail(&c, "svcvv:imu", "%s", svcvv_error(c.run));
     }
     camera(&c, opts);
     if (svcvv_run(c.run) != 0) {
-        smx_fail(&c, "svcvv:run", "svcvv_run: %s", svcvv_error(c.run));
+        smx_fail(&c, "svcvv:run", "%s", svcvv_error(c.run));
     }
 
     nrows = svcvv_nrows(c.run);

@@ -44,9 +44,9 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     if (nrhs < 1 || nrhs > 2 || nlhs > 1) {
         mexErrMsgIdAndTxt("svcvv:nargin", "usage: r = svcvv_vvp(frames[, opts])");
     }
-    luma = smx_frames(&c, prhs[0], "svcvv_vvp: frames", &w, &h, &n);
+    luma = smx_frames(&c, prhs[0], "frames", &w, &h, &n);
     smx_new_run(&c);
-    smx_options(&c, nrhs == 2 ? prhs[1] : NULL, vvp_options, NULL, "svcvv_vvp");
+    smx_options(&c, nrhs == 2 ? prhs[1] : NULL, vvp_options, NULL);
 
     /* every frame first, into our buffer: the outputs are created only
      * once nothing can fail any more */
@@ -54,7 +54,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     plane = (size_t)w * (size_t)h;
     for (k = 0; k < n; k++) {
         if (svcvv_vvp(c.run, luma + k * plane, w, h, (size_t)w, res + k * SVCVV_VVP_NOUT) != 0) {
-            smx_fail(&c, "svcvv:vvp", "svcvv_vvp: frame %zu: %s", k + 1, svcvv_error(c.run));
+            smx_fail(&c, "svcvv:vvp", "frame %zu: %s", k + 1, svcvv_error(c.run));
         }
     }
     theta = mxCreateDoubleMatrix(n, 1, mxREAL);

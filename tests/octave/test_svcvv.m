@@ -48,9 +48,13 @@ function compare (out, path, tol, what)
     d = max ([0; abs(g(k) - r(k))]);
     worst = max (worst, d);
     if (tol == 0)
-      i = find (~same, 1);
-      check (isempty (i), sprintf ('%s: %s differs first at row %d: %.17g, msisim %.17g (%d rows differ)', ...
-                                   what, names{j}, i, g(k)(max ([i 1])), r(k)(max ([i 1])), sum (~same)));
+      gk = g(k); rk = r(k); i = find (~same, 1);
+      if (isempty (i))
+        check (true, '');
+      else
+        check (false, sprintf ('%s: %s differs first at row %d: %.17g, msisim %.17g (%d rows differ)', ...
+                               what, names{j}, i, gk(i), rk(i), sum (~same)));
+      end
     else
       check (d <= tol, sprintf ('%s: %s: max |diff| %g > %g', what, names{j}, d, tol));
     end
@@ -122,7 +126,8 @@ rx = svcvv_run (rt, racc, rgyro, cam);
 compare (rx, fullfile (dir, 'ride_fixed.csv'), 0, 'ride with video, fixed');
 check (any (~isnan (rx.msi_svcvv)), 'ride with video: msi_svcvv available');
 cam.engine = 'double';
-compare (svcvv_run (rt, racc, rgyro, cam), fullfile (dir, 'ride_double.csv'), 1e-12, 'ride with video, double');
+rd = svcvv_run (rt, racc, rgyro, cam);
+compare (rd, fullfile (dir, 'ride_double.csv'), 1e-12, 'ride with video, double');
 cam = struct ('frames', frames, 'frame_times', ftimes, 'decimate', 1, 'vvp_border', 'reflect101');
 ro = svcvv_run (rt, racc, rgyro, cam);
 compare (ro, fullfile (dir, 'ride_opts.csv'), 0, 'ride, decimate 1 reflect101');
@@ -140,27 +145,27 @@ check (isequal (v.theta(has), rx.theta_vv(krow)), sprintf ('svcvv_vvp theta = th
 check (all (abs (sum (v.weights, 2) - 1) < 1e-9), 'svcvv_vvp: weights sum to 1');
 printf ('  svcvv_vvp: %d frames, theta %.2f .. %.2f deg, no edges %d, = run theta_vv at %d frames\n', ...
         n, min (v.theta), max (v.theta), sum (v.no_edges), numel (krow));
-% orientation: a frame mirrored left-right mirrors the raw vertical
-% (180 - theta); the whole video with a few frames at a time and one frame
-% alone (a 2-D array) give the same first frame
-m = svcvv_vvp (frames(:, end:-1:1, 1:30));
-check (max (abs (m.theta_raw - (180 - v.theta_raw(1:30)))) <= 1.0, ...
-       sprintf ('mirrored frames: theta_raw = 180 - theta_raw within 1 deg (max %g)', ...
-                max (abs (m.theta_raw - (180 - v.theta_raw(1:30))))));
+% orientation: frames mirrored left-right (columns reversed) give the
+% mirrored raw vertical, 180 - theta_raw (measured: exactly)
+m = svcvv_vvp (frames(:, end:-1:1, 1:60));
+d = max (abs (m.theta_raw - (180 - v.theta_raw(1:60))));
+check (d < 1e-6, sprintf ('mirrored frames: theta_raw = 180 - theta_raw (max |diff| %g)', d));
+printf ('  mirrored frames: theta_raw = 180 - theta_raw within %g deg\n', d);
+% one frame alone (a 2-D array) is the first of the stack
 one = svcvv_vvp (frames(:, :, 1));
 check (isequal (one.theta_raw, v.theta_raw(1)) && isequal (one.bins, v.bins(1, :)), 'svcvv_vvp: one 2-D frame = first of the stack');
+% the double engine's predictor: the double run's theta_vv
+vd = svcvv_vvp (frames, struct ('engine', 'double'));
+check (isequal (vd.theta(has), rd.theta_vv(krow)), 'svcvv_vvp engine double = the double run''s theta_vv');
 % its options: decimate 1 and reflect101 give that run's theta_vv
 vo = svcvv_vvp (frames, struct ('decimate', 1, 'vvp_border', 'reflect101'));
 check (isequal (vo.theta(has), ro.theta_vv(krow)) && ~isequal (vo.theta, v.theta), ...
        'svcvv_vvp decimate 1 reflect101 = that run''s theta_vv, not the default''s');
 
 % ---- theta_vv measured elsewhere: the predictor's own output at the frame
-% times gives the frames' run
+% times gives the frames' run, every column (the same bits)
 tv = svcvv_run (rt, racc, rgyro, struct ('theta_vv', v.theta, 'theta_vv_t', ftimes));
-check (max (abs (tv.msi_svcvv(~isnan (rx.msi_svcvv)) - rx.msi_svcvv(~isnan (rx.msi_svcvv)))) < 1e-3, ...
-       sprintf ('theta_vv input ~ frames run: max |dMSI| %g', ...
-                max (abs (tv.msi_svcvv(~isnan (rx.msi_svcvv)) - rx.msi_svcvv(~isnan (rx.msi_svcvv))))));
-check (isequal (tv.msi_svc, rx.msi_svc), 'theta_vv input: msi_svc unchanged');
+check (isequaln (tv, rx), 'opts.theta_vv = svcvv_vvp''s theta at the frame times: the frames'' run, every column');
 
 % ---- the lab's vertical test (In1): samples t_k = 0.01 k,
 % f = (0, 9.81 + 9.81 sqrt(2) 0.234 sin(2 pi 0.2 t_k), 0), w = 0,
