@@ -6,7 +6,8 @@
 # (the Y4M read in Octave), fixed engine bit-identical and double within
 # 1e-12; svcvv_vvp gives the run's theta_vv; the lab's vertical test (In1)
 # within issue 2's tolerances; every bad input raises its error id and the
-# next run is identical (tests/octave/test_svcvv.m, bad_inputs.m). Then
+# next run is identical (tests/octave/test_svcvv.m, bad_inputs.m); the
+# examples of docs/octave.md (octave/examples/) run as written. Then
 # valgrind on an octave-cli run of every path (tests/octave/leak_svcvv.m):
 # no memcheck error and no definite/indirect/possible leak whose stack
 # holds the MEX or the library (svcvv, smx_, mexFunction); Octave's own
@@ -62,6 +63,19 @@ grep -v '^octave-checks:' "$tmp/oct.log"
 octave_counts "$tmp/oct.log"
 [ "$rc" = 0 ] && ok || bad "octave-cli test_svcvv.m: exit $rc"
 echo "  octave-cli test_svcvv.m: $(( $(date +%s) - t0 )) s"
+
+# ---- the examples of docs/octave.md run as written (from the top directory)
+ex() { # NAME PATTERN -- args...: octave/examples/NAME.m exits 0 and prints PATTERN
+    local name=$1 pat=$2; shift 3
+    if "${OCT[@]}" octave/examples/$name.m "$@" >"$tmp/ex_$name.log" 2>&1 && grep -qE -- "$pat" "$tmp/ex_$name.log"; then ok
+    else bad "example $name.m: $(tail -n 5 "$tmp/ex_$name.log")"; fi
+}
+ex fusion_ride 'theta_g 3[0-9]\.[0-9] \.\. 15[0-9]\.[0-9] deg' --
+ex cf_sweep 'cf_gain 0\.100: theta_g - tilt' --
+ex vertical_test 'double MSI_SVC at 7200 s: 70\.98927' --
+mkdir -p "$tmp/ex" && cp "$tmp/ride.csv" "$tmp/ride.y4m" "$tmp/ex/"
+ex ride_msi 'ride.csv: 3000 steps' -- "$tmp/ex/ride.csv" cf_gain=0.02
+[ "$(wc -l <"$tmp/ex/ride_msi.csv")" = 3001 ] && ok || bad "ride_msi.m: $(wc -l <"$tmp/ex/ride_msi.csv") lines, want 3001"
 
 # ---- valgrind on octave-cli: a 6 s ride, every path once
 if ! command -v valgrind >/dev/null; then
