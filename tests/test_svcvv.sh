@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# libsvcvv against msisim (issue 14; docs/interfaces.md section 7): the
+# shared library, driven through its exported C API by tests/svcvv_drive.c,
+# gives every output column of `msisim --out --out-format exact` byte for
+# byte, on the third-party x-io Fusion recording (99.8 Hz with jitter: the
+# resampler's path) and on a ridegen ride with video, with each engine and
+# with each model and VVP option; streaming steps equal msisim's
+# --resample off; copied frames equal frames kept in place.
+set -u
+cd "$(dirname "$0")/.."
+. tests/lib.sh
+B=${TOOLS:-build/host}
+M=$B/msisim; D=$B/tests/svcvv_drive
+
+same() { # NAME, then the msisim arguments, --, then the driver's
+    local name=$1; shift
+    local m=() d=()
+    while [ "$1" != -- ]; do m+=("$1"); shift; done; shift
+    d=("$@")
+    if ! $M "${m[@]}" --out "$tmp/m.csv" --out-format exact >/dev/null 2>"$tmp/merr"; then
+        bad "$name: msisim failed: $(head -c 300 "$tmp/merr")"; return
+    fi
+    if ! $D "${d[@]}" >"$tmp/l.csv" 2>"$tmp/lerr"; then
+        bad "$name: svcvv_drive failed: $(head -c 300 "$tmp/lerr")"; return
+    fi
+    if cmp -s "$tmp/m.csv" "$tmp/l.csv"; then
+        ok
+    else
+        bad "$name: differs from msisim: $(diff "$tmp/m.csv" "$tmp/l.csv" | head -3)"
+    fi
+}
+
+F=tests/data/fusion_sensor_data_slice.csv
+FO=(--imu-col 't=Time (s)' --imu-col 'ax=Accelerometer X (g)' --imu-col 'ay=Accelerometer Y (g)'
+    --imu-col 'az=Accelerometer Z (g)' --imu-col 'wx=Gyroscope X (deg/s)'
+    --imu-col 'wy=Gyroscope Y (deg/s)' --imu-col 'wz=Gyroscope Z (deg/s)'
+    --acc-unit g --gyro-unit dps --axis-remap x=x,y=z,z=-y)
+FD=(); for ((i = 0; i < ${#FO[@]}; i += 2)); do FD+=(--imu-opt "${FO[i]#--}=${FO[i+1]}"); done
+for e in fixed double; do
+    same "fusion $e" --imu $F "${FO[@]}" --engine $e -- "${FD[@]}" $F engine=$e
+    same "fusion $e upright" --imu $F "${FO[@]}" --engine $e --no-camera-vv upright -- \
+        "${FD[@]}" $F engine=$e no-camera-vv=upright
+    same "fusion $e streaming" --imu $F "${FO[@]}" --engine $e --resample off -- \
+        --step "${FD[@]}" $F engine=$e
+done
+[ "$(wc -l <"$tmp/l.csv")" = 6001 ] && ok || bad "fusion streaming: $(wc -l <"$tmp/l.csv") lines"
+
+$B/ridegen --condition LAD --minutes 0.3 --seed 3 --width 160 --height 64 --imu "$tmp/r.csv" \
+    --video "$tmp/r.y4m" >/dev/null 2>&1 && ok || bad ridegen
+R=(--imu "$tmp/r.csv" --video "$tmp/r.y4m")
+for e in fixed double; do
+    same "ride $e" "${R[@]}" --engine $e -- "$tmp/r.csv" "$tmp/r.y4m" engine=$e
+    same "ride $e copied frames" "${R[@]}" --engine $e -- --copy "$tmp/r.csv" "$tmp/r.y4m" engine=$e
+    same "ride $e streaming" "${R[@]}" --engine $e --resample off -- --step "$tmp/r.csv" "$tmp/r.y4m" engine=$e
+    same "ride $e decimate 1 reflect101" "${R[@]}" --engine $e --decimate 1 --vvp-border reflect101 -- \
+        "$tmp/r.csv" "$tmp/r.y4m" engine=$e decimate=1 vvp-border=reflect101
+    same "ride $e model options" "${R[@]}" --engine $e --hill-n 1 --cf-gain 0.05 --vv-scale projected -- \
+        "$tmp/r.csv" "$tmp/r.y4m" engine=$e hill-n=1 cf-gain=0.05 vv-scale=projected
+    same "ride $e gyro-only" "${R[@]}" --engine $e --gravity gyro-only -- \
+        "$tmp/r.csv" "$tmp/r.y4m" engine=$e gravity=gyro-only
+done
+# the ride has a camera, so SVC-VV is available after the first frame: the
+# comparison above covered numbers, not only empty fields
+awk -F, 'NR > 2 && $5 != "" {n++} END {exit !(n > 1000)}' "$tmp/l.csv" && ok || bad "ride: SVC-VV values missing"
+
+# the library exports its API and nothing else
+nm -D --defined-only $B/libsvcvv.so | awk '$2 == "T" && $3 !~ /^svcvv_/ {print; bad=1} END {exit bad}' \
+    && ok || bad "libsvcvv.so exports symbols outside svcvv_*"
+finish test_svcvv
