@@ -189,7 +189,7 @@ OCT_CFLAGS := $(CSTD) $(WARN) -O2 -g
 $(OCT_DIR)/%.mex: octave/%.c octave/svcvv_mexutil.c octave/svcvv_mexutil.h host_sim/lib/svcvv.h \
                   build/host/libsvcvv.so
 	@mkdir -p $(@D)
-	CFLAGS='$(OCT_CFLAGS)' $(MKOCTFILE) --mex -Ihost_sim/lib -o $@ $< octave/svcvv_mexutil.c \
+	CFLAGS='$(OCT_CFLAGS)' $(MKOCTFILE) --mex -o $@ $< octave/svcvv_mexutil.c \
 	    -Lbuild/host -lsvcvv '-Wl,-rpath,\$$ORIGIN/..'
 $(OCT_DIR)/%.m: octave/%.m
 	@mkdir -p $(@D)

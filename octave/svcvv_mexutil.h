@@ -16,8 +16,8 @@
 
 #include <stddef.h>
 
-#include "mex.h"
-#include "svcvv.h"
+#include <mex.h>
+#include "../host_sim/lib/svcvv.h"
 
 /* What a call owns: the run and up to SMX_NBUF malloc'd buffers. */
 #define SMX_NBUF 6

@@ -18,6 +18,8 @@ headers) and must point at a layer the including layer may use:
   host_sim/sim/      sim, ref, io, model
   host_sim/lib/      lib, ref, io, model, hal, firmware headers (libsvcvv:
                      the firmware loop on a port of its own over memory)
+  octave/            octave, host_sim/lib/svcvv.h (the MEX: the library's
+                     public header only)
   host_sim/tools/, host_sim/bench/   anything but tests/
   tests/             anything
 
@@ -40,6 +42,7 @@ ALLOWED = {
     'ref': {'ref', 'io', 'model'},
     'sim': {'sim', 'ref', 'io', 'model'},
     'lib': {'lib', 'ref', 'io', 'model', 'hal', 'firmware'},
+    'octave': {'octave', 'lib'},
     'tools': None,  # anything but tests
     'tests': None,  # anything
 }
@@ -58,6 +61,8 @@ def layer(path):
     if top == 'host_sim' and len(parts) > 2:
         return {'io': 'io', 'ref': 'ref', 'sim': 'sim', 'stats': 'stats', 'replay': 'replay',
                 'lib': 'lib', 'tools': 'tools', 'bench': 'tools'}.get(parts[1])
+    if top == 'octave':
+        return 'octave'
     if top == 'tests':
         return 'tests'
     return None
@@ -81,6 +86,8 @@ def check(src, target):
         return 'includes another port (%s)' % lt[5:]
     if lt not in allowed:
         return '%s may not include %s (%s)' % (ls, lt, target)
+    if ls == 'octave' and lt == 'lib' and target != 'host_sim/lib/svcvv.h':
+        return 'the MEX may use only host_sim/lib/svcvv.h, the library\'s API'
     if (ls.startswith('port:') or ls == 'replay') and lt == 'firmware' and not target.endswith('.h'):
         return 'a port may use only firmware/ headers'
     return None
@@ -119,7 +126,11 @@ def main():
                  ('host_sim/stats/stats.c', 'model/fx.h', False),
                  ('host_sim/tools/msisim.c', 'tests/harness.h', False),
                  ('host_sim/tools/msisim.c', 'hal/linux/replay.h', True),
-                 ('tests/test_app.c', 'firmware/can_msi.c', True)]
+                 ('tests/test_app.c', 'firmware/can_msi.c', True),
+                 ('octave/svcvv_run.c', 'host_sim/lib/svcvv.h', True),
+                 ('octave/svcvv_run.c', 'octave/svcvv_mexutil.h', True),
+                 ('octave/svcvv_run.c', 'host_sim/lib/simrow.h', False),
+                 ('octave/svcvv_run.c', 'model/svc.h', False)]
         for s, t, ok in cases:
             got = check(s, t) is None
             if got == ok:

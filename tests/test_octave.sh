@@ -84,7 +84,7 @@ fi
 mkdir -p "$tmp/vg"
 $B/ridegen --condition WAD --minutes 0.1 --drive-minutes 0.1 --seed 3 --width 48 --height 32 --fps 10 \
     --imu "$tmp/vg/ride.csv" --video "$tmp/vg/ride.y4m" 2>/dev/null && ok || bad "ridegen (valgrind ride)"
-CFLAGS='-std=c99 -O2 -g -Wall -Wextra -Werror' mkoctfile --mex -Ihost_sim/lib -o "$tmp/vg/leak_selftest.mex" \
+CFLAGS='-std=c99 -O2 -g -Wall -Wextra -Werror' mkoctfile --mex -o "$tmp/vg/leak_selftest.mex" \
     tests/octave/leak_selftest.c -L$B -lsvcvv "-Wl,-rpath,$PWD/$B" >"$tmp/vg/mk.log" 2>&1 \
     && ok || bad "leak_selftest.mex: $(cat "$tmp/vg/mk.log")"
 t0=$(date +%s)

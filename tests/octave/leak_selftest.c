@@ -3,8 +3,8 @@
  * its valgrind filter must report this leak (and no other with svcvv_,
  * smx_ or mexFunction in its stack), or the filter could not see one.
  */
-#include "mex.h"
-#include "svcvv.h"
+#include <mex.h>
+#include "../../host_sim/lib/svcvv.h"
 
 void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
