@@ -190,8 +190,23 @@ void smx_options(smx_ctx_t *c, const mxArray *opts, const char *const *allowed,
     }
 }
 
-unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int *w, int *h,
-                          size_t *n)
+int smx_layout_wh(smx_ctx_t *c, const mxArray *opts)
+{
+    const mxArray *l = smx_field(opts, "layout");
+    char v[8];
+    if (l == NULL) {
+        return 0;
+    }
+    if (!mxIsChar(l) || mxGetString(l, v, sizeof v) != 0 ||
+        (strcmp(v, "hw") != 0 && strcmp(v, "wh") != 0)) {
+        smx_fail(c, "svcvv:badOptionValue", "opts.layout must be 'hw' (h x w x n, the default) or "
+                 "'wh' (w x h x n, each frame transposed)");
+    }
+    return strcmp(v, "wh") == 0;
+}
+
+const unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int wh,
+                                int *w, int *h, size_t *n)
 {
     const mwSize *d;
     mwSize nd;
@@ -200,26 +215,36 @@ unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int 
     unsigned char *dst;
 
     if (!mxIsUint8(a) || mxIsComplex(a)) {
-        smx_fail(c, "svcvv:badFrame", "%s must be uint8 (h x w or h x w x n), got %s%s", what,
+        smx_fail(c, "svcvv:badFrame", "%s must be uint8 (%s), got %s%s", what,
+                 wh ? "w x h or w x h x n" : "h x w or h x w x n",
                  mxIsComplex(a) ? "complex " : "", mxGetClassName(a));
     }
     nd = mxGetNumberOfDimensions(a);
     d = mxGetDimensions(a);
     if (nd > 3) {
-        smx_fail(c, "svcvv:badFrame", "%s must be h x w or h x w x n, got %d dimensions", what,
-                 (int)nd);
+        smx_fail(c, "svcvv:badFrame", "%s must be %s, got %d dimensions", what,
+                 wh ? "w x h or w x h x n" : "h x w or h x w x n", (int)nd);
     }
-    hh = d[0];
-    ww = d[1];
+    hh = wh ? d[1] : d[0];
+    ww = wh ? d[0] : d[1];
     nn = nd == 3 ? d[2] : 1;
     if (hh == 0 || ww == 0 || nn == 0) {
-        smx_fail(c, "svcvv:badFrame", "%s is empty (%zu x %zu x %zu)", what, hh, ww, nn);
+        smx_fail(c, "svcvv:badFrame", "%s is empty (%zu x %zu x %zu)", what, (size_t)d[0],
+                 (size_t)d[1], nn);
     }
     if (hh > INT_MAX || ww > INT_MAX) {
         smx_fail(c, "svcvv:badFrame", "%s: %zu x %zu pixels is too large", what, hh, ww);
     }
-    plane = hh * ww;
+    *w = (int)ww;
+    *h = (int)hh;
+    *n = nn;
     src = (const unsigned char *)mxGetData(a);
+    if (wh) {
+        /* (col, r, k) at col + r * w + k * w * h: already the library's
+         * order, used in place */
+        return src;
+    }
+    plane = hh * ww;
     dst = (unsigned char *)smx_alloc(c, nn, plane);
     /* MATLAB order: (r, col, k) at r + col * h + k * h * w; the library's:
      * frame k, row r, column col at k * h * w + r * w + col */
@@ -232,9 +257,6 @@ unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int 
             }
         }
     }
-    *w = (int)ww;
-    *h = (int)hh;
-    *n = nn;
     return dst;
 }
 

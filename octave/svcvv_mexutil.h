@@ -62,15 +62,21 @@ void smx_options(smx_ctx_t *c, const mxArray *opts, const char *const *allowed,
 /* opts.NAME or NULL (opts NULL or [] : NULL). */
 const mxArray *smx_field(const mxArray *opts, const char *name);
 
+/* opts.layout: 0 for 'hw' (or none), 1 for 'wh'; raises
+ * svcvv:badOptionValue otherwise. */
+int smx_layout_wh(smx_ctx_t *c, const mxArray *opts);
+
 /*
- * A stack of frames A (h x w or h x w x n, uint8, real; element (r, c, k)
- * is row r from the top, column c from the left of frame k) as the library
- * wants it: n frames of h rows of w bytes back to back, row-major. The
- * buffer is owned by c. Raises svcvv:badFrame (class, dimensions, empty,
- * larger than the library's int) naming WHAT.
+ * A stack of frames A as the library wants it: n frames of h rows of w
+ * bytes back to back, row-major. A is uint8, real; with wh = 0 it is
+ * h x w or h x w x n (element (r, c, k) is row r from the top, column c
+ * from the left of frame k), transposed into a buffer owned by c; with
+ * wh = 1 it is w x h or w x h x n (element (c, r, k)), which is already
+ * that order: A's own data is returned, no copy. Raises svcvv:badFrame
+ * (class, dimensions, empty, larger than the library's int) naming WHAT.
  */
-unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int *w, int *h,
-                          size_t *n);
+const unsigned char *smx_frames(smx_ctx_t *c, const mxArray *a, const char *what, int wh,
+                                int *w, int *h, size_t *n);
 
 /*
  * A real double vector (n x 1 or 1 x n, not sparse) named WHAT, its

@@ -1,5 +1,5 @@
-function [frames, t, fps] = svcvv_read_y4m (path, t0)
-  % [frames, t, fps] = svcvv_read_y4m (path[, t0])
+function [frames, t, fps] = svcvv_read_y4m (path, t0, layout)
+  % [frames, t, fps] = svcvv_read_y4m (path[, t0[, layout]])
   %
   % The luma planes of a YUV4MPEG2 file (docs/interfaces.md section 3), for
   % svcvv_run's opts.frames and opts.frame_times:
@@ -7,12 +7,22 @@ function [frames, t, fps] = svcvv_read_y4m (path, t0)
   %   t       n x 1 s, frame k (1-based) at t0 + (k - 1) / fps, computed as
   %           msisim does (t0 + i * den / num)
   %   fps     the header's F token as a number
+  % layout 'wh' returns frames w x h x n instead, each frame transposed (the
+  % file's own byte order), for svcvv_run's and svcvv_vvp's opts.layout =
+  % 'wh': no transpose here or in the MEX, half the memory for long videos.
   % 8-bit C mono, 4:2:0 (also when C is absent), C422 and C444; the chroma
   % planes are skipped. A malformed or truncated file is an error naming the
   % 0-based frame, as msisim's reader does.
-  if (nargin < 2)
+  if (nargin < 2 || isempty (t0))
     t0 = 0;
   end
+  if (nargin < 3)
+    layout = 'hw';
+  end
+  if (~any (strcmp (layout, {'hw', 'wh'})))
+    error ('svcvv:y4m', 'layout must be ''hw'' or ''wh''');
+  end
+  wh = strcmp (layout, 'wh');
   fid = fopen (path, 'r');
   if (fid < 0)
     error ('svcvv:y4m', '%s: cannot open', path);
@@ -79,11 +89,18 @@ function [frames, t, fps] = svcvv_read_y4m (path, t0)
       error ('svcvv:y4m', '%s: frame %d: truncated', path, k);
     end
     k = k + 1;
-    planes{k} = y.';   % the file's rows (top first) become the array's rows
+    if (wh)
+      planes{k} = y;      % w x h: column r is the file's row r
+    else
+      planes{k} = y.';    % the file's rows (top first) become the array's rows
+    end
   end
   frames = cat (3, planes{:});
   if (isempty (frames))
     frames = zeros (h, w, 0, 'uint8');
+    if (wh)
+      frames = zeros (w, h, 0, 'uint8');
+    end
   end
   t = t0 + (0:k - 1)' * den / num;
 end

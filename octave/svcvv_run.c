@@ -16,6 +16,9 @@
  *          and the camera, one of:
  *            frames      h x w x n uint8 luma (row 1 the top of the picture)
  *            frame_times n x 1 s, on t's clock
+ *            layout      'hw' (default) or 'wh': frames is w x h x n, each
+ *                        frame transposed (as fread(fid, [w h]) reads a
+ *                        Y4M plane), used in place with no copy
  *          or
  *            theta_vv    m x 1 deg, a visual vertical measured elsewhere
  *            theta_vv_t  m x 1 s
@@ -34,8 +37,8 @@
 
 #include "svcvv_mexutil.h"
 
-static const char *const camera_fields[] = {"frames", "frame_times", "theta_vv", "theta_vv_t",
-                                            NULL};
+static const char *const camera_fields[] = {"frames", "frame_times", "layout", "theta_vv",
+                                            "theta_vv_t", NULL};
 
 /* acc or gyro: a real double n x 3 matrix, as the library's row-major
  * n x 3 (sample i at out[3i..3i+2]) */
@@ -83,14 +86,15 @@ static void camera(smx_ctx_t *c, const mxArray *opts)
     if (fr != NULL) {
         int w, h;
         size_t n, nt;
-        const unsigned char *luma = smx_frames(c, fr, "opts.frames", &w, &h, &n);
+        const unsigned char *luma =
+            smx_frames(c, fr, "opts.frames", smx_layout_wh(c, opts), &w, &h, &n);
         const double *t = smx_vector(c, ft, "opts.frame_times", &nt, 0);
         if (nt != n) {
             smx_fail(c, "svcvv:badShape",
                      "opts.frame_times has %zu times for %zu frames", nt, n);
         }
-        /* not copied by the library: luma is ours until smx_free, after
-         * svcvv_run */
+        /* not copied by the library: luma is ours (or the caller's array,
+         * layout 'wh') until smx_free, after svcvv_run */
         if (svcvv_frames(c->run, n, t, luma, w, h) != 0) {
             smx_fail(c, "svcvv:frames", "opts.frames: %s", svcvv_error(c->run));
         }

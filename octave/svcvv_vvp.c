@@ -9,7 +9,9 @@
  *           frames, so frame k's theta depends on the frames before it;
  *           separate calls are separate videos)
  *   opts    struct, optional: engine, decimate, vvp_border, vvp_kernel,
- *           vvp_bins (the library's options with '_' for '-')
+ *           vvp_bins (the library's options with '_' for '-'); layout
+ *           'hw' (default) or 'wh' (frames w x h x n, each transposed,
+ *           used in place)
  *
  *   r.theta      n x 1 deg, smoothed (docs/interfaces.md section 1:
  *                upright 90, a head rolled right > 90)
@@ -28,6 +30,7 @@
 
 static const char *const vvp_options[] = {"engine", "decimate", "vvp-border", "vvp-kernel",
                                           "vvp-bins", NULL};
+static const char *const vvp_skip[] = {"layout", NULL};
 
 void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
@@ -44,9 +47,10 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     if (nrhs < 1 || nrhs > 2 || nlhs > 1) {
         mexErrMsgIdAndTxt("svcvv:nargin", "usage: r = svcvv_vvp(frames[, opts])");
     }
-    luma = smx_frames(&c, prhs[0], "frames", &w, &h, &n);
+    luma = smx_frames(&c, prhs[0], "frames", smx_layout_wh(&c, nrhs == 2 ? prhs[1] : NULL), &w,
+                      &h, &n);
     smx_new_run(&c);
-    smx_options(&c, nrhs == 2 ? prhs[1] : NULL, vvp_options, NULL);
+    smx_options(&c, nrhs == 2 ? prhs[1] : NULL, vvp_options, vvp_skip);
 
     /* every frame first, into our buffer: the outputs are created only
      * once nothing can fail any more */

@@ -40,6 +40,8 @@ function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
   c(end + 1, :) = {'svcvv:badOptions', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:3))), 'frames without times'};
   c(end + 1, :) = {'svcvv:badOptions', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:2), 'frame_times', [0; 0.1], ...
                                                                     'theta_vv', [90; 90], 'theta_vv_t', [0; 1])), 'frames and theta_vv'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:2), 'frame_times', [0; 0.1], 'layout', 'xy')), 'layout xy'};
+  c(end + 1, :) = {'svcvv:frames', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, 1:2, 1:2), 'frame_times', [0; 0.1], 'layout', 'wh')), 'layout wh, frames 2 wide'};
   c(end + 1, :) = {'svcvv:thetaVV', @() svcvv_run (rt, racc, rgyro, struct ('theta_vv', [90; NaN], 'theta_vv_t', [0; 1])), 'theta_vv NaN'};
   c(end + 1, :) = {'svcvv:nargin', @() svcvv_vvp (), 'svcvv_vvp no argument'};
   c(end + 1, :) = {'svcvv:badFrame', @() svcvv_vvp (double (frames(:, :, 1))), 'svcvv_vvp double frame'};

@@ -132,6 +132,15 @@ cam = struct ('frames', frames, 'frame_times', ftimes, 'decimate', 1, 'vvp_borde
 ro = svcvv_run (rt, racc, rgyro, cam);
 compare (ro, fullfile (dir, 'ride_opts.csv'), 0, 'ride, decimate 1 reflect101');
 
+% the frames transposed (layout 'wh', read so by svcvv_read_y4m, used in
+% place): the same run
+[fwh, ftw] = svcvv_read_y4m (fullfile (dir, 'ride.y4m'), 0, 'wh');
+check (isequal (fwh, permute (frames, [2 1 3])) && isequal (ftw, ftimes), 'svcvv_read_y4m layout wh = the frames transposed');
+check (isequaln (svcvv_run (rt, racc, rgyro, struct ('frames', fwh, 'frame_times', ftimes, 'layout', 'wh')), rx), ...
+       'layout wh: the same run, every column');
+check (isequal (svcvv_vvp (fwh(:, :, 1:50), struct ('layout', 'wh')), svcvv_vvp (frames(:, :, 1:50))), ...
+       'svcvv_vvp layout wh: the same');
+
 % ---- svcvv_vvp on the same frames: frame k's theta is the run's theta_vv
 % from the first step at or after its time (the fixed engine: same bits)
 v = svcvv_vvp (frames);
