@@ -1,6 +1,6 @@
 % What tests/test_octave.sh runs under valgrind: every path of the MEX
 % functions once on a short ride (argv: DIR with ride.csv, ride.y4m): good
-% runs of both engines with frames and with theta_vv, svcvv_vvp, every bad
+% runs of both engines with frames (both layouts) and with theta_vv, svcvv_vvp, every bad
 % input of bad_inputs.m, and leak_selftest(), a MEX that leaks one run on
 % purpose (the log must show that leak and no other of ours).
 args = argv ();
@@ -9,7 +9,10 @@ rt = raw(:, 1); racc = raw(:, 2:4); rgyro = raw(:, 5:7);
 [frames, ftimes] = svcvv_read_y4m (fullfile (args{1}, 'ride.y4m'));
 r = svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ftimes));
 d = svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ftimes, 'engine', 'double'));
+[fwh, ~] = svcvv_read_y4m (fullfile (args{1}, 'ride.y4m'), 0, 'wh');
+w = svcvv_run (rt, racc, rgyro, struct ('frames', fwh, 'frame_times', ftimes, 'layout', 'wh'));
 v = svcvv_vvp (frames);
+vw = svcvv_vvp (fwh, struct ('layout', 'wh'));
 tv = svcvv_run (rt, racc, rgyro, struct ('theta_vv', v.theta, 'theta_vv_t', ftimes, 'no_camera_vv', 'upright'));
 bad = bad_inputs (rt, racc, rgyro, frames, ftimes);
 nraised = 0;
@@ -23,4 +26,4 @@ end
 r2 = svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ftimes));
 leak_selftest ();
 printf ('leak-run: %d rows, %d frames, %d of %d bad inputs raised their id, rerun identical %d\n', ...
-        numel (r.t), size (frames, 3), nraised, size (bad, 1), isequaln (r, r2));
+        numel (r.t), size (frames, 3), nraised, size (bad, 1), isequaln (r, r2) && isequaln (r, w) && isequal (v, vw));
