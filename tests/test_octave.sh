@@ -12,14 +12,15 @@
 # no memcheck error and no definite/indirect/possible leak whose stack
 # holds the MEX or the library (svcvv, smx_, mexFunction); Octave's own
 # leaks are not counted. tests/octave/leak_selftest.c leaks one run on
-# purpose: that leak must be seen, or the filter is blind.
+# purpose: that leak must be seen, or the filter is blind. The same script
+# also runs with the ASan + UBSan libsvcvv.so swapped in (LD_PRELOAD).
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib.sh
 if ! command -v octave-cli >/dev/null || ! command -v mkoctfile >/dev/null; then
     bad "octave-cli or mkoctfile missing (apt-get install octave liboctave-dev)"; finish test_octave; exit 1
 fi
-make --no-print-directory -s lib octave build/host/msisim build/host/ridegen >"$tmp/make.log" 2>&1 \
+make --no-print-directory -s lib lib-asan octave build/host/msisim build/host/ridegen >"$tmp/make.log" 2>&1 \
     || { bad "make lib octave: $(tail -n 20 "$tmp/make.log")"; finish test_octave; exit 1; }
 B=build/host
 M=$B/msisim
@@ -87,12 +88,30 @@ $B/ridegen --condition WAD --minutes 0.1 --drive-minutes 0.1 --seed 3 --width 48
 CFLAGS='-std=c99 -O2 -g -Wall -Wextra -Werror' mkoctfile --mex -o "$tmp/vg/leak_selftest.mex" \
     tests/octave/leak_selftest.c -L$B -lsvcvv "-Wl,-rpath,$PWD/$B" >"$tmp/vg/mk.log" 2>&1 \
     && ok || bad "leak_selftest.mex: $(cat "$tmp/vg/mk.log")"
+# first the ASan + UBSan library (make lib-asan) in the MEX's place, on the
+# same script: the MEX finds libsvcvv.so by its run path, which
+# LD_LIBRARY_PATH overrides; any ASan or UBSan report aborts
+# (-fno-sanitize-recover). Leaks are valgrind's part, below.
+asan() {
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    LD_PRELOAD="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)" \
+    LD_LIBRARY_PATH="$PWD/build/asan" "${OCT[@]}" "$@"
+}
+asan --path "$tmp/vg" tests/octave/leak_svcvv.m "$tmp/vg" >"$tmp/asan.log" 2>&1; rc=$?
+grep -q '^leak-run: .* rerun identical 1' "$tmp/asan.log" && [ "$rc" = 0 ] && ! grep -q 'ERROR: AddressSanitizer\|runtime error' "$tmp/asan.log" \
+    && ok || bad "octave-cli with the ASan libsvcvv: exit $rc: $(grep -v 'svcvv: warning' "$tmp/asan.log" | tail -n 20)"
+grep -q '^leak-run: library [^ ]*/build/asan/libsvcvv.so$' "$tmp/asan.log" && ok \
+    || bad "LD_LIBRARY_PATH did not put the ASan libsvcvv.so in the MEX's place: $(grep '^leak-run: library' "$tmp/asan.log")"
+echo "  octave-cli with the ASan libsvcvv.so (LD_PRELOAD libasan, libubsan): no report;" \
+     "$(grep '^leak-run: [0-9]' "$tmp/asan.log" | sed 's/^leak-run: //')"
+
 t0=$(date +%s)
 valgrind --leak-check=full --show-leak-kinds=definite,indirect,possible --keep-debuginfo=yes \
     --num-callers=40 --log-file="$tmp/vg/vg.log" \
     "${OCT[@]}" --path "$tmp/vg" tests/octave/leak_svcvv.m "$tmp/vg" >"$tmp/vg/out.log" 2>&1; rc=$?
 cat "$tmp/vg/out.log"
-[ "$rc" = 0 ] && grep -q '^leak-run: .* rerun identical 1' "$tmp/vg/out.log" && ok \
+[ "$rc" = 0 ] && grep -q '^leak-run: .* rerun identical 1' "$tmp/vg/out.log" \
+    && grep -q "^leak-run: library $PWD/$B/libsvcvv.so\$" "$tmp/vg/out.log" && ok \
     || bad "octave-cli under valgrind: exit $rc: $(tail -n 5 "$tmp/vg/out.log")"
 nbad=$(sed -nE 's/.* ([0-9]+) of ([0-9]+) bad inputs raised.*/\1 \2/p' "$tmp/vg/out.log")
 set -- $nbad

@@ -42,6 +42,9 @@ function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
                                                                     'theta_vv', [90; 90], 'theta_vv_t', [0; 1])), 'frames and theta_vv'};
   c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:2), 'frame_times', [0; 0.1], 'layout', 'xy')), 'layout xy'};
   c(end + 1, :) = {'svcvv:frames', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, 1:2, 1:2), 'frame_times', [0; 0.1], 'layout', 'wh')), 'layout wh, frames 2 wide'};
+  big = zeros (1081, 1921, 'uint8');
+  c(end + 1, :) = {'svcvv:frames', @() svcvv_run (rt, racc, rgyro, struct ('frames', big, 'frame_times', 0)), 'a 1921 x 1081 frame (too large)'};
+  c(end + 1, :) = {'svcvv:badShape', @() svcvv_run (rt, racc, rgyro, struct ('theta_vv', [90 90; 90 90], 'theta_vv_t', [0; 1])), 'theta_vv 2 x 2'};
   c(end + 1, :) = {'svcvv:thetaVV', @() svcvv_run (rt, racc, rgyro, struct ('theta_vv', [90; NaN], 'theta_vv_t', [0; 1])), 'theta_vv NaN'};
   c(end + 1, :) = {'svcvv:nargin', @() svcvv_vvp (), 'svcvv_vvp no argument'};
   c(end + 1, :) = {'svcvv:badFrame', @() svcvv_vvp (double (frames(:, :, 1))), 'svcvv_vvp double frame'};
@@ -49,4 +52,5 @@ function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
   c(end + 1, :) = {'svcvv:vvp', @() svcvv_vvp (frames(1:3, 1:3, 1)), 'svcvv_vvp 3 x 3 frame (too small)'};
   c(end + 1, :) = {'svcvv:unknownOption', @() svcvv_vvp (frames(:, :, 1), struct ('hill_n', 2)), 'svcvv_vvp option of the model'};
   c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_vvp (frames(:, :, 1), struct ('decimate', 9)), 'svcvv_vvp decimate 9'};
+  c(end + 1, :) = {'svcvv:vvp', @() svcvv_vvp (big), 'svcvv_vvp a 1921 x 1081 frame'};
 end

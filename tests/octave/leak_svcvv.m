@@ -25,5 +25,7 @@ for i = 1:size (bad, 1)
 end
 r2 = svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ftimes));
 leak_selftest ();
+lib = unique (regexp (fileread ('/proc/self/maps'), '[^ \n]*libsvcvv[.]so', 'match'));
+printf ('leak-run: library %s\n', strjoin (lib, ' '));
 printf ('leak-run: %d rows, %d frames, %d of %d bad inputs raised their id, rerun identical %d\n', ...
         numel (r.t), size (frames, 3), nraised, size (bad, 1), isequaln (r, r2) && isequaln (r, w) && isequal (v, vw));
