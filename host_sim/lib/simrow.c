@@ -9,6 +9,29 @@ const char *const sim_row_columns[SIM_ROW_NCOLS] = {
     "t", "theta_vv", "theta_g", "msi_svc", "msi_svcvv", "dv_svc", "dv_svcvv",
     "gx", "gy", "gz", "flags", "status", "msdv_z", "imu_flags"};
 
+void sim_app_config(app_config_t *c, const engine_opts_t *eo, int no_camera_vv, int camera,
+                    int k, int border)
+{
+    app_config_default(c);
+    c->model.hill_n = (uint8_t)eo->hill_n;
+    c->model.gravity = (uint8_t)eo->gravity;
+    c->model.cf_alpha = (int32_t)llround(eo->cf_alpha * (1 << FX_GAIN_FRAC));
+    c->model.vv_scale = (uint8_t)eo->vv_scale;
+    c->no_camera_vv = (uint8_t)no_camera_vv;
+    c->camera = camera != 0;
+    c->vvp_k = (uint8_t)k;
+    c->vvp_border = (uint8_t)border;
+}
+
+void sim_vvp_ref_config(vvp_ref_cfg_t *c, int k, int border)
+{
+    c->k = k;
+    c->border = border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
+                                                : VVP_REF_BORDER_INTERIOR;
+    c->kernel = VVP_REF_KERNEL_SOBEL;
+    c->bins = VVP_REF_BINS_ROUND;
+}
+
 void sim_row_fixed(const app_t *a, double t, unsigned imu_flags, sim_row_t *y)
 {
     int i;

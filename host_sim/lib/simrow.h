@@ -12,6 +12,7 @@
 
 #include "../../firmware/app.h"
 #include "../ref/engine.h"
+#include "../ref/vvp_ref.h"
 
 /* The columns, in msisim's --out order (docs/interfaces.md section 4). */
 #define SIM_ROW_NCOLS 14
@@ -30,6 +31,15 @@ typedef struct {
     unsigned imu_flags; /* IMU_FLAG_* of the input sample (interpolated, held) */
     int svcvv_na;       /* the SVC-VV MSI is not available (no live camera) */
 } sim_row_t;
+
+/* The firmware loop's configuration for a host run: the model options eo,
+ * the SVC-VV report without a camera (APP_NOCAM_VV_*), a camera or not,
+ * the VVP's decimation k and border (VVP_BORDER_*); CAN as default. */
+void sim_app_config(app_config_t *c, const engine_opts_t *eo, int no_camera_vv, int camera,
+                    int k, int border);
+
+/* The double VVP's configuration for the same k and border. */
+void sim_vvp_ref_config(vvp_ref_cfg_t *c, int k, int border);
 
 /* The row of the firmware loop's last step (APP_STEPPED), the sample at t
  * (s) with imu_flags. */

@@ -624,6 +624,14 @@ static const char *mem_last_error(void *ctx) { return ((svcvv_t *)ctx)->err; }
 
 /* ---- the step ----------------------------------------------------------- */
 
+/* The double VVP of this run's options. */
+static void ref_config(const svcvv_t *s, vvp_ref_cfg_t *c)
+{
+    sim_vvp_ref_config(c, s->decimate, s->border);
+    c->kernel = s->kernel;
+    c->bins = s->bins;
+}
+
 static int setup(svcvv_t *s)
 {
     if (s->setup) {
@@ -640,15 +648,7 @@ static int setup(svcvv_t *s)
         if (!s->app) {
             return fail_final(s, "out of memory");
         }
-        app_config_default(&c);
-        c.model.hill_n = (uint8_t)s->eo.hill_n;
-        c.model.gravity = (uint8_t)s->eo.gravity;
-        c.model.cf_alpha = (int32_t)llround(s->eo.cf_alpha * (1 << FX_GAIN_FRAC));
-        c.model.vv_scale = (uint8_t)s->eo.vv_scale;
-        c.no_camera_vv = (uint8_t)s->no_camera_vv;
-        c.camera = (uint8_t)s->cam_on;
-        c.vvp_k = (uint8_t)s->decimate;
-        c.vvp_border = (uint8_t)s->border;
+        sim_app_config(&c, &s->eo, s->no_camera_vv, s->cam_on, s->decimate, s->border);
         if (app_init(s->app, &c) != 0) {
             return fail_final(s, "%s", app_error(s->app));
         }
@@ -668,11 +668,7 @@ static int setup(svcvv_t *s)
         if (engine_init(s->e, ENGINE_DOUBLE, &s->eo) != 0) {
             return fail_final(s, "model options out of range");
         }
-        c.k = s->decimate;
-        c.border = s->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
-                                                      : VVP_REF_BORDER_INTERIOR;
-        c.kernel = s->kernel;
-        c.bins = s->bins;
+        ref_config(s, &c);
         vvp_ref_init(&s->ref, &c);
         memset(&s->dcam, 0, sizeof s->dcam);
         s->dcam.on = s->cam_on;
@@ -914,11 +910,7 @@ int svcvv_vvp(svcvv_t *s, const unsigned char *luma, int width, int height, size
         vvp_ref_out_t o;
         if (!s->setup) {
             vvp_ref_cfg_t c;
-            c.k = s->decimate;
-            c.border = s->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
-                                                          : VVP_REF_BORDER_INTERIOR;
-            c.kernel = s->kernel;
-            c.bins = s->bins;
+            ref_config(s, &c);
             vvp_ref_init(&s->ref, &c);
             s->setup = 1;
         }

@@ -436,11 +436,7 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
         return -1;
     }
     w->on = 1;
-    c.k = a->decimate;
-    c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
-                                                  : VVP_REF_BORDER_INTERIOR;
-    c.kernel = VVP_REF_KERNEL_SOBEL;
-    c.bins = VVP_REF_BINS_ROUND;
+    sim_vvp_ref_config(&c, a->decimate, a->border);
     vvp_ref_init(&w->ref, &c);
     w->frame = malloc((size_t)w->c.width * (size_t)w->c.height);
     if (!w->frame) {
@@ -541,15 +537,7 @@ static int sim_open(sim_t *m, const args_t *a)
     m->no_camera_vv = a->no_camera_vv;
     if (m->fixed) {
         app_config_t c;
-        app_config_default(&c);
-        c.model.hill_n = (uint8_t)a->eo.hill_n;
-        c.model.gravity = (uint8_t)a->eo.gravity;
-        c.model.cf_alpha = (int32_t)llround(a->eo.cf_alpha * (1 << FX_GAIN_FRAC));
-        c.model.vv_scale = (uint8_t)a->eo.vv_scale;
-        c.no_camera_vv = (uint8_t)a->no_camera_vv;
-        c.camera = a->video != NULL;
-        c.vvp_k = (uint8_t)a->decimate;
-        c.vvp_border = (uint8_t)a->border;
+        sim_app_config(&c, &a->eo, a->no_camera_vv, a->video != NULL, a->decimate, a->border);
         c.can_base = (uint16_t)a->can_base;
         if (app_init(&m->app, &c) != 0) {
             fprintf(stderr, "msisim: %s\n", app_error(&m->app));
