@@ -240,7 +240,7 @@ SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_f
                 tests/test_svcvv.sh tests/test_octave.sh
 SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh tests/test_video_sync.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
-                tests/test_bad_input.sh build/asan/tests/test_model
+                tests/test_bad_input.sh build/asan/tests/test_model tests/test_octave.sh
 ALL_TESTS    := $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
 TEST_ORDER   := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(ALL_TESTS))
 TEST_JOBS ?= 2
