@@ -210,9 +210,19 @@ clear r tk fy acc
 
 % ---- bad inputs: each raises, and the next run is right
 bad = bad_inputs (rt, racc, rgyro, frames, ftimes);
+% after each: a short run with frames and svcvv_vvp give what they gave before
+small = @() svcvv_run (rt(1:500), racc(1:500, :), rgyro(1:500, :), ...
+                       struct ('frames', frames(:, :, 1:150), 'frame_times', ftimes(1:150)));
+small_ref = small ();
+check (isequaln (small_ref.msi_svcvv, rx.msi_svcvv(1:numel (small_ref.t))), 'a 5 s run: the ride''s first rows');
+nsame = 0;
 for i = 1:size (bad, 1)
   raises (bad{i, :});
+  nsame = nsame + (isequaln (small (), small_ref) && isequal (svcvv_vvp (frames(:, :, 1:5)).theta, v.theta(1:5)));
 end
+check (nsame == size (bad, 1), sprintf ('the call after each bad input: the same as before in %d of %d', nsame, size (bad, 1)));
+printf ('  after each of the %d bad inputs: the next run and svcvv_vvp the same bits as before (%d of %d)\n', ...
+        size (bad, 1), nsame, size (bad, 1));
 % after all of them: the same bits as before
 compare (svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ftimes)), ...
          fullfile (dir, 'ride_fixed.csv'), 0, 'ride, after the bad inputs');
