@@ -34,19 +34,19 @@ void smx_fail(smx_ctx_t *c, const char *id, const char *fmt, ...)
 void *smx_alloc(smx_ctx_t *c, size_t n, size_t sz)
 {
     int i;
-    for (i = 0; i < SMX_NBUF; i++) {
-        if (c->buf[i] == NULL) {
-            if (n != 0 && sz > (size_t)-1 / n) {
-                break;
-            }
-            c->buf[i] = malloc(n * sz > 0 ? n * sz : 1);
-            if (c->buf[i] == NULL) {
-                break;
-            }
-            return c->buf[i];
-        }
+    for (i = 0; i < SMX_NBUF && c->buf[i] != NULL; i++) {
     }
-    smx_fail(c, "svcvv:noMemory", "out of memory (%zu x %zu bytes)", n, sz);
+    if (i == SMX_NBUF) {
+        smx_fail(c, "svcvv:internal", "more than %d buffers in one call", SMX_NBUF);
+    }
+    if (n != 0 && sz > (size_t)-1 / n) {
+        smx_fail(c, "svcvv:noMemory", "%zu x %zu bytes do not fit a size_t", n, sz);
+    }
+    c->buf[i] = malloc(n * sz > 0 ? n * sz : 1);
+    if (c->buf[i] == NULL) {
+        smx_fail(c, "svcvv:noMemory", "out of memory (%zu x %zu bytes)", n, sz);
+    }
+    return c->buf[i];
 }
 
 void smx_new_run(smx_ctx_t *c)
