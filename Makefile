@@ -43,7 +43,9 @@ SANITIZE := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 # host's 1280 x 720)
 ARM_VVP  := -DVVP_MAX_W=160 -DVVP_MAX_H=120
 # FW_DEFS: extra -D options for the board images, e.g. the SVC-VV options
-# FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED (hal/stm32f4/main.c; default none)
+# FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED, the VVP options
+# FW_DEFS="-DFW_VVP_KERNEL=VVP_KERNEL_SCHARR -DFW_VVP_BINS=VVP_BINS_FLOOR"
+# (hal/stm32f4/main.c, hal/qemu/main.c; default none)
 FW_DEFS ?=
 
 # ---- the one home of each flavour's compiler and flags ------------------

@@ -34,6 +34,8 @@ void app_config_default(app_config_t *c)
     c->camera = 0;
     c->vvp_k = 2;
     c->vvp_border = VVP_BORDER_INTERIOR;
+    c->vvp_kernel = VVP_KERNEL_SOBEL;
+    c->vvp_bins = VVP_BINS_ROUND;
     c->can_base = MSI_CAN_BASE_DEFAULT;
     c->can_period_ms = 100;
     c->hb_period_ms = 1000;
@@ -53,6 +55,8 @@ int app_init(app_t *a, const app_config_t *c)
         return -1;
     }
     if (c->vvp_k < 1 || c->vvp_k > VVP_MAX_K || c->can_period_ms == 0 || c->hb_period_ms == 0 ||
+        (c->vvp_kernel != VVP_KERNEL_SOBEL && c->vvp_kernel != VVP_KERNEL_SCHARR) ||
+        (c->vvp_bins != VVP_BINS_ROUND && c->vvp_bins != VVP_BINS_FLOOR) ||
         (c->no_camera_vv != APP_NOCAM_VV_NA && c->no_camera_vv != APP_NOCAM_VV_UPRIGHT)) {
         a->err = "loop configuration out of range";
         return -1;
@@ -142,6 +146,8 @@ static int camera_until(app_t *a, const hal_t *h, int64_t t)
             vvp_config_default(&vc, fr.width, fr.height);
             vc.k = a->cfg.vvp_k;
             vc.border = a->cfg.vvp_border;
+            vc.kernel = a->cfg.vvp_kernel;
+            vc.bins = a->cfg.vvp_bins;
             if (vvp_init(&a->vvp, &vc) != VVP_OK) {
                 /* too big or too small for the VVP: dropped, counted, the
                  * previous size (if any) stays configured, theta_vv held */

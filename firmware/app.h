@@ -28,6 +28,8 @@ typedef struct {
     uint8_t camera;       /* 1: the HAL has a camera */
     uint8_t vvp_k;        /* decimation 1..8 */
     uint8_t vvp_border;   /* VVP_BORDER_* */
+    uint8_t vvp_kernel;   /* VVP_KERNEL_* (default Sobel; docs/vvp.md) */
+    uint8_t vvp_bins;     /* VVP_BINS_* (default round; docs/vvp.md) */
     uint16_t can_base;    /* first of the 4 identifiers (default 0x4D0) */
     uint16_t can_period_ms; /* MSI/ANGLES/CONFLICT period (default 100) */
     uint16_t hb_period_ms;  /* HEARTBEAT period (default 1000) */
@@ -100,11 +102,13 @@ typedef struct {
 #define APP_CAM_STALE_US 200000  /* no frame for > 200 ms: MSI_ST_CAM_STALE */
 #define APP_CAM_VV_US 1000000    /* no frame for > 1 s: SVC-VV not available */
 
-/* Defaults: paper parameters, no camera, k = 2, interior, base 0x4D0,
+/* Defaults: paper parameters, no camera, k = 2, interior, Sobel, round
+ * bins, base 0x4D0,
  * 100 ms / 1000 ms, SVC-VV not available without a live camera. */
 void app_config_default(app_config_t *c);
 
-/* Check the configuration (model parameters, CAN base). 0 or -1. */
+/* Check the configuration (model parameters, CAN base, VVP options).
+ * 0 or -1. */
 int app_init(app_t *a, const app_config_t *c);
 
 /* Consume at most one IMU sample (and the camera frames due before it),

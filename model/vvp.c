@@ -191,14 +191,191 @@ static const uint8_t vvp_qbin[VVP_Q_MAX - VVP_Q_MIN + 1] = {
     0, 0, 0, 0, 0, 0,
 };
 
+/* Floor bins (VVP_BINS_FLOOR): boundaries b_j = 30 + j deg, j = 0..121, and
+ * their cotangent cells q = -462..443; written by
+ * host_sim/scripts/gen_vvp_floor.py (which also proves the Q.44 test exact). */
+#define VVP_FQ_MIN (-462)
+#define VVP_FQ_MAX 443
+static const int64_t vvp_fcos[VVP_NB + 1] = {
+    15235280022566LL, 15079446625141LL, 14919019882197LL, 14754048661272LL,
+    14584583214199LL, 14410675161796LL, 14232377478138LL, 14049744474429LL,
+    13862831782450LL, 13671696337618LL, 13476396361640LL, 13276991344782LL,
+    13073542027743LL, 12866110383157LL, 12654759596711LL, 12439554047902LL,
+    12220559290426LL, 11997842032206LL, 11771470115078LL, 11541512494120LL,
+    11308039216651LL, 11071121400893LL, 10830831214309LL, 10587241851615LL,
+    10340427512493LL, 10090463378981LL, 9837425592575LL, 9581391231036LL,
+    9322438284911LL, 9060645633776LL, 8796093022208LL, 8528861035496LL,
+    8259031075092LL, 7986685333816LL, 7711906770817LL, 7434779086310LL,
+    7155386696071LL, 6873814705728LL, 6590148884838LL, 6304475640757LL,
+    6016881992323LL, 5727455543347LL, 5436284455930LL, 5143457423605LL,
+    4849063644324LL, 4553192793282LL, 4255934995607LL, 3957380798905LL,
+    3657621145675LL, 3356747345612LL, 3054851047790LL, 2752024212746LL,
+    2448359084468LL, 2143948162294LL, 1838884172741LL, 1533260041256LL,
+    1227168863909LL, 920703879038LL, 613958438847LL, 307025980967LL,
+    0LL, -307025980967LL, -613958438847LL, -920703879038LL,
+    -1227168863909LL, -1533260041256LL, -1838884172741LL, -2143948162294LL,
+    -2448359084468LL, -2752024212746LL, -3054851047790LL, -3356747345612LL,
+    -3657621145675LL, -3957380798905LL, -4255934995607LL, -4553192793282LL,
+    -4849063644324LL, -5143457423605LL, -5436284455930LL, -5727455543347LL,
+    -6016881992323LL, -6304475640757LL, -6590148884838LL, -6873814705728LL,
+    -7155386696071LL, -7434779086310LL, -7711906770817LL, -7986685333816LL,
+    -8259031075092LL, -8528861035496LL, -8796093022208LL, -9060645633776LL,
+    -9322438284911LL, -9581391231036LL, -9837425592575LL, -10090463378981LL,
+    -10340427512493LL, -10587241851615LL, -10830831214309LL, -11071121400893LL,
+    -11308039216651LL, -11541512494120LL, -11771470115078LL, -11997842032206LL,
+    -12220559290426LL, -12439554047902LL, -12654759596711LL, -12866110383157LL,
+    -13073542027743LL, -13276991344782LL, -13476396361640LL, -13671696337618LL,
+    -13862831782450LL, -14049744474429LL, -14232377478138LL, -14410675161796LL,
+    -14584583214199LL, -14754048661272LL, -14919019882197LL, -15079446625141LL,
+    -15235280022566LL, -15386472606109LL,
+};
+static const int64_t vvp_fsin[VVP_NB + 1] = {
+    8796093022208LL, 9060645633776LL, 9322438284911LL, 9581391231036LL,
+    9837425592575LL, 10090463378981LL, 10340427512493LL, 10587241851615LL,
+    10830831214309LL, 11071121400893LL, 11308039216651LL, 11541512494120LL,
+    11771470115078LL, 11997842032206LL, 12220559290426LL, 12439554047902LL,
+    12654759596711LL, 12866110383157LL, 13073542027743LL, 13276991344782LL,
+    13476396361640LL, 13671696337618LL, 13862831782450LL, 14049744474429LL,
+    14232377478138LL, 14410675161796LL, 14584583214199LL, 14754048661272LL,
+    14919019882197LL, 15079446625141LL, 15235280022566LL, 15386472606109LL,
+    15532978321044LL, 15674752540310LL, 15811752078108LL, 15943935203052LL,
+    16071261650880LL, 16193692636723LL, 16311190866918LL, 16423720550364LL,
+    16531247409431LL, 16633738690394LL, 16731163173418LL, 16823491182062LL,
+    16910694592318LL, 16992746841184LL, 17069622934749LL, 17141299455812LL,
+    17207754571008LL, 17268968037467LL, 17324921208974LL, 17375597041650LL,
+    17420980099146LL, 17461056557343LL, 17495814208564LL, 17525242465291LL,
+    17549332363392LL, 17568076564851LL, 17581469360003LL, 17589506669272LL,
+    17592186044416LL, 17589506669272LL, 17581469360003LL, 17568076564851LL,
+    17549332363392LL, 17525242465291LL, 17495814208564LL, 17461056557343LL,
+    17420980099146LL, 17375597041650LL, 17324921208974LL, 17268968037467LL,
+    17207754571008LL, 17141299455812LL, 17069622934749LL, 16992746841184LL,
+    16910694592318LL, 16823491182062LL, 16731163173418LL, 16633738690394LL,
+    16531247409431LL, 16423720550364LL, 16311190866918LL, 16193692636723LL,
+    16071261650880LL, 15943935203052LL, 15811752078108LL, 15674752540310LL,
+    15532978321044LL, 15386472606109LL, 15235280022566LL, 15079446625141LL,
+    14919019882197LL, 14754048661272LL, 14584583214199LL, 14410675161796LL,
+    14232377478138LL, 14049744474429LL, 13862831782450LL, 13671696337618LL,
+    13476396361640LL, 13276991344782LL, 13073542027743LL, 12866110383157LL,
+    12654759596711LL, 12439554047902LL, 12220559290426LL, 11997842032206LL,
+    11771470115078LL, 11541512494120LL, 11308039216651LL, 11071121400893LL,
+    10830831214309LL, 10587241851615LL, 10340427512493LL, 10090463378981LL,
+    9837425592575LL, 9581391231036LL, 9322438284911LL, 9060645633776LL,
+    8796093022208LL, 8528861035496LL,
+};
+static const int16_t vvp_fcos14[VVP_NB + 1] = {
+    14189, 14044, 13894, 13741, 13583, 13421, 13255, 13085, 12911, 12733,
+    12551, 12365, 12176, 11982, 11786, 11585, 11381, 11174, 10963, 10749,
+    10531, 10311, 10087, 9860, 9630, 9397, 9162, 8923, 8682, 8438,
+    8192, 7943, 7692, 7438, 7182, 6924, 6664, 6402, 6138, 5872,
+    5604, 5334, 5063, 4790, 4516, 4240, 3964, 3686, 3406, 3126,
+    2845, 2563, 2280, 1997, 1713, 1428, 1143, 857, 572, 286,
+    0, -286, -572, -857, -1143, -1428, -1713, -1997, -2280, -2563,
+    -2845, -3126, -3406, -3686, -3964, -4240, -4516, -4790, -5063, -5334,
+    -5604, -5872, -6138, -6402, -6664, -6924, -7182, -7438, -7692, -7943,
+    -8192, -8438, -8682, -8923, -9162, -9397, -9630, -9860, -10087, -10311,
+    -10531, -10749, -10963, -11174, -11381, -11585, -11786, -11982, -12176, -12365,
+    -12551, -12733, -12911, -13085, -13255, -13421, -13583, -13741, -13894, -14044,
+    -14189, -14330,
+};
+static const int16_t vvp_fsin14[VVP_NB + 1] = {
+    8192, 8438, 8682, 8923, 9162, 9397, 9630, 9860, 10087, 10311,
+    10531, 10749, 10963, 11174, 11381, 11585, 11786, 11982, 12176, 12365,
+    12551, 12733, 12911, 13085, 13255, 13421, 13583, 13741, 13894, 14044,
+    14189, 14330, 14466, 14598, 14726, 14849, 14968, 15082, 15191, 15296,
+    15396, 15491, 15582, 15668, 15749, 15826, 15897, 15964, 16026, 16083,
+    16135, 16182, 16225, 16262, 16294, 16322, 16344, 16362, 16374, 16382,
+    16384, 16382, 16374, 16362, 16344, 16322, 16294, 16262, 16225, 16182,
+    16135, 16083, 16026, 15964, 15897, 15826, 15749, 15668, 15582, 15491,
+    15396, 15296, 15191, 15082, 14968, 14849, 14726, 14598, 14466, 14330,
+    14189, 14044, 13894, 13741, 13583, 13421, 13255, 13085, 12911, 12733,
+    12551, 12365, 12176, 11982, 11786, 11585, 11381, 11174, 10963, 10749,
+    10531, 10311, 10087, 9860, 9630, 9397, 9162, 8923, 8682, 8438,
+    8192, 7943,
+};
+#if VVP_DSP
+static const uint32_t vvp_fcs14[VVP_NB + 1] = {
+    0xE000376Du, 0xDF0A36DCu, 0xDE163646u, 0xDD2535ADu, 0xDC36350Fu, 0xDB4B346Du,
+    0xDA6233C7u, 0xD97C331Du, 0xD899326Fu, 0xD7B931BDu, 0xD6DD3107u, 0xD603304Du,
+    0xD52D2F90u, 0xD45A2ECEu, 0xD38B2E0Au, 0xD2BF2D41u, 0xD1F62C75u, 0xD1322BA6u,
+    0xD0702AD3u, 0xCFB329FDu, 0xCEF92923u, 0xCE432847u, 0xCD912767u, 0xCCE32684u,
+    0xCC39259Eu, 0xCB9324B5u, 0xCAF123CAu, 0xCA5322DBu, 0xC9BA21EAu, 0xC92420F6u,
+    0xC8932000u, 0xC8061F07u, 0xC77E1E0Cu, 0xC6FA1D0Eu, 0xC67A1C0Eu, 0xC5FF1B0Cu,
+    0xC5881A08u, 0xC5161902u, 0xC4A917FAu, 0xC44016F0u, 0xC3DC15E4u, 0xC37D14D6u,
+    0xC32213C7u, 0xC2CC12B6u, 0xC27B11A4u, 0xC22E1090u, 0xC1E70F7Cu, 0xC1A40E66u,
+    0xC1660D4Eu, 0xC12D0C36u, 0xC0F90B1Du, 0xC0CA0A03u, 0xC09F08E8u, 0xC07A07CDu,
+    0xC05A06B1u, 0xC03E0594u, 0xC0280477u, 0xC0160359u, 0xC00A023Cu, 0xC002011Eu,
+    0xC0000000u, 0xC002FEE2u, 0xC00AFDC4u, 0xC016FCA7u, 0xC028FB89u, 0xC03EFA6Cu,
+    0xC05AF94Fu, 0xC07AF833u, 0xC09FF718u, 0xC0CAF5FDu, 0xC0F9F4E3u, 0xC12DF3CAu,
+    0xC166F2B2u, 0xC1A4F19Au, 0xC1E7F084u, 0xC22EEF70u, 0xC27BEE5Cu, 0xC2CCED4Au,
+    0xC322EC39u, 0xC37DEB2Au, 0xC3DCEA1Cu, 0xC440E910u, 0xC4A9E806u, 0xC516E6FEu,
+    0xC588E5F8u, 0xC5FFE4F4u, 0xC67AE3F2u, 0xC6FAE2F2u, 0xC77EE1F4u, 0xC806E0F9u,
+    0xC893E000u, 0xC924DF0Au, 0xC9BADE16u, 0xCA53DD25u, 0xCAF1DC36u, 0xCB93DB4Bu,
+    0xCC39DA62u, 0xCCE3D97Cu, 0xCD91D899u, 0xCE43D7B9u, 0xCEF9D6DDu, 0xCFB3D603u,
+    0xD070D52Du, 0xD132D45Au, 0xD1F6D38Bu, 0xD2BFD2BFu, 0xD38BD1F6u, 0xD45AD132u,
+    0xD52DD070u, 0xD603CFB3u, 0xD6DDCEF9u, 0xD7B9CE43u, 0xD899CD91u, 0xD97CCCE3u,
+    0xDA62CC39u, 0xDB4BCB93u, 0xDC36CAF1u, 0xDD25CA53u, 0xDE16C9BAu, 0xDF0AC924u,
+    0xE000C893u, 0xE0F9C806u,
+};
+#endif
+static const uint8_t vvp_fqbin[VVP_FQ_MAX - VVP_FQ_MIN + 1] = {
+    121, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 119,
+    119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 118, 118, 118, 118,
+    118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 117, 117, 117, 117, 117, 117, 117,
+    117, 117, 117, 117, 117, 117, 117, 117, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116,
+    116, 116, 116, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 114, 114, 114,
+    114, 114, 114, 114, 114, 114, 114, 114, 114, 114, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113,
+    113, 113, 113, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 111, 111, 111, 111, 111,
+    111, 111, 111, 111, 111, 111, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 109, 109, 109,
+    109, 109, 109, 109, 109, 109, 109, 109, 108, 108, 108, 108, 108, 108, 108, 108, 108, 108, 107, 107,
+    107, 107, 107, 107, 107, 107, 107, 107, 106, 106, 106, 106, 106, 106, 106, 106, 106, 105, 105, 105,
+    105, 105, 105, 105, 105, 105, 105, 104, 104, 104, 104, 104, 104, 104, 104, 103, 103, 103, 103, 103,
+    103, 103, 103, 103, 102, 102, 102, 102, 102, 102, 102, 102, 101, 101, 101, 101, 101, 101, 101, 101,
+    100, 100, 100, 100, 100, 100, 100, 100, 99, 99, 99, 99, 99, 99, 99, 98, 98, 98, 98, 98,
+    98, 98, 97, 97, 97, 97, 97, 97, 97, 97, 96, 96, 96, 96, 96, 96, 96, 95, 95, 95,
+    95, 95, 95, 94, 94, 94, 94, 94, 94, 94, 93, 93, 93, 93, 93, 93, 92, 92, 92, 92,
+    92, 92, 92, 91, 91, 91, 91, 91, 91, 90, 90, 90, 90, 90, 90, 89, 89, 89, 89, 89,
+    89, 88, 88, 88, 88, 88, 87, 87, 87, 87, 87, 87, 86, 86, 86, 86, 86, 86, 85, 85,
+    85, 85, 85, 84, 84, 84, 84, 84, 84, 83, 83, 83, 83, 83, 82, 82, 82, 82, 82, 81,
+    81, 81, 81, 81, 80, 80, 80, 80, 80, 79, 79, 79, 79, 79, 78, 78, 78, 78, 78, 77,
+    77, 77, 77, 77, 76, 76, 76, 76, 76, 75, 75, 75, 75, 75, 74, 74, 74, 74, 74, 73,
+    73, 73, 73, 72, 72, 72, 72, 72, 71, 71, 71, 71, 71, 70, 70, 70, 70, 69, 69, 69,
+    69, 69, 68, 68, 68, 68, 68, 67, 67, 67, 67, 66, 66, 66, 66, 66, 65, 65, 65, 65,
+    64, 64, 64, 64, 64, 63, 63, 63, 63, 62, 62, 62, 62, 62, 61, 61, 61, 61, 60, 60,
+    60, 60, 60, 59, 59, 59, 59, 58, 58, 58, 58, 57, 57, 57, 57, 57, 56, 56, 56, 56,
+    55, 55, 55, 55, 55, 54, 54, 54, 54, 53, 53, 53, 53, 53, 52, 52, 52, 52, 51, 51,
+    51, 51, 51, 50, 50, 50, 50, 50, 49, 49, 49, 49, 48, 48, 48, 48, 48, 47, 47, 47,
+    47, 47, 46, 46, 46, 46, 45, 45, 45, 45, 45, 44, 44, 44, 44, 44, 43, 43, 43, 43,
+    43, 42, 42, 42, 42, 42, 41, 41, 41, 41, 41, 40, 40, 40, 40, 40, 39, 39, 39, 39,
+    39, 38, 38, 38, 38, 38, 37, 37, 37, 37, 37, 36, 36, 36, 36, 36, 35, 35, 35, 35,
+    35, 35, 34, 34, 34, 34, 34, 33, 33, 33, 33, 33, 33, 32, 32, 32, 32, 32, 32, 31,
+    31, 31, 31, 31, 30, 30, 30, 30, 30, 30, 29, 29, 29, 29, 29, 29, 28, 28, 28, 28,
+    28, 28, 27, 27, 27, 27, 27, 27, 27, 26, 26, 26, 26, 26, 26, 25, 25, 25, 25, 25,
+    25, 25, 24, 24, 24, 24, 24, 24, 23, 23, 23, 23, 23, 23, 23, 22, 22, 22, 22, 22,
+    22, 22, 22, 21, 21, 21, 21, 21, 21, 21, 20, 20, 20, 20, 20, 20, 20, 19, 19, 19,
+    19, 19, 19, 19, 19, 18, 18, 18, 18, 18, 18, 18, 18, 17, 17, 17, 17, 17, 17, 17,
+    17, 16, 16, 16, 16, 16, 16, 16, 16, 16, 15, 15, 15, 15, 15, 15, 15, 15, 15, 14,
+    14, 14, 14, 14, 14, 14, 14, 14, 13, 13, 13, 13, 13, 13, 13, 13, 13, 12, 12, 12,
+    12, 12, 12, 12, 12, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 10, 10, 10,
+    10, 10, 10, 10, 10, 10, 10, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 8,
+    8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7,
+    7, 7, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5, 5, 5,
+    5, 5, 5, 5, 5, 5, 5, 5, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,
+    4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 2, 2, 2,
+    2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0,
+};
+
 /* Even shift s of m2 = gx^2 + gr^2 before the square root, the largest that
- * keeps m2 2^s below 2^32 for the k in use (m2 <= 2 (1020 k^2)^2), so the
- * magnitude M = round(sqrt(m2 2^s)) (Q(s/2)) is a 32-bit square root.
- * s = 10, 6, 4, 2 for k = 1..4; k >= 5 shifts right (s < 0), dropping the
- * lowest bits of m2 (a relative change below 1e-9 of M). */
-static int m_shift(int k)
+ * keeps m2 2^s below 2^32 for the kernel and k in use (m2 <= 2 gmax^2, gmax
+ * = g_max() = 1020 k^2 for Sobel), so the magnitude M = round(sqrt(m2 2^s))
+ * (Q(s/2)) is a 32-bit square root. Sobel: s = 10, 6, 4, 2 for k = 1..4;
+ * k >= 5 shifts right (s < 0), dropping the lowest bits of m2 (a relative
+ * change below 1e-9 of M). Scharr (gmax 4 times Sobel's): s = 6, 2, 0, -2
+ * for k = 1..4, down to -6 at k = 8. */
+static int m_shift(uint32_t gmax)
 {
-    uint64_t m2max = (uint64_t)1020 * (uint64_t)(k * k);
+    uint64_t m2max = gmax;
     int s = 0;
     m2max = 2 * m2max * m2max;
     while ((m2max << (s + 2)) < ((uint64_t)1 << 32) && s < 28) {
@@ -216,9 +393,25 @@ static inline uint32_t m_arg64(const vvp_t *v, uint64_t m2)
     return (uint32_t)((m2 << v->m_sl) >> v->m_sr);
 }
 
-/* k <= VVP_K32: m2 <= 2 (1020 k^2)^2 < 2^32, so gx^2 + gr^2 and its shifted
- * square-root argument stay in 32 bits; k = 7, 8 take the 64-bit path. */
-#define VVP_K32 6
+/* The largest |gx|, |gr| of a kernel at decimation k: the block sums are
+ * <= 255 k^2 and a kernel's weights on one side sum to 4 (Sobel 1 2 1) or
+ * 16 (Scharr 3 10 3). */
+static uint32_t g_max(int kernel, int k)
+{
+    return (kernel == VVP_KERNEL_SCHARR ? 4080u : 1020u) * (uint32_t)(k * k);
+}
+
+/* The 32-bit plain row pass needs m2 <= 2 gmax^2 < 2^32, so gx^2 + gr^2
+ * and its shifted square-root argument stay in 32 bits: gmax <= VVP_G32
+ * (Sobel k <= 6, Scharr k <= 3); the others take the 64-bit per-pixel
+ * path. */
+#define VVP_G32 46340u
+/* The 32-bit first bin test (ge()) needs |gx|, |gr| < 2^16 (Sobel any k,
+ * Scharr k <= 4); above, the 64-bit test alone decides (wide). */
+#define VVP_G16 65535u
+/* The Cortex-M4 row pass works on int16 lanes and gx^2 + gr^2 in one
+ * __smuad: gmax <= VVP_DSP_G (Sobel k <= 5). */
+#define VVP_DSP_G 32767u
 
 void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
 {
@@ -226,25 +419,44 @@ void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
     c->height = height;
     c->k = 2;
     c->border = VVP_BORDER_INTERIOR;
+    c->kernel = VVP_KERNEL_SOBEL;
+    c->bins = VVP_BINS_ROUND;
 }
 
 int vvp_init(vvp_t *v, const vvp_config_t *c)
 {
     int s;
+    uint32_t gmax;
     if (c->k < 1 || c->k > VVP_MAX_K || c->width > VVP_MAX_W ||
         c->height > VVP_MAX_H || c->width / c->k < 3 || c->height / c->k < 3 ||
-        (c->border != VVP_BORDER_INTERIOR && c->border != VVP_BORDER_REFLECT101)) {
+        (c->border != VVP_BORDER_INTERIOR && c->border != VVP_BORDER_REFLECT101) ||
+        (c->kernel != VVP_KERNEL_SOBEL && c->kernel != VVP_KERNEL_SCHARR) ||
+        (c->bins != VVP_BINS_ROUND && c->bins != VVP_BINS_FLOOR)) {
         return VVP_EPARAM;
     }
     v->c.width = c->width; /* field by field: no memcpy in model/ */
     v->c.height = c->height;
     v->c.k = c->k;
     v->c.border = c->border;
-    s = m_shift(c->k);
+    v->c.kernel = c->kernel;
+    v->c.bins = c->bins;
+    gmax = g_max(c->kernel, c->k);
+    s = m_shift(gmax);
     v->m_sl = (uint8_t)(s > 0 ? s : 0);
     v->m_sr = (uint8_t)(s < 0 ? -s : 0);
+    v->wide = gmax > VVP_G16;
+#if VVP_DSP
+    v->fast = gmax <= VVP_DSP_G && c->kernel == VVP_KERNEL_SOBEL;
+    v->use_recip = 0;
+#else
+    v->fast = gmax <= VVP_G32;
+#endif
+    if (v->fast && (c->kernel != VVP_KERNEL_SOBEL || c->bins != VVP_BINS_ROUND)) {
+        v->fast = 2;
+    }
 #if !VVP_DSP
-    if (c->k <= VVP_RECIP_K) {
+    v->use_recip = gmax <= VVP_RECIP_MAX;
+    if (v->use_recip) {
         uint32_t g;
         v->recip[0] = 0;
         for (g = 1; g <= VVP_RECIP_MAX; g++) {
@@ -276,40 +488,77 @@ int vvp_frame_begin(vvp_t *v)
     return VVP_OK;
 }
 
-/* theta(gx, gr) >= boundary j, exactly (gx > 0): the Q.44 test. */
+/* Functions below that take `bins` (VVP_BINS_*) are called with a
+ * constant where speed matters: each rule gets its own inlined code. */
+#if defined(__GNUC__)
+#define VVP_INLINE static inline __attribute__((__always_inline__))
+/* the row passes of the options stay out of grad_row(), whose default
+ * pass is inlined there as before the options (the same code and cost) */
+#define VVP_NOINLINE static __attribute__((__noinline__))
+#else
+#define VVP_INLINE static inline
+#define VVP_NOINLINE static
+#endif
+
+/* The tables of a bin rule: Q.14 boundaries, cotangent cells and their
+ * offset (-VVP_Q_MIN, -VVP_FQ_MIN); both rules have 906 cells. */
+#define B_COS14(bins) ((bins) ? vvp_fcos14 : vvp_bcos14)
+#define B_SIN14(bins) ((bins) ? vvp_fsin14 : vvp_bsin14)
+#define B_QBIN(bins) ((bins) ? vvp_fqbin : vvp_qbin)
+#define B_QOFF(bins) ((bins) ? -VVP_FQ_MIN : -VVP_Q_MIN)
+#define VVP_NCELL 906
+#if VVP_Q_MAX - VVP_Q_MIN + 1 != VVP_NCELL || VVP_FQ_MAX - VVP_FQ_MIN + 1 != VVP_NCELL
+#error "both bin rules need 906 cotangent cells"
+#endif
+
+/* theta(gx, gr) >= boundary j, exactly (gx > 0): the Q.44 test (round
+ * bins; ge_exact_floor: floor bins). |gx|, |gr| <= 4080 * 64 (Scharr at
+ * k = 8): |gx cos - gr sin| 2^44 <= |g| 2^44 < 2^63, and the tables'
+ * rounding cannot change a sign there (host_sim/scripts/gen_vvp_floor.py
+ * --check proves it for both rules); on the floor boundaries 45, 90 and
+ * 135 deg, cos and sin are exactly equal in magnitude (or 0), so a
+ * gradient on them gives 0 and is >=: [45, 46), [90, 91), [135, 136). */
 static int ge_exact(int32_t gx, int32_t gr, int j)
 {
     return (int64_t)gx * vvp_bcos[j] - (int64_t)gr * vvp_bsin[j] >= 0;
 }
+
+static int ge_exact_floor(int32_t gx, int32_t gr, int j)
+{
+    return (int64_t)gx * vvp_fcos[j] - (int64_t)gr * vvp_fsin[j] >= 0;
+}
+
+#define GE_EXACT(bins, gx, gr, j) ((bins) ? ge_exact_floor(gx, gr, j) : ge_exact(gx, gr, j))
 
 /* theta(gx, gr) >= boundary j, exactly (gx > 0). First in 32 bits with the
  * Q.14 table: its rounding (at most 1/2 per coefficient) moves the test by
  * at most (gx + |gr|) / 2 < tol = gx + |gr| (>= 1 for gx > 0; |gx|, |gr| <
  * 2^16, so nothing overflows); only inside that margin does the exact Q.44
  * test decide. */
-static inline int ge(int32_t gx, int32_t gr, int j)
+static inline int ge(int32_t gx, int32_t gr, int j, int bins)
 {
-    int32_t d = gx * (int32_t)vvp_bcos14[j] - gr * (int32_t)vvp_bsin14[j];
+    int32_t d = gx * (int32_t)B_COS14(bins)[j] - gr * (int32_t)B_SIN14(bins)[j];
     int32_t tol = gx + (gr < 0 ? -gr : gr);
     /* one rarely taken branch: the answer itself goes either way at random
      * in an image, so it is not a branch */
     if ((uint32_t)(d + tol) <= 2u * (uint32_t)tol) { /* -tol <= d <= tol */
-        return ge_exact(gx, gr, j);
+        return GE_EXACT(bins, gx, gr, j);
     }
     return d > tol;
 }
 
 /* Cell of a folded gradient (gx > 0, or gx = 0 and gr >= 0): with
- * n = 256 gr + 453 gx, the gradient lies in cells -453..452 of the
- * cotangent table (q = floor(256 gr / gx) = floor(n / gx) - 453) iff
+ * n = 256 gr + o gx (o = 453 round, 462 floor), the gradient lies in the
+ * 906 cells of the cotangent table (round q = -453..452, floor
+ * -462..443; q = floor(256 gr / gx) = floor(n / gx) - o) iff
  * 0 <= n < 906 gx: one multiply-compare decides "outside" before any
  * division, and a zero gradient or gx = 0 is outside (906 gx = 0). Returns
- * the table index q + 453 = floor(n / gx), or -1 outside. |gr|, gx < 2^16:
- * |n| < 2^26. */
-static inline int cell_of(int32_t gx, int32_t gr)
+ * the table index q + o = floor(n / gx), or -1 outside. |gr|, gx <=
+ * 4080 * 64 < 2^18: |n| < 2^28. */
+static inline int cell_of(int32_t gx, int32_t gr, int bins)
 {
-    uint32_t n = (uint32_t)(gr * 256 + 453 * gx);
-    if (n >= (uint32_t)(906 * gx)) {
+    uint32_t n = (uint32_t)(gr * 256 + B_QOFF(bins) * gx);
+    if (n >= (uint32_t)(VVP_NCELL * gx)) {
         return -1;
     }
     return (int)(n / (uint32_t)gx);
@@ -317,14 +566,44 @@ static inline int cell_of(int32_t gx, int32_t gr)
 
 /* Bin -1..VVP_NB of a folded gradient inside the table's cells: the cell's
  * candidate j or the bin below it, decided by one exact test. The cells at
- * the ends of the table hold the range's own boundaries: cell 452 meets
- * b_0 (candidate 0, below it -1: outside), cell -453 meets b_NB (candidate
+ * the ends of the table hold the range's own boundaries: the last cell
+ * meets b_0 (candidate 0, below it -1: outside), the first b_NB (candidate
  * NB: outside, below it NB - 1); -1 and NB are the histogram's two
- * discarded slots. */
-static inline int bin_in_cell(int32_t gx, int32_t gr, int cell)
+ * discarded slots. bin_in_cell_wide: the same without the 32-bit first
+ * test, for |gx| or |gr| >= 2^16. */
+static inline int bin_in_cell(int32_t gx, int32_t gr, int cell, int bins)
 {
-    int j = vvp_qbin[cell];
-    return j - 1 + ge(gx, gr, j);
+    int j = B_QBIN(bins)[cell];
+    return j - 1 + ge(gx, gr, j, bins);
+}
+
+static inline int bin_in_cell_wide(int32_t gx, int32_t gr, int cell, int bins)
+{
+    int j = B_QBIN(bins)[cell];
+    return j - 1 + GE_EXACT(bins, gx, gr, j);
+}
+
+int vvp_bin_rule(int32_t gx, int32_t gr, uint8_t bins)
+{
+    int j, cell;
+    const int32_t gm = (int32_t)g_max(VVP_KERNEL_SCHARR, VVP_MAX_K);
+    if (bins > VVP_BINS_FLOOR || gx > gm || gx < -gm || gr > gm || gr < -gm) {
+        return -1;
+    }
+    if (gx < 0 || (gx == 0 && gr < 0)) {
+        gx = -gx;
+        gr = -gr;
+    }
+    cell = bins ? cell_of(gx, gr, 1) : cell_of(gx, gr, 0);
+    if (cell < 0) {
+        return -1; /* no direction, or outside the range of bins 30..150 */
+    }
+    if (gx > (int32_t)VVP_G16 || gr > (int32_t)VVP_G16 || gr < -(int32_t)VVP_G16) {
+        j = bins ? bin_in_cell_wide(gx, gr, cell, 1) : bin_in_cell_wide(gx, gr, cell, 0);
+    } else {
+        j = bins ? bin_in_cell(gx, gr, cell, 1) : bin_in_cell(gx, gr, cell, 0);
+    }
+    return j < 0 || j >= VVP_NB ? -1 : VVP_BIN_LO + j;
 }
 
 int vvp_bin(int32_t gx, int32_t gr)
@@ -334,11 +613,11 @@ int vvp_bin(int32_t gx, int32_t gr)
         gx = -gx;
         gr = -gr;
     }
-    cell = cell_of(gx, gr);
+    cell = cell_of(gx, gr, VVP_BINS_ROUND);
     if (cell < 0) {
         return -1; /* no direction, or outside [29.5, 150.5) */
     }
-    j = bin_in_cell(gx, gr, cell);
+    j = bin_in_cell(gx, gr, cell, VVP_BINS_ROUND);
     return j < 0 || j >= VVP_NB ? -1 : VVP_BIN_LO + j;
 }
 
@@ -349,12 +628,14 @@ int vvp_bin(int32_t gx, int32_t gr)
 #define HIST_N(h) ((h) >> 40)
 
 /* A folded gradient and its square-root argument x = m2 2^s: bin and
- * magnitude into the histogram if its angle is in [29.5, 150.5). */
-static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
+ * magnitude into the histogram if its angle is in the range of bins
+ * 30..150 (wide: |gx| or |gr| may be >= 2^16). */
+VVP_INLINE void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x, int bins, int wide)
 {
-    int cell = cell_of(gx, gr);
+    int cell = cell_of(gx, gr, bins);
     if (cell >= 0) {
-        v->hist[0][bin_in_cell(gx, gr, cell) + 1] += HIST_ONE + fx_isqrt32(x);
+        int j = wide ? bin_in_cell_wide(gx, gr, cell, bins) : bin_in_cell(gx, gr, cell, bins);
+        v->hist[0][j + 1] += HIST_ONE + fx_isqrt32(x);
     }
 }
 
@@ -366,17 +647,18 @@ static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x)
  * 2n / 2^32 < 2^-9), and one multiply-compare fixes it; no unpredictable
  * branch. */
 static inline void add_inside_recip(const vvp_t *v, uint64_t *hist, int32_t gx, int32_t gr,
-                                    uint32_t x)
+                                    uint32_t x, int bins)
 {
-    uint32_t n = (uint32_t)(gr * 256 + 453 * gx), q;
+    uint32_t n = (uint32_t)(gr * 256 + B_QOFF(bins) * gx), q;
     q = (uint32_t)(((uint64_t)n * v->recip[gx]) >> 32);
     q += (q + 1) * (uint32_t)gx <= n;
-    hist[bin_in_cell(gx, gr, (int)q) + 1] += HIST_ONE + fx_isqrt32(x);
+    hist[bin_in_cell(gx, gr, (int)q, bins) + 1] += HIST_ONE + fx_isqrt32(x);
 }
 #endif
 
-/* One pixel, unfolded, any k (the border columns and k > VVP_K32). */
-static void pixel(vvp_t *v, int32_t gx, int32_t gr)
+/* One pixel, unfolded, any k (the border columns, and the rows the row
+ * passes do not serve: vvp_t.fast = 0), for a bin rule and range. */
+VVP_INLINE void pixel_t(vvp_t *v, int32_t gx, int32_t gr, int bins, int wide)
 {
     uint64_t m2;
     if (gx < 0) { /* fold to [0, 180) (gx = 0 is outside either way) */
@@ -389,7 +671,23 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
     }
     v->m2or |= m2;
     v->m2and &= m2;
-    add_pixel(v, gx, gr, m_arg64(v, m2));
+    add_pixel(v, gx, gr, m_arg64(v, m2), bins, wide);
+}
+
+/* pixel_t() for v's configuration (the border columns). */
+static void pixel(vvp_t *v, int32_t gx, int32_t gr)
+{
+    if (v->wide) {
+        if (v->c.bins) {
+            pixel_t(v, gx, gr, 1, 1);
+        } else {
+            pixel_t(v, gx, gr, 0, 1);
+        }
+    } else if (v->c.bins) {
+        pixel_t(v, gx, gr, 1, 0);
+    } else {
+        pixel_t(v, gx, gr, 0, 0);
+    }
 }
 
 /* Sobel of column c of decimated rows a (above), m (middle), b (below)
@@ -398,13 +696,21 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
     (((int32_t)(a)[r] + 2 * (int32_t)(m)[r] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(m)[l] + (b)[l]))
 #define SOBEL_GR(a, b, l, c, r) \
     (((int32_t)(b)[l] + 2 * (int32_t)(b)[c] + (b)[r]) - ((int32_t)(a)[l] + 2 * (int32_t)(a)[c] + (a)[r]))
+/* Scharr (VVP_KERNEL_SCHARR): smoothing weights 3, 10, 3 */
+#define SCHARR_GX(a, m, b, l, r) \
+    ((3 * ((int32_t)(a)[r] + (b)[r]) + 10 * (int32_t)(m)[r]) - (3 * ((int32_t)(a)[l] + (b)[l]) + 10 * (int32_t)(m)[l]))
+#define SCHARR_GR(a, b, l, c, r) \
+    ((3 * ((int32_t)(b)[l] + (b)[r]) + 10 * (int32_t)(b)[c]) - (3 * ((int32_t)(a)[l] + (a)[r]) + 10 * (int32_t)(a)[c]))
+/* the kernel's (a constant where speed matters) */
+#define K_GX(kernel, a, m, b, l, r) ((kernel) ? SCHARR_GX(a, m, b, l, r) : SOBEL_GX(a, m, b, l, r))
+#define K_GR(kernel, a, b, l, c, r) ((kernel) ? SCHARR_GR(a, b, l, c, r) : SOBEL_GR(a, b, l, c, r))
 
 #if VVP_DSP
 /* The Cortex-M4 path: the rows as pairs of 16-bit values, two columns per
- * DSP instruction. At k <= VVP_DSP_K the block sums (<= 255 k^2), the
- * vertical sums a + 2m + b and the gradients (<= 1020 k^2 = 25500) fit
- * int16 lanes, and gx^2 + gr^2 (<= 2 x 25500^2 < 2^31) one __smuad. */
-#define VVP_DSP_K 5
+ * DSP instruction. With Sobel at k <= 5 (gmax <= VVP_DSP_G) the block sums
+ * (<= 255 k^2), the vertical sums a + 2m + b and the gradients (<= 1020
+ * k^2 = 25500) fit int16 lanes, and gx^2 + gr^2 (<= 2 x 25500^2 < 2^31)
+ * one __smuad. Scharr takes the per-pixel path (vvp_init: fast = 0). */
 
 /* 32-bit words of 16-bit pairs read from the uint16_t rows (which start
  * 4-byte aligned, vvp.h), and of 4 bytes from an input row (any
@@ -438,9 +744,12 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
     0xDF84C8DBu, 0xE07CC84Cu,
 };
 
+#define B_CS14(bins) ((bins) ? vvp_fcs14 : vvp_cs14)
+
 /* One gradient packed as (gx, gr) int16 lanes, not folded; mn, mx: the
- * row's m2 minimum, OR and AND; sl: v->m_sl (v->m_sr is 0 at k <= 5). */
-#define DSP_PIXEL(v, g0, mn, mor, mand, sl)                                          \
+ * row's m2 minimum, OR and AND; sl: v->m_sl (v->m_sr is 0 at k <= 5);
+ * bins: the bin rule (a constant). */
+#define DSP_PIXEL(v, g0, mn, mor, mand, sl, bins)                                    \
     do {                                                                          \
         int32_t g_ = (g0);                                                        \
         uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                             \
@@ -453,26 +762,26 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
         }                                                                         \
         gx_ = (int16_t)g_;                                                        \
         gr_ = g_ >> 16; /* arithmetic (GCC): the high lane */                    \
-        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);                        \
-        if (n_ < (uint32_t)(906 * gx_)) {     /* inside: cell_of() */           \
-            int j_ = vvp_qbin[n_ / (uint32_t)gx_];                                \
-            int32_t d_ = __smuad(g_, (int32_t)vvp_cs14[j_]);                      \
+        n_ = (uint32_t)(__smlabb(g_, B_QOFF(bins), 0) + gr_ * 256);               \
+        if (n_ < (uint32_t)(VVP_NCELL * gx_)) { /* inside: cell_of() */         \
+            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];                            \
+            int32_t d_ = __smuad(g_, (int32_t)B_CS14(bins)[j_]);                  \
             int32_t tol_ = gx_ + (gr_ < 0 ? -gr_ : gr_);                          \
             j_ += __builtin_expect((uint32_t)(d_ + tol_) <= 2u * (uint32_t)tol_, 0) \
-                      ? ge_exact(gx_, gr_, j_) : d_ > tol_; /* (rarely exact) */ \
+                      ? GE_EXACT(bins, gx_, gr_, j_) : d_ > tol_; /* (rarely exact) */ \
             (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));     \
         }                                                                         \
     } while (0)
 
-/* Interior columns 1..w-2, k <= VVP_DSP_K, in two passes (one loop would
+/* Interior columns 1..w-2, Sobel, k <= 5, in two passes (one loop would
  * need more registers than the M4 has). First the gradients, packed
  * (gx, gr) into v->g: pair p holds columns 2p, 2p+1; vs = a + 2m + b and
  * vd = b - a per pair, then for the columns 2p, 2p+1 gx = vs(c+1) - vs(c-1)
  * from the pairs shifted by one column, and gr = vd(c-1) + 2 vd(c) +
  * vd(c+1). Reads the pair holding column w (inside the VVP_MAX_W row,
  * VVP_MAX_W even) but uses no column >= w. Then each pixel. */
-static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
-                              const uint16_t *b16)
+VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
+                                    const uint16_t *b16, int bins)
 {
     const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
     const int w = v->wd;
@@ -536,7 +845,7 @@ static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16
         g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     }
     for (c = 1; c <= w - 2; c++) {
-        DSP_PIXEL(v, (int32_t)g[c], mn, mor, mand, sl);
+        DSP_PIXEL(v, (int32_t)g[c], mn, mor, mand, sl, bins);
     }
     if (mn < v->m2min) {
         v->m2min = mn;
@@ -544,12 +853,25 @@ static void grad_interior_dsp(vvp_t *v, const uint16_t *a16, const uint16_t *m16
     v->m2or |= mor;
     v->m2and &= mand;
 }
+
+/* grad_interior_dsp_t() for each bin rule */
+static void grad_interior_dsp(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_interior_dsp_t(v, a, m, b, VVP_BINS_ROUND);
+}
+
+VVP_NOINLINE void grad_interior_dsp_floor(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                                    const uint16_t *b)
+{
+    grad_interior_dsp_t(v, a, m, b, VVP_BINS_FLOOR);
+}
 #else
-/* The interior columns 1..w-2 at k <= VVP_K32 in two passes: gradients,
- * folding, m2 and its minimum and maximum in simple loops over the row
- * that a compiler vectorises; then the binning, pixel by pixel. */
-static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
-                            const uint16_t *b)
+/* The interior columns 1..w-2 at gmax <= VVP_G32 (vvp_t.fast) in two
+ * passes: gradients, folding, m2 and its minimum and maximum in simple
+ * loops over the row that a compiler vectorises; then the binning, pixel
+ * by pixel. kernel, bins: VVP_KERNEL_*, VVP_BINS_* (constants). */
+VVP_INLINE void grad_interior32_t(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                                  const uint16_t *b, int kernel, int bins)
 {
     const int w = v->wd;
     const unsigned sl = v->m_sl, sr = v->m_sr;
@@ -558,8 +880,8 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
     uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
     int c;
     for (c = 1; c < w - 1; c++) {
-        int32_t x = SOBEL_GX(a, m, b, c - 1, c + 1);
-        int32_t y = SOBEL_GR(a, b, c - 1, c, c + 1);
+        int32_t x = K_GX(kernel, a, m, b, c - 1, c + 1);
+        int32_t y = K_GR(kernel, a, b, c - 1, c, c + 1);
         int32_t s = -(int32_t)(x < 0); /* fold: gx >= 0 */
         uint32_t q;
         x = (x ^ s) - s;
@@ -577,59 +899,114 @@ static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m,
     }
     v->m2or |= mor;
     v->m2and &= mand;
-    if (v->c.k <= VVP_RECIP_K) {
+    if (v->use_recip) {
         /* whether a pixel is inside goes either way at random in an image:
          * list those inside without a branch, then bin them */
         uint16_t *in = v->idx;
         int n = 0, i;
         for (c = 1; c < w - 1; c++) {
             in[n] = (uint16_t)c;
-            n += (uint32_t)(gr[c] * 256 + 453 * gx[c]) < (uint32_t)(906 * gx[c]);
+            n += (uint32_t)(gr[c] * 256 + B_QOFF(bins) * gx[c]) < (uint32_t)(VVP_NCELL * gx[c]);
         }
         /* neighbours often share a bin: two histograms, taken in turn, so
          * that one add need not wait for the last */
         for (i = 0; i + 1 < n; i += 2) {
             c = in[i];
-            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr);
+            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr, bins);
             c = in[i + 1];
-            add_inside_recip(v, v->hist[1], gx[c], gr[c], (m2[c] << sl) >> sr);
+            add_inside_recip(v, v->hist[1], gx[c], gr[c], (m2[c] << sl) >> sr, bins);
         }
         if (i < n) {
             c = in[i];
-            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr);
+            add_inside_recip(v, v->hist[0], gx[c], gr[c], (m2[c] << sl) >> sr, bins);
         }
     } else {
         for (c = 1; c < w - 1; c++) {
-            add_pixel(v, gx[c], gr[c], (m2[c] << sl) >> sr);
+            add_pixel(v, gx[c], gr[c], (m2[c] << sl) >> sr, bins, 0);
         }
+    }
+}
+
+/* grad_interior32_t() for each kernel and bin rule */
+static void grad_interior32(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_interior32_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND);
+}
+
+VVP_NOINLINE void grad_interior32_opt(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    if (v->c.kernel == VVP_KERNEL_SOBEL) {
+        grad_interior32_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_FLOOR);
+    } else if (v->c.bins == VVP_BINS_ROUND) {
+        grad_interior32_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND);
+    } else {
+        grad_interior32_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR);
     }
 }
 #endif
 
-/* Sobel on decimated rows a (above), m (middle), b (below). */
-static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
-                     const uint16_t *b)
+/* The interior columns pixel by pixel (vvp_t.fast = 0), for a kernel, bin
+ * rule and range (constants). */
+VVP_INLINE void grad_pixels_t(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b,
+                              int kernel, int bins, int wide)
 {
     const int w = v->wd;
     int c;
+    for (c = 1; c < w - 1; c++) {
+        pixel_t(v, K_GX(kernel, a, m, b, c - 1, c + 1), K_GR(kernel, a, b, c - 1, c, c + 1), bins,
+                wide);
+    }
+}
+
+/* grad_pixels_t() for v's configuration */
+VVP_NOINLINE void grad_pixels(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    if (v->c.kernel == VVP_KERNEL_SOBEL) { /* never wide */
+        if (v->c.bins == VVP_BINS_ROUND) {
+            grad_pixels_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 0);
+        } else {
+            grad_pixels_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_FLOOR, 0);
+        }
+    } else if (v->wide) {
+        if (v->c.bins == VVP_BINS_ROUND) {
+            grad_pixels_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND, 1);
+        } else {
+            grad_pixels_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR, 1);
+        }
+    } else if (v->c.bins == VVP_BINS_ROUND) {
+        grad_pixels_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND, 0);
+    } else {
+        grad_pixels_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR, 0);
+    }
+}
+
+/* Sobel (or Scharr) on decimated rows a (above), m (middle), b (below). */
+static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                     const uint16_t *b)
+{
+    const int w = v->wd, kernel = v->c.kernel;
     if (v->c.border == VVP_BORDER_REFLECT101) { /* column 0: l = r = 1 */
-        pixel(v, 0, SOBEL_GR(a, b, 1, 0, 1));
+        pixel(v, 0, K_GR(kernel, a, b, 1, 0, 1));
     }
 #if VVP_DSP
-    if (v->c.k <= VVP_DSP_K) {
+    if (v->fast == 1) { /* Sobel, round */
         grad_interior_dsp(v, a, m, b);
+    } else if (v->fast) { /* floor */
+        grad_interior_dsp_floor(v, a, m, b);
     } else {
-#else
-    if (v->c.k <= VVP_K32) {
-        grad_interior32(v, a, m, b);
-    } else {
-#endif
-        for (c = 1; c < w - 1; c++) {
-            pixel(v, SOBEL_GX(a, m, b, c - 1, c + 1), SOBEL_GR(a, b, c - 1, c, c + 1));
-        }
+        grad_pixels(v, a, m, b);
     }
+#else
+    if (v->fast == 1) { /* Sobel, round */
+        grad_interior32(v, a, m, b);
+    } else if (v->fast) {
+        grad_interior32_opt(v, a, m, b);
+    } else {
+        grad_pixels(v, a, m, b);
+    }
+#endif
     if (v->c.border == VVP_BORDER_REFLECT101) { /* column w-1: l = r = w-2 */
-        pixel(v, 0, SOBEL_GR(a, b, w - 2, w - 1, w - 2));
+        pixel(v, 0, K_GR(kernel, a, b, w - 2, w - 1, w - 2));
     }
 }
 

@@ -45,8 +45,8 @@
 #define VVP_DSP 0
 #endif
 
-/* Up to k = VVP_RECIP_K, |gx| <= 1020 k^2 = VVP_RECIP_MAX and vvp.c bins
- * with a table of reciprocals instead of a division. */
+/* Up to k = VVP_RECIP_K (Sobel; Scharr at k = 1), |gx| <= VVP_RECIP_MAX
+ * and vvp.c bins with a table of reciprocals instead of a division. */
 #define VVP_RECIP_K 2
 #define VVP_RECIP_MAX (1020 * VVP_RECIP_K * VVP_RECIP_K)
 
@@ -65,6 +65,22 @@ enum {
     VVP_BORDER_REFLECT101 = 1 /* every pixel, OpenCV BORDER_REFLECT_101 */
 };
 
+/* Gradient kernel (docs/vvp.md, "Kernel and bin options"). */
+enum {
+    VVP_KERNEL_SOBEL = 0, /* the paper's 3x3 Sobel, smoothing (1, 2, 1);
+                             |gx|, |gr| <= 1020 k^2 (default) */
+    VVP_KERNEL_SCHARR = 1 /* 3x3 Scharr, smoothing (3, 10, 3): a deviation,
+                             off by default; |gx|, |gr| <= 4080 k^2 */
+};
+
+/* Histogram bin rule (docs/vvp.md step 6 and "Kernel and bin options"). */
+enum {
+    VVP_BINS_ROUND = 0, /* bin d holds [d - 0.5, d + 0.5) deg: integer labels
+                           at bin centres (default) */
+    VVP_BINS_FLOOR = 1  /* bin d holds [d, d + 1) deg, np.histogram's with
+                           integer edges: a deviation, off by default */
+};
+
 /* Output flags. */
 #define VVP_FLAG_NO_EDGES 0x01u /* no usable gradient: theta held */
 
@@ -73,6 +89,8 @@ typedef struct {
     uint16_t height; /* input rows per frame, 3k .. VVP_MAX_H */
     uint8_t k;       /* decimation factor 1..VVP_MAX_K (k x k box mean) */
     uint8_t border;  /* VVP_BORDER_* (default interior) */
+    uint8_t kernel;  /* VVP_KERNEL_* (default Sobel) */
+    uint8_t bins;    /* VVP_BINS_* (default round) */
 } vvp_config_t;
 
 typedef struct {
@@ -114,6 +132,15 @@ typedef struct {
     uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
     uint8_t m_sl, m_sr;          /* m2 shift left / right before the square
                                     root (vvp.c m_shift) */
+    uint8_t fast;                /* the row passes of vvp.c (the DSP or the
+                                    32-bit plain one) serve this kernel and
+                                    k: 1 Sobel with round bins, 2 another
+                                    combination; 0: pixel by pixel (vvp_init
+                                    sets it; tests clear it to compare) */
+    uint8_t use_recip;           /* plain path: 1 if |gx| <= VVP_RECIP_MAX
+                                    for this kernel and k (recip[] filled) */
+    uint8_t wide;                /* 1: |gx|, |gr| may reach 2^16 (Scharr,
+                                    k >= 5): bin tests in 64 bits only */
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */
     uint8_t in_frame;
@@ -122,7 +149,8 @@ typedef struct {
 } vvp_t;
 
 /* Default configuration for a frame size: k = 2, interior border (the
- * accuracy/cost trade-off of docs/vvp.md for 1000x400-class input). */
+ * accuracy/cost trade-off of docs/vvp.md for 1000x400-class input), the
+ * paper's Sobel kernel, round bins. */
 void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height);
 
 /* Check c and reset: theta = 90, no frame in progress. VVP_OK or
@@ -150,17 +178,26 @@ int vvp_frame(vvp_t *v, const uint8_t *img, uint32_t stride, vvp_result_t *out);
  * outside [29.5, 150.5). Exactly what vvp_row() bins (for tests and tools). */
 int vvp_bin(int32_t gx, int32_t gr);
 
+/* vvp_bin() under a bin rule (VVP_BINS_*; any other value: -1), for
+ * |gx|, |gr| <= 4080 * VVP_MAX_K^2 (Scharr's bound): round rounds to the
+ * nearest degree as vvp_bin(); floor takes [d, d + 1) to d, so an exact
+ * 45, 90 or 135 deg (|gx| = |gr|, gr = 0) is bin 45, 90, 135, and angles
+ * outside [30, 151) are -1. Exactly what vvp_row() bins. */
+int vvp_bin_rule(int32_t gx, int32_t gr, uint8_t bins);
+
 /* Static working memory in bytes actually used for a configuration (the
  * arrays are sized for VVP_MAX_W): per decimated column 8 bytes of block
  * sums and the gradients of a row, 4 bytes on the Cortex-M4 path, 14 on the
- * plain path; the plain path's reciprocals for k <= VVP_RECIP_K. */
+ * plain path; the plain path's reciprocals for k <= VVP_RECIP_K (Sobel)
+ * or k = 1 (Scharr, whose |gx| is 4 times Sobel's). */
 static inline uint32_t vvp_row_memory(const vvp_config_t *c)
 {
 #if VVP_DSP
     return 12u * (uint32_t)(c->width / c->k);
 #else
+    uint32_t gmax = (c->kernel == VVP_KERNEL_SCHARR ? 4080u : 1020u) * c->k * c->k;
     return 22u * (uint32_t)(c->width / c->k) +
-           (c->k <= VVP_RECIP_K ? 4u * (VVP_RECIP_MAX + 1) : 0u);
+           (gmax <= VVP_RECIP_MAX ? 4u * (VVP_RECIP_MAX + 1) : 0u);
 #endif
 }
 

@@ -65,6 +65,29 @@ expect 3 'too small for --decimate 8' -- $M --imu "$tmp/imu.csv" --video "$tmp/t
 expect 3 'cannot open' -- $M --imu "$tmp/imu.csv" --video "$tmp/none.y4m"
 expect 2 'decimate' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --decimate 9
 expect 2 'vvp-border' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --vvp-border wrap
+expect 2 "--vvp-kernel: 'prewitt' is not sobel or scharr" -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --vvp-kernel prewitt
+expect 2 "--vvp-bins: 'ceil' is not round or floor" -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --vvp-bins ceil
+expect 2 '--vvp-kernel needs a value' -- $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --vvp-kernel
+
+# the VVP options (docs/vvp.md "Kernel and bin options") reach both engines:
+# each changes theta_vv, the defaults spelled out change nothing, and the
+# fixed and double engines agree within 0.05 deg under every combination
+$M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --decimate 2 --vvp-kernel sobel --vvp-bins round \
+    --out "$tmp/sr.csv" >/dev/null 2>&1 && cmp -s "$tmp/file.csv" "$tmp/sr.csv" && ok || bad "sobel, round differ from the default"
+cols=$(head -n 1 "$tmp/file.csv" | awk -F, '{print NF}')
+for kb in "scharr round" "sobel floor" "scharr floor"; do
+    set -- $kb
+    for e in fixed double; do
+        $M --imu "$tmp/imu.csv" --video "$tmp/v420.y4m" --decimate 2 --vvp-kernel $1 --vvp-bins $2 --engine $e \
+            --out "$tmp/o_$1_$2_$e.csv" >"$tmp/o.sum" 2>&1 && ok || bad "$1 $2 $e: $(cat "$tmp/o.sum")"
+    done
+    [ "$1" = scharr ] && { grep -q -- '--vvp-kernel scharr' "$tmp/o.sum" && ok || bad "summary without the kernel: $(cat "$tmp/o.sum")"; }
+    [ "$2" = floor ] && { grep -q -- '--vvp-bins floor' "$tmp/o.sum" && ok || bad "summary without the bins: $(cat "$tmp/o.sum")"; }
+    ! cmp -s "$tmp/file.csv" "$tmp/o_$1_$2_fixed.csv" && ok || bad "$1 $2: theta_vv as with the defaults"
+    paste -d, "$tmp/o_$1_$2_fixed.csv" "$tmp/o_$1_$2_double.csv" | awk -F, -v o="$cols" \
+        'NR>1 {d=$2-$(o+2); if(d<0)d=-d; if(d>m)m=d; if($2!=90)n++} END {exit !(m<=0.05 && n>100)}' \
+        && ok || bad "$1 $2: fixed vs double theta_vv"
+done
 
 # ---- any FFmpeg input, on its own time stamps (host_sim/io/video_ff) ----
 R=${TOOLS:-build/host}/ridegen

@@ -23,6 +23,15 @@
 #ifndef FW_NO_CAMERA_VV
 #define FW_NO_CAMERA_VV APP_NOCAM_VV_NA
 #endif
+/* The VVP's kernel and bin options (docs/vvp.md "Kernel and bin options"),
+ * off by default, e.g. FW_DEFS="-DFW_VVP_KERNEL=VVP_KERNEL_SCHARR
+ * -DFW_VVP_BINS=VVP_BINS_FLOOR" */
+#ifndef FW_VVP_KERNEL
+#define FW_VVP_KERNEL VVP_KERNEL_SOBEL
+#endif
+#ifndef FW_VVP_BINS
+#define FW_VVP_BINS VVP_BINS_ROUND
+#endif
 
 static app_t app;
 static hal_qemu_t port;
@@ -87,6 +96,8 @@ int main(void)
     c.vvp_k = QEMU_VVP_K;
     c.model.vv_scale = FW_VV_SCALE;
     c.no_camera_vv = FW_NO_CAMERA_VV;
+    c.vvp_kernel = FW_VVP_KERNEL;
+    c.vvp_bins = FW_VVP_BINS;
     if (app_init(&app, &c) != 0) {
         sh_write0("qemu: app_init: ");
         sh_write0(app_error(&app) ? app_error(&app) : "?");

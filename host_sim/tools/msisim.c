@@ -70,7 +70,10 @@ static void usage(FILE *o)
         "                       added to every frame time (on top of --video-t0)\n"
         "  --decimate K         visual vertical on K x K block means, 1..8\n"
         "                       (default 2: 1000x400 -> 500x200; see docs/vvp.md)\n"
-        "  --vvp-border B       interior (default) or reflect101 Sobel border\n",
+        "  --vvp-border B       interior (default) or reflect101 Sobel border\n"
+        "  --vvp-kernel K       sobel (default: the paper's) or scharr (3-10-3)\n"
+        "  --vvp-bins R         round (default: 1 deg bins centred on their labels)\n"
+        "                       or floor ([d, d+1), as np.histogram)\n",
         o);
     fputs( /* two strings: C99 compilers need support only 4095 characters */
         "CAN output (the firmware's frames, docs/can.md and docs/msi.dbc):\n"
@@ -135,6 +138,7 @@ typedef struct {
     long can_base;
     double video_t0;
     int decimate, border;
+    int vvp_kernel, vvp_bins; /* VVP_KERNEL_*, VVP_BINS_* */
     int no_camera_vv; /* APP_NOCAM_VV_* */
     engine_kind_t engine;
     engine_opts_t eo;
@@ -160,6 +164,8 @@ static int parse_args(int argc, char **argv, args_t *a)
     a->can_base = MSI_CAN_BASE_DEFAULT;
     a->can_name = "can0";
     a->border = VVP_BORDER_INTERIOR;
+    a->vvp_kernel = VVP_KERNEL_SOBEL;
+    a->vvp_bins = VVP_BINS_ROUND;
     engine_opts_default(&a->eo);
     imu_csv_opts_default(&a->io);
     imu_stream_opts_default(&a->so);
@@ -267,6 +273,22 @@ static int parse_args(int argc, char **argv, args_t *a)
                 a->border = VVP_BORDER_REFLECT101;
             } else {
                 return usage_error("--vvp-border: '%s' is not interior or reflect101", v);
+            }
+        } else if (!strcmp(o, "--vvp-kernel")) {
+            if (!strcmp(v, "sobel")) {
+                a->vvp_kernel = VVP_KERNEL_SOBEL;
+            } else if (!strcmp(v, "scharr")) {
+                a->vvp_kernel = VVP_KERNEL_SCHARR;
+            } else {
+                return usage_error("--vvp-kernel: '%s' is not sobel or scharr", v);
+            }
+        } else if (!strcmp(o, "--vvp-bins")) {
+            if (!strcmp(v, "round")) {
+                a->vvp_bins = VVP_BINS_ROUND;
+            } else if (!strcmp(v, "floor")) {
+                a->vvp_bins = VVP_BINS_FLOOR;
+            } else {
+                return usage_error("--vvp-bins: '%s' is not round or floor", v);
             }
         } else if (!strcmp(o, "--engine")) {
             if (!strcmp(v, "fixed")) {
@@ -427,8 +449,8 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
     c.k = a->decimate;
     c.border = a->border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
                                                   : VVP_REF_BORDER_INTERIOR;
-    c.kernel = VVP_REF_KERNEL_SOBEL;
-    c.bins = VVP_REF_BINS_ROUND;
+    c.kernel = a->vvp_kernel == VVP_KERNEL_SCHARR ? VVP_REF_KERNEL_SCHARR : VVP_REF_KERNEL_SOBEL;
+    c.bins = a->vvp_bins == VVP_BINS_FLOOR ? VVP_REF_BINS_FLOOR : VVP_REF_BINS_ROUND;
     vvp_ref_init(&w->ref, &c);
     w->frame = malloc((size_t)w->c.width * (size_t)w->c.height);
     if (!w->frame) {
@@ -544,6 +566,8 @@ static int sim_open(sim_t *m, const args_t *a)
         c.camera = a->video != NULL;
         c.vvp_k = (uint8_t)a->decimate;
         c.vvp_border = (uint8_t)a->border;
+        c.vvp_kernel = (uint8_t)a->vvp_kernel;
+        c.vvp_bins = (uint8_t)a->vvp_bins;
         c.can_base = (uint16_t)a->can_base;
         if (app_init(&m->app, &c) != 0) {
             fprintf(stderr, "msisim: %s\n", app_error(&m->app));
@@ -932,9 +956,11 @@ static void print_summary(const args_t *a, const run_t *s)
         long noe = sim.fixed ? (long)st.frames_no_edges : sim.vid.no_edges;
         int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
         double last = v->used > 0 ? v->last_t : a->video_t0;
-        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps%s used, --decimate %d, "
+        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps%s used, --decimate %d%s%s, "
                 "%ld without usable edges\n", used, v->width, v->height, camsrc_fps(v),
-                v->kind == CAMSRC_Y4M ? "" : " (mean, own time stamps)", a->decimate, noe);
+                v->kind == CAMSRC_Y4M ? "" : " (mean, own time stamps)", a->decimate,
+                a->vvp_kernel == VVP_KERNEL_SCHARR ? ", --vvp-kernel scharr" : "",
+                a->vvp_bins == VVP_BINS_FLOOR ? ", --vvp-bins floor" : "", noe);
         if (v->kind != CAMSRC_Y4M) {
             int epoch;
             double first = camsrc_first_time(v, &epoch);
