@@ -11,6 +11,17 @@
  * of step 8 then fails by rounding and step 12 amplifies ulp noise into
  * weights in [0, 1]: the integer implementation reports no edge, this one a
  * meaningless theta_raw. Such frames are outside the parity domain.
+ *
+ * Floor bins put the exact ties of integer images (gr = 0, |gx| = |gr|:
+ * 90, 45, 135 deg) on bin edges, where that ulp noise would move them to
+ * either side (89 or 90) at random. With floor bins the gradients are
+ * therefore taken from the integer block sums and then scaled by the same
+ * normalisation, 1 / (k^2 (max D - min D)): the same real numbers as the
+ * literal order, with one rounding, so equal integer gradients stay
+ * exactly equal and the ties land in [45, 46), [90, 91), [135, 136) as
+ * np.histogram puts exact 45.0, 90.0, 135.0 (docs/vvp.md "Kernel and bin
+ * options"). Round bins keep the literal order (their ties sit at bin
+ * centres, where an ulp moves nothing).
  */
 #include "vvp_ref.h"
 
@@ -65,7 +76,7 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
                   size_t stride, vvp_ref_out_t *out)
 {
     int k, wd, hd, r, c, r0, r1, c0, c1, i, j, nsel;
-    double *D, *M;
+    double *D, *M, *S; /* S: block sums (floor bins' gradients) */
     int *B; /* bin of each pixel of the Sobel region */
     size_t n;
     double dmin, dmax, mmin, mmax, sum, raw, prev, ws, wc;
@@ -99,10 +110,12 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
     n = (size_t)wd * (size_t)hd;
     D = malloc(n * sizeof *D);
     M = malloc(n * sizeof *M);
+    S = malloc(n * sizeof *S);
     B = malloc(n * sizeof *B);
-    if (!D || !M || !B) {
+    if (!D || !M || !S || !B) {
         free(D);
         free(M);
+        free(S);
         free(B);
         return -1;
     }
@@ -118,6 +131,7 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
                     s += (double)row[k * c + j];
                 }
             }
+            S[(size_t)r * wd + c] = s;
             D[(size_t)r * wd + c] = s / (double)(k * k);
         }
     }
@@ -158,13 +172,27 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
         const double *up = D + (size_t)reflect101(r - 1, hd) * wd;
         const double *md = D + (size_t)r * wd;
         const double *dn = D + (size_t)reflect101(r + 1, hd) * wd;
+        const double *su = S + (size_t)reflect101(r - 1, hd) * wd;
+        const double *sm = S + (size_t)r * wd;
+        const double *sd = S + (size_t)reflect101(r + 1, hd) * wd;
         for (c = c0; c <= c1; c++) {
             int cl = reflect101(c - 1, wd), cr = reflect101(c + 1, wd);
-            double gx = (ws * up[cr] + wc * md[cr] + ws * dn[cr]) -
-                        (ws * up[cl] + wc * md[cl] + ws * dn[cl]);
-            double gr = (ws * dn[cl] + wc * dn[c] + ws * dn[cr]) -
-                        (ws * up[cl] + wc * up[c] + ws * up[cr]);
-            double m = sqrt(gx * gx + gr * gr);
+            double gx, gr, m;
+            if (v->cfg.bins == VVP_REF_BINS_FLOOR) { /* see the top of the file */
+                double scale = (double)(k * k) * (dmax - dmin);
+                gx = ((ws * su[cr] + wc * sm[cr] + ws * sd[cr]) -
+                      (ws * su[cl] + wc * sm[cl] + ws * sd[cl]));
+                gr = ((ws * sd[cl] + wc * sd[c] + ws * sd[cr]) -
+                      (ws * su[cl] + wc * su[c] + ws * su[cr]));
+                gx = dmax > dmin ? gx / scale : 0.0;
+                gr = dmax > dmin ? gr / scale : 0.0;
+            } else {
+                gx = (ws * up[cr] + wc * md[cr] + ws * dn[cr]) -
+                     (ws * up[cl] + wc * md[cl] + ws * dn[cl]);
+                gr = (ws * dn[cl] + wc * dn[c] + ws * dn[cr]) -
+                     (ws * up[cl] + wc * up[c] + ws * up[cr]);
+            }
+            m = sqrt(gx * gx + gr * gr);
             int d;
             if (gx == 0.0 && gr == 0.0) {
                 d = 0;
@@ -202,6 +230,7 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
     }
     free(D);
     free(M);
+    free(S);
     free(B);
 
     /* Steps 15-18: the three heaviest of bins 30..150, heaviest first,
