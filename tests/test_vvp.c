@@ -94,7 +94,7 @@ static void test_convention(void)
 
 /* Exact ties: a vertical step edge (gr = 0 exactly) is 90, a diagonal
  * staircase with |gx| = |gr| exactly is 45 or 135. */
-static void test_ties(void)
+static void test_ties_opt(int kernel, int bins)
 {
     vvp_config_t c;
     vvp_t *v = malloc(sizeof *v);
@@ -102,6 +102,8 @@ static void test_ties(void)
     int r, cc;
     vvp_config_default(&c, W, H);
     c.k = 1;
+    c.kernel = (uint8_t)kernel;
+    c.bins = (uint8_t)bins;
     for (r = 0; r < H; r++)
         for (cc = 0; cc < W; cc++) img[r][cc] = (uint8_t)((cc / 20) % 2 ? 200 : 40);
     o = run(&c, v, 1);
@@ -118,6 +120,18 @@ static void test_ties(void)
     o = run(&c, v, 1);
     CHECK(o.bin[0] == 135 && o.weight[0] == (1 << 30), "c-r bands: top bin %d weight %d", o.bin[0], o.weight[0]);
     free(v);
+}
+
+/* The ties under every kernel and bin rule: with floor bins 90, 45 and
+ * 135 are bin edges, and an exact tie belongs to the bin above it, [90,
+ * 91), [45, 46), [135, 136), as np.histogram puts an exact 90.0 in the bin
+ * whose left edge it is; all the weight stays in that one bin. */
+static void test_ties(void)
+{
+    int kernel, bins;
+    for (kernel = 0; kernel <= 1; kernel++)
+        for (bins = 0; bins <= 1; bins++) test_ties_opt(kernel, bins);
+    printf("  exact ties (gr = 0, |gx| = |gr|) in bins 90, 45, 135 for Sobel/Scharr x round/floor\n");
 }
 
 static void test_no_edges_and_smoothing(void)
@@ -310,10 +324,129 @@ static void test_bin_exact(void)
     printf("  vvp_bin = atan2 (long double) on %ld gradients\n", n);
 }
 
+/* vvp_bin_rule() for both rules against atan2 in long double, with the
+ * exact ties decided by integer tests (atan2l of a tie rounds either
+ * way): every |gx|, |gr| <= 300, the left end of every cell of both cell
+ * tables and its neighbours, 2,000,000 random gradients up to Scharr's
+ * bound at k = 8 (4080 * 64 = 261120, where the 32-bit first test is
+ * skipped), the ties and their neighbours, and refused arguments. */
+static int ref_bin_rule(int32_t gx, int32_t gr, int bins)
+{
+    long double th;
+    if (gx < 0 || (gx == 0 && gr < 0)) {
+        gx = -gx;
+        gr = -gr;
+    }
+    if (gx == 0) {
+        return -1; /* 0 deg, or no gradient */
+    }
+    if (gr == 0) {
+        th = 90.0L;
+    } else if (gx == gr) {
+        th = 45.0L;
+    } else if (gx == -gr) {
+        th = 135.0L;
+    } else {
+        th = atan2l((long double)gx, (long double)gr) * 180.0L / 3.14159265358979323846264338327950288L;
+    }
+    if (bins == VVP_BINS_FLOOR) {
+        return th < 30.0L || th >= 151.0L ? -1 : (int)floorl(th);
+    }
+    return th < 29.5L || th >= 150.5L ? -1 : (int)floorl(th + 0.5L);
+}
+
+static void test_bin_rule(void)
+{
+    const int32_t gm = 4080 * 64;
+    long n = 0, bad = 0;
+    int32_t gx, gr, q, b, g;
+    uint32_t seed = 777u;
+    long i;
+#define CMP(x, y, rule)                                                                           \
+    do {                                                                                         \
+        n++;                                                                                     \
+        if (vvp_bin_rule(x, y, rule) != ref_bin_rule(x, y, rule) && bad++ < 5)                   \
+            printf("  bin_rule(%d, %d, %d) = %d, atan2 says %d\n", (int)(x), (int)(y), rule,     \
+                   vvp_bin_rule(x, y, rule), ref_bin_rule(x, y, rule));                          \
+    } while (0)
+    for (b = 0; b <= 1; b++) {
+        for (gx = -300; gx <= 300; gx++)
+            for (gr = -300; gr <= 300; gr++) CMP(gx, gr, b);
+        for (q = -470; q <= 460; q++) {
+            int32_t m, d;
+            for (m = 1; m <= 553; m += 276) /* |gr| <= 470 * 553 < 261120 */
+                for (d = -1; d <= 1; d++) CMP(256 * m, q * m + d, b);
+        }
+        for (i = 0; i < 1000000; i++) {
+            seed = seed * 1664525u + 1013904223u;
+            gx = (int32_t)(seed >> 4) % (gm + 1);
+            seed = seed * 1664525u + 1013904223u;
+            gr = (int32_t)(seed >> 4) % (gm + 1);
+            seed = seed * 1664525u + 1013904223u;
+            if (seed & 0x100u) gx = -gx;
+            if (seed & 0x200u) gr = -gr;
+            if (seed & 0x400u) gx >>= (seed >> 12) % 12; /* small and mixed magnitudes too */
+            CMP(gx, gr, b);
+        }
+        for (g = 1; g <= gm; g = g < 4 ? g + 1 : g * 3 + 1) { /* ties and their neighbours */
+            int32_t gg = g > gm - 1 ? gm - 1 : g;
+            CMP(gg, 0, b); CMP(gg, 1, b); CMP(gg, -1, b); CMP(-gg, 0, b);
+            CMP(gg, gg, b); CMP(gg, gg + 1, b); CMP(gg + 1, gg, b); CMP(-gg, -gg, b);
+            CMP(gg, -gg, b); CMP(gg, -gg - 1, b); CMP(gg + 1, -gg, b); CMP(-gg, gg, b);
+        }
+    }
+#undef CMP
+    CHECK(bad == 0, "vvp_bin_rule differs from atan2 for %ld of %ld gradients", bad, n);
+    CHECK(vvp_bin_rule(7, 0, VVP_BINS_FLOOR) == 90 && vvp_bin_rule(1000, -1, VVP_BINS_FLOOR) == 90 &&
+              vvp_bin_rule(1000, 1, VVP_BINS_FLOOR) == 89 && vvp_bin_rule(5, 5, VVP_BINS_FLOOR) == 45 &&
+              vvp_bin_rule(1000, 1001, VVP_BINS_FLOOR) == 44 && vvp_bin_rule(5, -5, VVP_BINS_FLOOR) == 135 &&
+              vvp_bin_rule(1001, -1000, VVP_BINS_FLOOR) == 134 && vvp_bin_rule(-5, 5, VVP_BINS_FLOOR) == 135 &&
+              vvp_bin_rule(gm, gm, VVP_BINS_FLOOR) == 45 && vvp_bin_rule(gm, 0, VVP_BINS_ROUND) == 90,
+          "floor ties: [90, 91), [45, 46), [135, 136)");
+    CHECK(vvp_bin_rule(1, 0, 2) == -1 && vvp_bin_rule(gm + 1, 0, VVP_BINS_ROUND) == -1 &&
+              vvp_bin_rule(1, -gm - 1, VVP_BINS_FLOOR) == -1 && vvp_bin_rule(0, 0, VVP_BINS_FLOOR) == -1,
+          "bad bins value, |g| above the bound, zero gradient");
+    for (i = 0, bad = 0; i < 200000; i++) { /* round = vvp_bin() where both are defined */
+        seed = seed * 1664525u + 1013904223u;
+        gx = (int32_t)(seed >> 8) % 65281 - 32640;
+        seed = seed * 1664525u + 1013904223u;
+        gr = (int32_t)(seed >> 8) % 65281 - 32640;
+        bad += vvp_bin_rule(gx, gr, VVP_BINS_ROUND) != vvp_bin(gx, gr);
+    }
+    CHECK(bad == 0, "vvp_bin_rule(round) differs from vvp_bin in %ld cases", bad);
+    printf("  vvp_bin_rule = atan2 (long double) on %ld gradients, round and floor, |g| up to %d\n", n, gm);
+}
+
+/* vvp_init refuses kernel and bins values out of range and leaves v as
+ * it was. */
+static void test_options_refused(void)
+{
+    vvp_config_t c;
+    vvp_t *v = malloc(sizeof *v);
+    int i;
+    memset(v, 0xA5, sizeof *v);
+    vvp_config_default(&c, W, H);
+    CHECK(c.kernel == VVP_KERNEL_SOBEL && c.bins == VVP_BINS_ROUND, "defaults: Sobel, round");
+    for (i = 2; i <= 255; i += 253) {
+        c.kernel = (uint8_t)i;
+        CHECK(vvp_init(v, &c) == VVP_EPARAM, "kernel %d accepted", i);
+        c.kernel = VVP_KERNEL_SCHARR;
+        c.bins = (uint8_t)i;
+        CHECK(vvp_init(v, &c) == VVP_EPARAM, "bins %d accepted", i);
+        c.bins = VVP_BINS_FLOOR;
+    }
+    CHECK(((const unsigned char *)v)[0] == 0xA5 && v->c.width == 0xA5A5, "refused init changed v");
+    CHECK(vvp_init(v, &c) == VVP_OK && v->c.kernel == VVP_KERNEL_SCHARR && v->c.bins == VVP_BINS_FLOOR,
+          "Scharr, floor accepted");
+    free(v);
+}
+
 int main(void)
 {
     test_table();
     test_bin_exact();
+    test_bin_rule();
+    test_options_refused();
     test_convention();
     test_ties();
     test_gray_normalisation();

@@ -8,6 +8,9 @@
  * saturated (0/255 checkerboards and step edges: |g| at its maximum),
  * ramp and rendered frames of many sizes; and vvp_bin() against the old
  * binning on gradients up to the extreme |gx|, |gr| = 65280.
+ * The kernel and bin options (which vvp_prev.h does not have): the row
+ * passes (vvp_t.fast) against the per-pixel path of the same build (fast
+ * cleared), bit for bit, on the same kinds of frames, every combination.
  */
 #include <math.h>
 #include <stdio.h>
@@ -256,10 +259,76 @@ static void test_bin(void)
     CHECK(bad == 0, "vvp_bin against the previous binning");
 }
 
+/* Two predictors, one with its row passes and one pixel by pixel; 1 if
+ * they agree in every histogram bin, the m2 statistics and the output. */
+static vvp_t vp; /* fast = 0 */
+static int same_paths(void)
+{
+    vvp_result_t a, b;
+    int j, i;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    if (vvp_frame(&v, &img[0][0], FW, &a) != VVP_OK || vvp_frame(&vp, &img[0][0], FW, &b) != VVP_OK) return 0;
+    if (v.m2min != vp.m2min || ((v.m2or & ~v.m2and) == 0) != ((vp.m2or & ~vp.m2and) == 0)) return 0;
+    for (j = 0; j < VVP_NB + 2; j++)
+        if (v.hist[0][j] + v.hist[1][j] != vp.hist[0][j] + vp.hist[1][j]) return 0;
+    for (i = 0; i < 3; i++)
+        if (a.bin[i] != b.bin[i] || a.weight[i] != b.weight[i]) return 0;
+    return a.theta == b.theta && a.theta_raw == b.theta_raw && a.flags == b.flags;
+}
+
+static void test_options(void)
+{
+    int kernel, bins, k, border, seq, f, frames = 0, good = 0, fastframes = 0;
+    for (kernel = 0; kernel <= 1; kernel++) {
+        for (bins = 0; bins <= 1; bins++) {
+            for (k = 1; k <= VVP_MAX_K; k++) {
+                for (border = 0; border <= 1; border++) {
+                    for (seq = 0; seq < 4; seq++) {
+                        vvp_config_t c;
+                        int w = seq == 0 ? FW : 3 * k + (int)(rnd() % (unsigned)(260 - 3 * k));
+                        int h = seq == 0 ? FH : 3 * k + (int)(rnd() % (unsigned)(160 - 3 * k));
+                        vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
+                        c.k = (uint8_t)k;
+                        c.border = (uint8_t)border;
+                        c.kernel = (uint8_t)kernel;
+                        c.bins = (uint8_t)bins;
+                        if (vvp_init(&v, &c) != VVP_OK || vvp_init(&vp, &c) != VVP_OK) {
+                            CHECK(0, "init k=%d kernel %d bins %d", k, kernel, bins);
+                            continue;
+                        }
+                        vp.fast = 0;
+                        for (f = 0; f < (seq == 0 ? 3 : 5); f++) {
+                            int kind = seq == 0 ? (f == 0 ? F_SCENE : f == 1 ? F_STEP : F_CHECKER)
+                                                : (int)(rnd() % F_KINDS);
+                            int ok;
+                            make_frame(kind, w, h);
+                            ok = same_paths();
+                            frames++;
+                            good += ok;
+                            fastframes += v.fast != 0;
+                            if (!ok && good + 5 > frames)
+                                printf("  differs: %s %dx%d k=%d border %d kernel %d bins %d\n", kind_name[kind],
+                                       w, h, k, border, kernel, bins);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    printf("test_vvp_fast: options: %d of %d frames identical, row passes against per pixel (%d through "
+           "the row passes)\n", good, frames, fastframes);
+    CHECK(good == frames, "options: row passes differ from per pixel");
+    /* the row passes serve the options at small k (vvp.c: Sobel k <= 6 and
+     * Scharr k <= 3 on the plain path) */
+    CHECK(fastframes > frames / 3, "options: only %d frames through the row passes", fastframes);
+}
+
 int main(void)
 {
     test_bin();
     test_extremes();
     test_frames();
+    test_options(); /* last: the random frames above stay those they were */
     return th_done("test_vvp_fast");
 }

@@ -3,7 +3,8 @@
 # firmware/can_msi.c) built for qemu -M netduinoplus2 (STM32F405,
 # Cortex-M4) on the flash replay port (hal/qemu), run on a 3 s synthetic
 # ride with a 160 x 120 10 fps video, prints a candump -L log on QEMU's
-# stdout that must be byte-identical to msisim --candump on the same files.
+# stdout that must be byte-identical to msisim --candump on the same files
+# (at k = 1, 2, and at k = 2 with the VVP options Scharr and floor bins).
 # A second run under -icount shift=0 (1 ns per instruction) reports the
 # instruction figures read from SysTick (168 MHz: instructions = ticks x
 # 1000 / 168), on QEMU's stderr as "qemu: ..." lines.
@@ -62,4 +63,19 @@ for K in 1 2; do
         || bad "no instruction figure"
     [ -n "${QEMU_FIGURES_DIR:-}" ] && cp "$tmp/icount$K.err" "$QEMU_FIGURES_DIR/qemu_k$K.txt"
 done
+# the VVP options as board build options (FW_DEFS, hal/qemu/main.c): Scharr
+# and floor bins at k = 2 (the Cortex-M4's per-pixel Scharr path and its
+# floor tables) against msisim --vvp-kernel scharr --vvp-bins floor; the
+# parts are up to date from the builds above, so FW_DEFS reaches only this
+# image's main.c
+FW_DEFS="-DFW_VVP_KERNEL=VVP_KERNEL_SCHARR -DFW_VVP_BINS=VVP_BINS_FLOOR" \
+    hal/qemu/build.sh "$tmp/RIDE.csv" "$tmp/RIDE.y4m" 2 "$tmp/image_opt.elf" >"$tmp/armcc.log" 2>&1 \
+    && ok || bad "image build scharr/floor: $(head -n 20 "$tmp/armcc.log")"
+build/host/msisim --imu "$tmp/RIDE.csv" --video "$tmp/RIDE.y4m" --decimate 2 --vvp-kernel scharr --vvp-bins floor \
+    --candump "$tmp/host_opt.log" --out "$tmp/host_opt.csv" >"$tmp/msisim.err" 2>&1 && ok \
+    || bad "msisim scharr/floor: $(cat "$tmp/msisim.err")"
+! cmp -s "$tmp/host2.log" "$tmp/host_opt.log" && ok || bad "scharr/floor: the same CAN log as the defaults"
+check_run opt "$tmp/image_opt.elf" "$tmp/host_opt.log" -icount shift=0
+echo "test_qemu_bitexact: k=2, --vvp-kernel scharr --vvp-bins floor: $(wc -l <"$tmp/host_opt.log") candump lines identical (qemu vs msisim)"
+sed "s/^qemu:/qemu k=2 scharr floor:/" "$tmp/opt.err" | grep 'per VVP frame'
 finish test_qemu_bitexact

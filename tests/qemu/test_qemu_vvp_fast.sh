@@ -27,4 +27,6 @@ rc=$?
 [ "$rc" = 0 ] && ok || bad "qemu exit $rc: $(head -c 600 "$tmp/out") $(head -c 300 "$tmp/err")"
 grep -aE "^vvp_fast_m4: " "$tmp/err" | head -n 12
 grep -qE "^vvp_fast_m4: ([0-9]+) of \\1 frames identical" "$tmp/err" && ok || bad "frames differ"
+grep -qE "^vvp_fast_m4: options: ([0-9]+) of \\1 frames identical, row passes against per pixel \([1-9]" "$tmp/err" \
+    && ok || bad "options: row passes differ from per pixel (or none ran)"
 finish test_qemu_vvp_fast

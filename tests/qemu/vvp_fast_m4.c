@@ -7,7 +7,9 @@
  * low-contrast, saturated 0/255 checkerboards and step edges (|g| at its
  * maximum), ramps, flat frames and impulses; integer-only generators (no
  * soft float). Prints "vvp_fast_m4: N of N frames identical" by
- * semihosting; exits 0 only if all are.
+ * semihosting; exits 0 only if all are. Then the kernel and bin options
+ * (not in vvp_prev.h): the row passes (floor bins on the DSP path) against
+ * the per-pixel path of the same build, "vvp_fast_m4: options: N of N".
  */
 #include <stdint.h>
 
@@ -18,7 +20,7 @@
 #define FH VVP_MAX_H
 
 static uint8_t img[FH][FW];
-static vvp_t v;
+static vvp_t v, vp; /* vp: pixel by pixel (fast = 0) */
 static prev_vvp_t p;
 static uint32_t rng = 0x2545F491u;
 
@@ -126,6 +128,62 @@ int main(void)
         sh_put_u64(bad);
         put(" differ from the bit-by-bit square root\n");
         if (bad) {
+            sh_exit_failure();
+        }
+    }
+    { /* the options: row passes against pixel by pixel */
+        unsigned long long on = 0, og = 0, ofast = 0;
+        int kernel, bins;
+        for (kernel = 0; kernel <= 1; kernel++) {
+            for (bins = 0; bins <= 1; bins++) {
+                for (k = 1; k <= VVP_MAX_K; k++) {
+                    for (border = 0; border <= 1; border++) {
+                        for (seq = 0; seq < 3; seq++) {
+                            vvp_config_t c;
+                            int w = seq == 0 ? FW : 3 * k + (int)(rnd() % (unsigned)(FW - 3 * k + 1));
+                            int h = seq == 0 ? FH : 3 * k + (int)(rnd() % (unsigned)(FH - 3 * k + 1));
+                            vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
+                            c.k = (uint8_t)k;
+                            c.border = (uint8_t)border;
+                            c.kernel = (uint8_t)kernel;
+                            c.bins = (uint8_t)bins;
+                            if (vvp_init(&v, &c) != VVP_OK || vvp_init(&vp, &c) != VVP_OK) {
+                                put("vvp_fast_m4: options: init failed\n");
+                                sh_exit_failure();
+                            }
+                            vp.fast = 0;
+                            for (f = 0; f < 4; f++) {
+                                vvp_result_t ra = {0}, rb = {0};
+                                int d = 0, j;
+                                make_frame(seq == 0 ? f + 2 : (int)(rnd() % 7), w, h);
+                                d |= vvp_frame(&v, &img[0][0], FW, &ra) != VVP_OK;
+                                d |= vvp_frame(&vp, &img[0][0], FW, &rb) != VVP_OK;
+                                d |= v.m2min != vp.m2min;
+                                d |= ((v.m2or & ~v.m2and) == 0) != ((vp.m2or & ~vp.m2and) == 0);
+                                for (j = 0; j < VVP_NB + 2; j++) {
+                                    d |= v.hist[0][j] + v.hist[1][j] != vp.hist[0][j] + vp.hist[1][j];
+                                }
+                                for (j = 0; j < 3; j++) {
+                                    d |= ra.bin[j] != rb.bin[j] || ra.weight[j] != rb.weight[j];
+                                }
+                                d |= ra.theta != rb.theta || ra.theta_raw != rb.theta_raw || ra.flags != rb.flags;
+                                on++;
+                                og += !d;
+                                ofast += v.fast != 0;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        put("vvp_fast_m4: options: ");
+        sh_put_u64(og);
+        put(" of ");
+        sh_put_u64(on);
+        put(" frames identical, row passes against per pixel (");
+        sh_put_u64(ofast);
+        put(" through the row passes)\n");
+        if (og != on || ofast == 0) {
             sh_exit_failure();
         }
     }
