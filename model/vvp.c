@@ -446,7 +446,7 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
     v->m_sr = (uint8_t)(s < 0 ? -s : 0);
     v->wide = gmax > VVP_G16;
 #if VVP_DSP
-    v->fast = gmax <= VVP_DSP_G && c->kernel == VVP_KERNEL_SOBEL;
+    v->fast = c->kernel == VVP_KERNEL_SOBEL ? gmax <= VVP_DSP_G : c->k <= 2;
     v->use_recip = 0;
 #else
     v->fast = gmax <= VVP_G32;
@@ -710,7 +710,9 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
  * DSP instruction. With Sobel at k <= 5 (gmax <= VVP_DSP_G) the block sums
  * (<= 255 k^2), the vertical sums a + 2m + b and the gradients (<= 1020
  * k^2 = 25500) fit int16 lanes, and gx^2 + gr^2 (<= 2 x 25500^2 < 2^31)
- * one __smuad. Scharr takes the per-pixel path (vvp_init: fast = 0). */
+ * one __smuad. Scharr at k <= 2 (gradients <= 16320) in the same lanes,
+ * with its own sums (DSP_VS, below); Scharr at k >= 3 takes the per-pixel
+ * path (vvp_init: fast = 0). */
 
 /* 32-bit words of 16-bit pairs read from the uint16_t rows (which start
  * 4-byte aligned, vvp.h), and of 4 bytes from an input row (any
@@ -773,7 +775,33 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
         }                                                                         \
     } while (0)
 
-/* Interior columns 1..w-2, Sobel, k <= 5, in two passes (one loop would
+/* The kernel's sums on packed pairs (kernel a constant). Sobel: vs = a +
+ * 2m + b per lane, vd = b - a (int16 lanes), gr = vd(c-1) + 2 vd(c) +
+ * vd(c+1). Scharr at k <= 2 (block sums <= 1020): vs = 3 (a + b) + 10 m
+ * <= 16320 and vd = b - a + off (off = 255 k^2, so 0 <= vd <= 2040) as
+ * plain 32-bit arithmetic on the packed word: every lane of every
+ * intermediate stays in 0..65535, so no carry or borrow crosses lanes (t 3
+ * = t + 2t, m 10 = 2 (m + 4m): shifts of a lane below 2^15); gr's sum 3
+ * (vd(c-1) + vd(c+1)) + 10 vd(c) <= 32640 likewise, less 16 off per lane
+ * (__ssub16): |gr| <= 16320 in an int16 lane, as gx = vs(c+1) - vs(c-1). */
+#define DSP_T3(t) ((t) + ((t) << 1))
+#define DSP_T10(t) ((((t) + ((t) << 2))) << 1)
+#define DSP_VS(kernel, A, M, B) \
+    ((kernel) ? DSP_T3((A) + (B)) + DSP_T10(M) : __uadd16(__uadd16(A, B), __uadd16(M, M)))
+#define DSP_VD(kernel, A, B, off) \
+    ((kernel) ? (B) + (off) - (A) : (uint32_t)__ssub16((int32_t)(B), (int32_t)(A)))
+#define DSP_GR(kernel, xdp, xd, vd, off16)                                              \
+    ((kernel) ? __ssub16((int32_t)(DSP_T3((xdp) + (xd)) + DSP_T10(vd)), (int32_t)(off16)) \
+              : __sadd16(__sadd16((int32_t)(xdp), (int32_t)(xd)), __sadd16((int32_t)(vd), (int32_t)(vd))))
+/* one lane of vd as a signed difference, and gr of one column from three */
+#define DSP_LO(kernel, vd, off) \
+    ((kernel) ? (int32_t)((vd) & 0xFFFFu) - (int32_t)((off) & 0xFFFFu) : (int32_t)(int16_t)(vd))
+#define DSP_HI(kernel, vd, off) \
+    ((kernel) ? (int32_t)((vd) >> 16) - (int32_t)((off) & 0xFFFFu) : (int32_t)(int16_t)((vd) >> 16))
+#define DSP_GR1(kernel, l, c, r) ((kernel) ? 3 * ((l) + (r)) + 10 * (c) : (l) + 2 * (c) + (r))
+
+/* Interior columns 1..w-2, Sobel at k <= 5 or Scharr at k <= 2, in two
+ * passes (one loop would
  * need more registers than the M4 has). First the gradients, packed
  * (gx, gr) into v->g: pair p holds columns 2p, 2p+1; vs = a + 2m + b and
  * vd = b - a per pair, then for the columns 2p, 2p+1 gx = vs(c+1) - vs(c-1)
@@ -781,7 +809,7 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
  * vd(c+1). Reads the pair holding column w (inside the VVP_MAX_W row,
  * VVP_MAX_W even) but uses no column >= w. Then each pixel. */
 VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
-                                    const uint16_t *b16, int bins)
+                                    const uint16_t *b16, int kernel, int bins)
 {
     const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
     const int w = v->wd;
@@ -791,18 +819,22 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
     uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
     int32_t gx, gr;
     int p, c;
+    /* Scharr: the offset that keeps vd's lanes >= 0 (255 k^2), and 16 times
+     * it, which the kernel's 3 + 10 + 3 weights add to gr's lanes */
+    const uint32_t off = kernel ? 0x00010001u * (255u * v->c.k * v->c.k) : 0u, off16 = off << 4;
+    (void)off16;
     /* pairs 0 and 1 */
     A = a[0]; M = m[0]; B = b[0];
-    vs = __uadd16(__uadd16(A, B), __uadd16(M, M));
-    vd = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+    vs = DSP_VS(kernel, A, M, B);
+    vd = DSP_VD(kernel, A, B, off);
     A = a[1]; M = m[1]; B = b[1];
-    vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));
-    vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);
+    vsn = DSP_VS(kernel, A, M, B);
+    vdn = DSP_VD(kernel, A, B, off);
     x = (vs >> 16) | (vsn << 16);  /* vs(1), vs(2) */
     xd = (vd >> 16) | (vdn << 16); /* vd(1), vd(2) */
     /* column 1: gx = vs(2) - vs(0), gr = vd(0) + 2 vd(1) + vd(2) */
     gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
-    gr = (int16_t)vd + 2 * (int16_t)(vd >> 16) + (int16_t)(vdn & 0xFFFFu);
+    gr = DSP_GR1(kernel, DSP_LO(kernel, vd, off), DSP_HI(kernel, vd, off), DSP_LO(kernel, vdn, off));
     g[1] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     /* columns 2p and 2p+1 from pairs p-1 (xp, xdp: shifted), p (vs, vd)
      * and p+1 (loaded into vsn, vdn); x, xd: the shifted pair p */
@@ -810,12 +842,12 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
     do {                                                                                      \
         int32_t GX, GR;                                                                       \
         A = a[p + 1]; M = m[p + 1]; B = b[p + 1];                                             \
-        vsn = __uadd16(__uadd16(A, B), __uadd16(M, M));                                       \
-        vdn = (uint32_t)__ssub16((int32_t)B, (int32_t)A);                                     \
+        vsn = DSP_VS(kernel, A, M, B);                                                        \
+        vdn = DSP_VD(kernel, A, B, off);                                                      \
         x = (vs >> 16) | (vsn << 16);                                                         \
         xd = (vd >> 16) | (vdn << 16);                                                        \
         GX = __ssub16((int32_t)x, (int32_t)xp);                                               \
-        GR = __sadd16(__sadd16((int32_t)xdp, (int32_t)xd), __sadd16((int32_t)vd, (int32_t)vd)); \
+        GR = DSP_GR(kernel, xdp, xd, vd, off16);                                              \
         g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);                          \
         g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);                  \
     } while (0)
@@ -841,7 +873,8 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
         vs = vsn;
         vd = vdn;
         gx = (int32_t)(vs >> 16) - (int32_t)(xp & 0xFFFFu);    /* vs(2p+1) - vs(2p-1) */
-        gr = (int16_t)xdp + 2 * (int16_t)vd + (int16_t)(vd >> 16); /* vd(2p-1), vd(2p), vd(2p+1) */
+        gr = DSP_GR1(kernel, DSP_LO(kernel, xdp, off), DSP_LO(kernel, vd, off),
+                     DSP_HI(kernel, vd, off)); /* vd(2p-1), vd(2p), vd(2p+1) */
         g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     }
     for (c = 1; c <= w - 2; c++) {
@@ -857,13 +890,20 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
 /* grad_interior_dsp_t() for each bin rule */
 static void grad_interior_dsp(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
 {
-    grad_interior_dsp_t(v, a, m, b, VVP_BINS_ROUND);
+    grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND);
 }
 
-VVP_NOINLINE void grad_interior_dsp_floor(vvp_t *v, const uint16_t *a, const uint16_t *m,
-                                    const uint16_t *b)
+/* the other combinations, outside grad_row() */
+VVP_NOINLINE void grad_interior_dsp_opt(vvp_t *v, const uint16_t *a, const uint16_t *m,
+                                        const uint16_t *b)
 {
-    grad_interior_dsp_t(v, a, m, b, VVP_BINS_FLOOR);
+    if (v->c.kernel == VVP_KERNEL_SOBEL) {
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_FLOOR);
+    } else if (v->c.bins == VVP_BINS_ROUND) {
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND);
+    } else {
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR);
+    }
 }
 #else
 /* The interior columns 1..w-2 at gmax <= VVP_G32 (vvp_t.fast) in two
@@ -991,8 +1031,8 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
 #if VVP_DSP
     if (v->fast == 1) { /* Sobel, round */
         grad_interior_dsp(v, a, m, b);
-    } else if (v->fast) { /* floor */
-        grad_interior_dsp_floor(v, a, m, b);
+    } else if (v->fast) {
+        grad_interior_dsp_opt(v, a, m, b);
     } else {
         grad_pixels(v, a, m, b);
     }

@@ -44,4 +44,17 @@ sed 's/^P3,WAD->LAD,LAD/P3,sideways,LAD/' "$tmp/c/manifest.csv" >"$tmp/c/m4.csv"
 expect 3 'group "sideways"' -- $M "$tmp/c/m4.csv"
 grep -q 'trials done\|trials$' "$tmp/err" && bad "work started for a bad manifest" || ok
 expect 2 'unknown option' -- $M --frobnicate "$tmp/c/manifest.csv"
+# the VVP options are passed on to msisim: P3 WAD's mean SVC-VV MSI (the
+# per-trial table's "mean VV", over the steps with camera frames) is the
+# one msisim's CSV under the same options gives, and not the defaults'
+expect 2 '--vvp-kernel prewitt: need sobel or scharr' -- $M --vvp-kernel prewitt "$tmp/c/manifest.csv"
+expect 2 '--vvp-bins ceil: need round or floor' -- $M --vvp-bins ceil "$tmp/c/manifest.csv"
+$M -j 2 --vvp-kernel scharr --vvp-bins floor "$tmp/c/manifest.csv" >"$tmp/outo" 2>/dev/null && ok || bad "msistudy --vvp-kernel scharr --vvp-bins floor"
+${TOOLS:-build/host}/msisim --imu "$tmp/c/P3-WAD.csv" --video "$tmp/c/v.y4m" --decimate 2 --vvp-kernel scharr \
+    --vvp-bins floor --out "$tmp/p3wo.csv" >/dev/null
+vv_of() { awk -F, 'NR>1 && $5!="" {s+=$5; n++} END {printf "%.4f", s/n}' "$1"; }
+got_o=$(awk '$1=="P3" && $3=="WAD" {sub("%","",$6); print $6}' "$tmp/outo")
+got_d=$(awk '$1=="P3" && $3=="WAD" {sub("%","",$6); print $6}' "$tmp/out3")
+[ -n "$got_o" ] && [ "$got_o" = "$(vv_of "$tmp/p3wo.csv")" ] && [ "$got_d" = "$(vv_of "$tmp/p3w.csv")" ] && [ "$got_o" != "$got_d" ] \
+    && ok || bad "P3 WAD mean SVC-VV: msistudy $got_o (defaults $got_d), msisim CSVs $(vv_of "$tmp/p3wo.csv") ($(vv_of "$tmp/p3w.csv"))"
 finish test_msistudy

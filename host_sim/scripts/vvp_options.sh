@@ -61,7 +61,7 @@ for K in 1 2; do
         k=${kb%,*} b=${kb#*,}
         K_=$(echo "$k" | tr a-z A-Z) B_=$(echo "$b" | tr a-z A-Z)
         FW_DEFS="-DFW_VVP_KERNEL=VVP_KERNEL_$K_ -DFW_VVP_BINS=VVP_BINS_$B_" \
-            hal/qemu/build.sh "$D/m4_ride.csv" "$D/m4_ride.y4m" $K "$D/m4_${K}_${k}_$b.elf" >/dev/null
+            hal/qemu/build.sh "$D/m4_ride.csv" "$D/m4_ride.y4m" $K "$D/m4_${K}_${k}_$b.elf" >/dev/null 2>&1
         timeout 300 qemu-system-arm -M netduinoplus2 -nographic -semihosting-config enable=on,target=native \
             -icount shift=0 -kernel "$D/m4_${K}_${k}_$b.elf" >"$D/m4_${K}_${k}_$b.log" 2>"$D/m4_${K}_${k}_$b.err"
         fr=$(sed -n 's/^qemu: \([0-9]*\) instructions per VVP frame.*/\1/p' "$D/m4_${K}_${k}_$b.err")
