@@ -2,27 +2,34 @@
  * Visual-vertical predictor, integer only. See vvp.h and docs/vvp.md.
  *
  * Arithmetic (k <= 8): block sums <= 64 * 255 = 16320 (uint16); Sobel
- * |gx|, |gr| <= 4 * 16320 = 65280; gx^2 + gr^2 < 2^33 (< 2^32 for
- * k <= VVP_K32); magnitude M = round(sqrt((gx^2 + gr^2) 2^s)) in Q(s/2)
- * (< 2^16, m_shift); per-bin sums of M over at most 1920 * 1080 < 2^21
- * pixels < 2^37, kept with the count in one 64-bit word (HIST_ONE).
+ * |gx|, |gr| <= 4 * 16320 = 65280, Scharr (VVP_KERNEL_SCHARR, weights 3 10
+ * 3) 16 * 16320 = 261120 (g_max()); gx^2 + gr^2 < 2^37 (< 2^32 where
+ * gmax <= VVP_G32); magnitude M = round(sqrt((gx^2 + gr^2) 2^s)) in
+ * Q(s/2) (< 2^16, m_shift); per-bin sums of M over at most 1920 * 1080 <
+ * 2^21 pixels < 2^37, kept with the count in one 64-bit word (HIST_ONE).
  *
  * Two paths with the same results: the plain C one (every target; on the
  * host the row loops vectorise) and, with VVP_DSP (vvp.h), the Cortex-M4's
  * DSP instructions on int16 pairs. tests/test_vvp_fast.c and
  * tests/qemu/test_qemu_vvp_fast.sh compare each with the previous
- * per-pixel code (tests/vvp_prev.h), docs/performance.md has the costs.
+ * per-pixel code (tests/vvp_prev.h) for the defaults, and the row passes
+ * of the kernel and bin options with the per-pixel path (vvp_t.fast = 0);
+ * docs/performance.md has the costs.
  *
  * Binning is exact: a folded gradient (gx, gr) (gx > 0, or gx = 0 and
  * gr >= 0) has edge angle theta = atan2(gx, gr) in [0, 180), and
  * theta >= b  <=>  gx cos b - gr sin b >= 0 for a boundary b in (0, 180).
- * The boundaries are b = d - 0.5 deg (bins are centred on their integer
- * labels), with cos b, sin b rounded to Q.44: the rounding moves a
- * comparison by < 2^17 * 2^-44 = 2^-27, far below the smallest non-zero
- * |gx cos b - gr sin b| an integer vector with |g| < 2^17 can reach near an
- * irrational boundary, and no boundary d - 0.5 is a multiple of 45 deg, so
- * no integer gradient lies on one: every pixel lands in the bin its exact
- * angle rounds to.
+ * Round bins (the default): b = d - 0.5 deg (bins are centred on their
+ * integer labels), with cos b, sin b rounded to Q.44; no boundary d - 0.5
+ * is a multiple of 45 deg, so no integer gradient lies on one, and
+ * host_sim/scripts/gen_vvp_floor.py --check proves that the rounding
+ * cannot change the sign of any test for |gx|, |gr| <= 261120 (the
+ * smallest non-zero |gx cos b - gr sin b| of such an integer vector, from
+ * the continued fraction of cot b, exceeds the rounding's effect): every
+ * pixel lands in the bin its exact angle rounds to. Floor bins
+ * (VVP_BINS_FLOOR): b = d deg, the same proof for the irrational ones, and
+ * 45, 90, 135 deg, where integer gradients do lie, with cos and sin exactly
+ * equal in magnitude (or 0): the test is exact there too, and a tie is >=.
  */
 #include "vvp.h"
 

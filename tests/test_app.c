@@ -367,6 +367,17 @@ static void test_port_faults(void)
     CHECK(app_init(&app, &c) == -1 && app_error(&app) != NULL &&
               strstr(app_error(&app), "CAN base") != NULL,
           "app_error after a refused configuration: %s", app_error(&app) ? app_error(&app) : "NULL");
+    /* the VVP options: defaults Sobel and round, other values refused */
+    app_config_default(&c);
+    CHECK(c.vvp_kernel == VVP_KERNEL_SOBEL && c.vvp_bins == VVP_BINS_ROUND, "VVP option defaults");
+    c.vvp_kernel = 2;
+    CHECK(app_init(&app, &c) == -1 && app_error(&app) && strstr(app_error(&app), "out of range"),
+          "vvp_kernel 2 accepted");
+    c.vvp_kernel = VVP_KERNEL_SCHARR;
+    c.vvp_bins = 2;
+    CHECK(app_init(&app, &c) == -1, "vvp_bins 2 accepted");
+    c.vvp_bins = VVP_BINS_FLOOR;
+    CHECK(app_init(&app, &c) == 0, "Scharr, floor refused");
 }
 
 int main(void)

@@ -275,6 +275,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     c.camera = b0 & 1u;
     c.vvp_k = (b0 & 2u) ? fz_u8(&f.in) : (uint8_t)(1 + (b1 & 7u));
     c.vvp_border = (b1 >> 3) & 1u;
+    c.vvp_kernel = (b1 >> 5) & 1u; /* Sobel or Scharr */
+    c.vvp_bins = (b1 >> 6) & 1u;   /* round or floor */
     if (b0 & 4u) {
         c.can_base = fz_u16(&f.in);
     }

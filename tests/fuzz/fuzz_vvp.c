@@ -4,12 +4,14 @@
  * Input: width, height (16 bits each; byte 5 bit 0 folds them to 0..69;
  * frames are run only up to 16384 pixels, so the widest and tallest valid
  * frames are thin ones),
- * k and border (raw when bits 1 / 2 of byte 5 ask, else valid), then per
+ * k and border (raw when bits 1 / 2 of byte 5 ask, else valid), the
+ * kernel and bin rule (bits 5 and 6 of byte 5: Scharr, floor), then per
  * frame a byte choosing how many rows are given (all, fewer, one more);
  * the rest are pixels, used cyclically (row y, column x = byte
  * (y * width + x) mod n).
  *
- * Invariants: vvp_config_default gives k = 2, interior; vvp_init refuses
+ * Invariants: vvp_config_default gives k = 2, interior, Sobel, round bins;
+ * vvp_init refuses
  * exactly the configurations outside vvp.h's limits, leaving v untouched;
  * rows or frame_end out of sequence are VVP_ESEQ; a frame with a wrong row
  * count is discarded with theta unchanged; every result has frame = its
@@ -31,7 +33,9 @@ static int config_valid(const vvp_config_t *c)
 {
     return c->k >= 1 && c->k <= VVP_MAX_K && c->width <= VVP_MAX_W && c->height <= VVP_MAX_H &&
            c->width / c->k >= 3 && c->height / c->k >= 3 &&
-           (c->border == VVP_BORDER_INTERIOR || c->border == VVP_BORDER_REFLECT101);
+           (c->border == VVP_BORDER_INTERIOR || c->border == VVP_BORDER_REFLECT101) &&
+           (c->kernel == VVP_KERNEL_SOBEL || c->kernel == VVP_KERNEL_SCHARR) &&
+           (c->bins == VVP_BINS_ROUND || c->bins == VVP_BINS_FLOOR);
 }
 
 /* the smoothing of docs/vvp.md, independently */
@@ -106,10 +110,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         h %= VVP_MAX_H + 100;
     }
     vvp_config_default(&c, w, h);
-    FZ_ASSERT(c.width == w && c.height == h && c.k == 2 && c.border == VVP_BORDER_INTERIOR,
+    FZ_ASSERT(c.width == w && c.height == h && c.k == 2 && c.border == VVP_BORDER_INTERIOR &&
+                  c.kernel == VVP_KERNEL_SOBEL && c.bins == VVP_BINS_ROUND,
               "vvp_config_default");
     c.k = (mode & 2u) ? k : (uint8_t)(1 + k % VVP_MAX_K);
     c.border = (mode & 4u) ? border : (uint8_t)(border & 1u);
+    c.kernel = (mode & 0x20u) ? VVP_KERNEL_SCHARR : VVP_KERNEL_SOBEL;
+    c.bins = (mode & 0x40u) ? VVP_BINS_FLOOR : VVP_BINS_ROUND;
     memset(&v1, 0x00, sizeof v1);
     memset(&v2, 0xC3, sizeof v2);
     snap = v1;
