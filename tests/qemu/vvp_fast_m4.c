@@ -57,6 +57,21 @@ static void make_frame(int kind, int w, int h)
 
 static void put(const char *s) { sh_write0(s); }
 
+/* A configuration at k, border and the options, of the largest size
+ * (seq 0) or a random one. */
+static vvp_config_t config(int seq, int k, int border, int kernel, int bins)
+{
+    vvp_config_t c;
+    int w = seq == 0 ? FW : 3 * k + (int)(rnd() % (unsigned)(FW - 3 * k + 1));
+    int h = seq == 0 ? FH : 3 * k + (int)(rnd() % (unsigned)(FH - 3 * k + 1));
+    vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
+    c.k = (uint8_t)k;
+    c.border = (uint8_t)border;
+    c.kernel = (uint8_t)kernel;
+    c.bins = (uint8_t)bins;
+    return c;
+}
+
 int main(void)
 {
     int k, border, seq, f;
@@ -65,12 +80,8 @@ int main(void)
     for (k = 1; k <= VVP_MAX_K; k++) {
         for (border = 0; border <= 1; border++) {
             for (seq = 0; seq < 24; seq++) {
-                vvp_config_t c;
-                int w = seq == 0 ? FW : 3 * k + (int)(rnd() % (unsigned)(FW - 3 * k + 1));
-                int h = seq == 0 ? FH : 3 * k + (int)(rnd() % (unsigned)(FH - 3 * k + 1));
-                vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
-                c.k = (uint8_t)k;
-                c.border = (uint8_t)border;
+                vvp_config_t c = config(seq, k, border, VVP_KERNEL_SOBEL, VVP_BINS_ROUND);
+                int w = c.width, h = c.height;
                 if (vvp_init(&v, &c) != VVP_OK || prev_vvp_init(&p, &c) != VVP_OK) {
                     put("vvp_fast_m4: init failed\n");
                     sh_exit_failure();
@@ -139,14 +150,8 @@ int main(void)
                 for (k = 1; k <= VVP_MAX_K; k++) {
                     for (border = 0; border <= 1; border++) {
                         for (seq = 0; seq < 3; seq++) {
-                            vvp_config_t c;
-                            int w = seq == 0 ? FW : 3 * k + (int)(rnd() % (unsigned)(FW - 3 * k + 1));
-                            int h = seq == 0 ? FH : 3 * k + (int)(rnd() % (unsigned)(FH - 3 * k + 1));
-                            vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
-                            c.k = (uint8_t)k;
-                            c.border = (uint8_t)border;
-                            c.kernel = (uint8_t)kernel;
-                            c.bins = (uint8_t)bins;
+                            vvp_config_t c = config(seq, k, border, kernel, bins);
+                            int w = c.width, h = c.height;
                             if (vvp_init(&v, &c) != VVP_OK || vvp_init(&vp, &c) != VVP_OK) {
                                 put("vvp_fast_m4: options: init failed\n");
                                 sh_exit_failure();
