@@ -637,7 +637,7 @@ int vvp_bin(int32_t gx, int32_t gr)
 /* A folded gradient and its square-root argument x = m2 2^s: bin and
  * magnitude into the histogram if its angle is in the range of bins
  * 30..150 (wide: |gx| or |gr| may be >= 2^16). */
-VVP_INLINE void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x, int bins, int wide)
+static inline void add_pixel(vvp_t *v, int32_t gx, int32_t gr, uint32_t x, int bins, int wide)
 {
     int cell = cell_of(gx, gr, bins);
     if (cell >= 0) {
@@ -681,8 +681,28 @@ VVP_INLINE void pixel_t(vvp_t *v, int32_t gx, int32_t gr, int bins, int wide)
     add_pixel(v, gx, gr, m_arg64(v, m2), bins, wide);
 }
 
-/* pixel_t() for v's configuration (the border columns). */
+/* One pixel of the defaults, Sobel and round bins (the border columns and
+ * k >= 7 on the plain path, k >= 6 on the Cortex-M4): the code it was
+ * before the options, out of line, so that the default's per-pixel path
+ * compiles as it did (pixel_t() serves the options). */
 static void pixel(vvp_t *v, int32_t gx, int32_t gr)
+{
+    uint64_t m2;
+    if (gx < 0) { /* fold to [0, 180) (gx = 0 is outside either way) */
+        gx = -gx;
+        gr = -gr;
+    }
+    m2 = (uint64_t)((int64_t)gx * gx) + (uint64_t)((int64_t)gr * gr);
+    if (m2 < v->m2min) {
+        v->m2min = m2;
+    }
+    v->m2or |= m2;
+    v->m2and &= m2;
+    add_pixel(v, gx, gr, m_arg64(v, m2), VVP_BINS_ROUND, 0);
+}
+
+/* pixel_t() for v's configuration (the border columns of the options). */
+static void pixel_opt(vvp_t *v, int32_t gx, int32_t gr)
 {
     if (v->wide) {
         if (v->c.bins) {
@@ -694,6 +714,16 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
         pixel_t(v, gx, gr, 1, 0);
     } else {
         pixel_t(v, gx, gr, 0, 0);
+    }
+}
+
+/* a border column's pixel */
+static void pixel_border(vvp_t *v, int32_t gx, int32_t gr)
+{
+    if (v->c.kernel == VVP_KERNEL_SOBEL && v->c.bins == VVP_BINS_ROUND) {
+        pixel(v, gx, gr);
+    } else {
+        pixel_opt(v, gx, gr);
     }
 }
 
@@ -1033,13 +1063,18 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
 {
     const int w = v->wd, kernel = v->c.kernel;
     if (v->c.border == VVP_BORDER_REFLECT101) { /* column 0: l = r = 1 */
-        pixel(v, 0, K_GR(kernel, a, b, 1, 0, 1));
+        pixel_border(v, 0, K_GR(kernel, a, b, 1, 0, 1));
     }
 #if VVP_DSP
     if (v->fast == 1) { /* Sobel, round */
         grad_interior_dsp(v, a, m, b);
     } else if (v->fast) {
         grad_interior_dsp_opt(v, a, m, b);
+    } else if (kernel == VVP_KERNEL_SOBEL && v->c.bins == VVP_BINS_ROUND) {
+        int c;
+        for (c = 1; c < w - 1; c++) { /* as before the options */
+            pixel(v, SOBEL_GX(a, m, b, c - 1, c + 1), SOBEL_GR(a, b, c - 1, c, c + 1));
+        }
     } else {
         grad_pixels(v, a, m, b);
     }
@@ -1048,12 +1083,17 @@ static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,
         grad_interior32(v, a, m, b);
     } else if (v->fast) {
         grad_interior32_opt(v, a, m, b);
+    } else if (kernel == VVP_KERNEL_SOBEL && v->c.bins == VVP_BINS_ROUND) {
+        int c;
+        for (c = 1; c < w - 1; c++) { /* as before the options */
+            pixel(v, SOBEL_GX(a, m, b, c - 1, c + 1), SOBEL_GR(a, b, c - 1, c, c + 1));
+        }
     } else {
         grad_pixels(v, a, m, b);
     }
 #endif
     if (v->c.border == VVP_BORDER_REFLECT101) { /* column w-1: l = r = w-2 */
-        pixel(v, 0, K_GR(kernel, a, b, w - 2, w - 1, w - 2));
+        pixel_border(v, 0, K_GR(kernel, a, b, w - 2, w - 1, w - 2));
     }
 }
 
