@@ -118,7 +118,7 @@ typedef struct {
     uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */
     uint16_t ring[3][VVP_MAX_W]; /* decimated rows r % 3 (block sums) */
 #if VVP_DSP
-    uint32_t g[VVP_MAX_W];       /* one row of Sobel gradients, (gx, gr)
+    uint32_t g[VVP_MAX_W];       /* one row of Sobel (or Scharr) gradients, (gx, gr)
                                     int16 pairs (vvp.c grad_interior_dsp) */
 #else
     /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
