@@ -110,9 +110,9 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
     n = (size_t)wd * (size_t)hd;
     D = malloc(n * sizeof *D);
     M = malloc(n * sizeof *M);
-    S = malloc(n * sizeof *S);
+    S = v->cfg.bins == VVP_REF_BINS_FLOOR ? malloc(n * sizeof *S) : NULL;
     B = malloc(n * sizeof *B);
-    if (!D || !M || !S || !B) {
+    if (!D || !M || (!S && v->cfg.bins == VVP_REF_BINS_FLOOR) || !B) {
         free(D);
         free(M);
         free(S);
@@ -131,7 +131,9 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
                     s += (double)row[k * c + j];
                 }
             }
-            S[(size_t)r * wd + c] = s;
+            if (S) {
+                S[(size_t)r * wd + c] = s;
+            }
             D[(size_t)r * wd + c] = s / (double)(k * k);
         }
     }
@@ -172,9 +174,10 @@ int vvp_ref_frame(vvp_ref_t *v, const uint8_t *img, int w, int h,
         const double *up = D + (size_t)reflect101(r - 1, hd) * wd;
         const double *md = D + (size_t)r * wd;
         const double *dn = D + (size_t)reflect101(r + 1, hd) * wd;
-        const double *su = S + (size_t)reflect101(r - 1, hd) * wd;
-        const double *sm = S + (size_t)r * wd;
-        const double *sd = S + (size_t)reflect101(r + 1, hd) * wd;
+        /* (floor bins only: S is NULL otherwise) */
+        const double *su = S ? S + (size_t)reflect101(r - 1, hd) * wd : NULL;
+        const double *sm = S ? S + (size_t)r * wd : NULL;
+        const double *sd = S ? S + (size_t)reflect101(r + 1, hd) * wd : NULL;
         for (c = c0; c <= c1; c++) {
             int cl = reflect101(c - 1, wd), cr = reflect101(c + 1, wd);
             double gx, gr, m;
