@@ -34,12 +34,14 @@ typedef struct {
 
 /* The firmware loop's configuration for a host run: the model options eo,
  * the SVC-VV report without a camera (APP_NOCAM_VV_*), a camera or not,
- * the VVP's decimation k and border (VVP_BORDER_*); CAN as default. */
+ * the VVP's decimation k, border (VVP_BORDER_*), kernel (VVP_KERNEL_*) and
+ * bin rule (VVP_BINS_*); CAN as default. */
 void sim_app_config(app_config_t *c, const engine_opts_t *eo, int no_camera_vv, int camera,
-                    int k, int border);
+                    int k, int border, int kernel, int bins);
 
-/* The double VVP's configuration for the same k and border. */
-void sim_vvp_ref_config(vvp_ref_cfg_t *c, int k, int border);
+/* The double VVP's configuration for the same k, border, kernel and bin
+ * rule (model/vvp.h's values). */
+void sim_vvp_ref_config(vvp_ref_cfg_t *c, int k, int border, int kernel, int bins);
 
 /* The row of the firmware loop's last step (APP_STEPPED), the sample at t
  * (s) with imu_flags. */

@@ -44,7 +44,8 @@ struct svcvv {
     /* options (svcvv_set) */
     engine_kind_t engine;
     engine_opts_t eo;
-    int decimate, border, kernel, bins, no_camera_vv;
+    int decimate, border, no_camera_vv;
+    int kernel, bins; /* VVP_KERNEL_*, VVP_BINS_* (model/vvp.h) */
     int camera;   /* 0 auto, 1 on, 2 off (option camera) */
     int cam_on;   /* the run has a camera (decided at the first step) */
     imu_stream_opts_t so;
@@ -145,8 +146,8 @@ svcvv_t *svcvv_new(void)
     engine_opts_default(&s->eo);
     s->decimate = 2;
     s->border = VVP_BORDER_INTERIOR;
-    s->kernel = VVP_REF_KERNEL_SOBEL;
-    s->bins = VVP_REF_BINS_ROUND;
+    s->kernel = VVP_KERNEL_SOBEL;
+    s->bins = VVP_BINS_ROUND;
     s->no_camera_vv = APP_NOCAM_VV_NA;
     imu_stream_opts_default(&s->so);
     s->so.prog = "svcvv";
@@ -627,9 +628,7 @@ static const char *mem_last_error(void *ctx) { return ((svcvv_t *)ctx)->err; }
 /* The double VVP of this run's options. */
 static void ref_config(const svcvv_t *s, vvp_ref_cfg_t *c)
 {
-    sim_vvp_ref_config(c, s->decimate, s->border);
-    c->kernel = s->kernel;
-    c->bins = s->bins;
+    sim_vvp_ref_config(c, s->decimate, s->border, s->kernel, s->bins);
 }
 
 static int setup(svcvv_t *s)
@@ -640,15 +639,12 @@ static int setup(svcvv_t *s)
     s->cam_on = s->camera == 1 || (s->camera == 0 && s->cam != CAM_NONE);
     if (s->engine == ENGINE_FIXED) {
         app_config_t c;
-        if (s->kernel != VVP_REF_KERNEL_SOBEL || s->bins != VVP_REF_BINS_ROUND) {
-            return fail_final(s, "vvp-kernel scharr and vvp-bins floor are not in the fixed "
-                              "engine of this build");
-        }
         s->app = calloc(1, sizeof *s->app);
         if (!s->app) {
             return fail_final(s, "out of memory");
         }
-        sim_app_config(&c, &s->eo, s->no_camera_vv, s->cam_on, s->decimate, s->border);
+        sim_app_config(&c, &s->eo, s->no_camera_vv, s->cam_on, s->decimate, s->border, s->kernel,
+                       s->bins);
         if (app_init(s->app, &c) != 0) {
             return fail_final(s, "%s", app_error(s->app));
         }
@@ -879,10 +875,6 @@ int svcvv_vvp(svcvv_t *s, const unsigned char *luma, int width, int height, size
         vvp_result_t r;
         if (!s->vvp) {
             vvp_config_t c;
-            if (s->kernel != VVP_REF_KERNEL_SOBEL || s->bins != VVP_REF_BINS_ROUND) {
-                return fail(s, "vvp-kernel scharr and vvp-bins floor are not in the fixed "
-                            "engine of this build");
-            }
             s->vvp = malloc(sizeof *s->vvp);
             if (!s->vvp) {
                 return fail(s, "out of memory");
@@ -890,6 +882,8 @@ int svcvv_vvp(svcvv_t *s, const unsigned char *luma, int width, int height, size
             vvp_config_default(&c, (uint16_t)width, (uint16_t)height);
             c.k = (uint8_t)s->decimate;
             c.border = (uint8_t)s->border;
+            c.kernel = (uint8_t)s->kernel;
+            c.bins = (uint8_t)s->bins;
             if (vvp_init(s->vvp, &c) != VVP_OK) {
                 free(s->vvp);
                 s->vvp = NULL;

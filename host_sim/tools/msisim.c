@@ -71,7 +71,10 @@ static void usage(FILE *o)
         "                       added to every frame time (on top of --video-t0)\n"
         "  --decimate K         visual vertical on K x K block means, 1..8\n"
         "                       (default 2: 1000x400 -> 500x200; see docs/vvp.md)\n"
-        "  --vvp-border B       interior (default) or reflect101 Sobel border\n",
+        "  --vvp-border B       interior (default) or reflect101 Sobel border\n"
+        "  --vvp-kernel K       sobel (default: the paper's) or scharr (3-10-3)\n"
+        "  --vvp-bins R         round (default: 1 deg bins centred on their labels)\n"
+        "                       or floor ([d, d+1), as np.histogram)\n",
         o);
     fputs( /* two strings: C99 compilers need support only 4095 characters */
         "CAN output (the firmware's frames, docs/can.md and docs/msi.dbc):\n"
@@ -139,6 +142,7 @@ typedef struct {
     double video_t0;
     int decimate, border;
     int out_exact;   /* --out-format exact: floats with %.17g */
+    int vvp_kernel, vvp_bins; /* VVP_KERNEL_*, VVP_BINS_* */
     int no_camera_vv; /* APP_NOCAM_VV_* */
     engine_kind_t engine;
     engine_opts_t eo;
@@ -164,6 +168,8 @@ static int parse_args(int argc, char **argv, args_t *a)
     a->can_base = MSI_CAN_BASE_DEFAULT;
     a->can_name = "can0";
     a->border = VVP_BORDER_INTERIOR;
+    a->vvp_kernel = VVP_KERNEL_SOBEL;
+    a->vvp_bins = VVP_BINS_ROUND;
     engine_opts_default(&a->eo);
     imu_csv_opts_default(&a->io);
     imu_stream_opts_default(&a->so);
@@ -279,6 +285,22 @@ static int parse_args(int argc, char **argv, args_t *a)
                 a->border = VVP_BORDER_REFLECT101;
             } else {
                 return usage_error("--vvp-border: '%s' is not interior or reflect101", v);
+            }
+        } else if (!strcmp(o, "--vvp-kernel")) {
+            if (!strcmp(v, "sobel")) {
+                a->vvp_kernel = VVP_KERNEL_SOBEL;
+            } else if (!strcmp(v, "scharr")) {
+                a->vvp_kernel = VVP_KERNEL_SCHARR;
+            } else {
+                return usage_error("--vvp-kernel: '%s' is not sobel or scharr", v);
+            }
+        } else if (!strcmp(o, "--vvp-bins")) {
+            if (!strcmp(v, "round")) {
+                a->vvp_bins = VVP_BINS_ROUND;
+            } else if (!strcmp(v, "floor")) {
+                a->vvp_bins = VVP_BINS_FLOOR;
+            } else {
+                return usage_error("--vvp-bins: '%s' is not round or floor", v);
             }
         } else if (!strcmp(o, "--engine")) {
             if (!strcmp(v, "fixed")) {
@@ -436,7 +458,7 @@ static int video_open(video_t *w, const args_t *a, char *err, size_t n)
         return -1;
     }
     w->on = 1;
-    sim_vvp_ref_config(&c, a->decimate, a->border);
+    sim_vvp_ref_config(&c, a->decimate, a->border, a->vvp_kernel, a->vvp_bins);
     vvp_ref_init(&w->ref, &c);
     w->frame = malloc((size_t)w->c.width * (size_t)w->c.height);
     if (!w->frame) {
@@ -537,7 +559,8 @@ static int sim_open(sim_t *m, const args_t *a)
     m->no_camera_vv = a->no_camera_vv;
     if (m->fixed) {
         app_config_t c;
-        sim_app_config(&c, &a->eo, a->no_camera_vv, a->video != NULL, a->decimate, a->border);
+        sim_app_config(&c, &a->eo, a->no_camera_vv, a->video != NULL, a->decimate, a->border,
+                       a->vvp_kernel, a->vvp_bins);
         c.can_base = (uint16_t)a->can_base;
         if (app_init(&m->app, &c) != 0) {
             fprintf(stderr, "msisim: %s\n", app_error(&m->app));
@@ -894,9 +917,11 @@ static void print_summary(const args_t *a, const run_t *s)
         long noe = sim.fixed ? (long)st.frames_no_edges : sim.vid.no_edges;
         int eof = sim.fixed ? sim.hal.cam_eof : sim.vid.eof;
         double last = v->used > 0 ? v->last_t : a->video_t0;
-        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps%s used, --decimate %d, "
+        fprintf(summary, "  video: %ld frames of %d x %d at %.3f fps%s used, --decimate %d%s%s, "
                 "%ld without usable edges\n", used, v->width, v->height, camsrc_fps(v),
-                v->kind == CAMSRC_Y4M ? "" : " (mean, own time stamps)", a->decimate, noe);
+                v->kind == CAMSRC_Y4M ? "" : " (mean, own time stamps)", a->decimate,
+                a->vvp_kernel == VVP_KERNEL_SCHARR ? ", --vvp-kernel scharr" : "",
+                a->vvp_bins == VVP_BINS_FLOOR ? ", --vvp-bins floor" : "", noe);
         if (v->kind != CAMSRC_Y4M) {
             int epoch;
             double first = camsrc_first_time(v, &epoch);
