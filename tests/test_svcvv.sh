@@ -58,6 +58,10 @@ for e in fixed double; do
         "$tmp/r.csv" "$tmp/r.y4m" engine=$e hill-n=1 cf-gain=0.05 vv-scale=projected
     same "ride $e gyro-only" "${R[@]}" --engine $e --gravity gyro-only -- \
         "$tmp/r.csv" "$tmp/r.y4m" engine=$e gravity=gyro-only
+    same "ride $e scharr floor" "${R[@]}" --engine $e --vvp-kernel scharr --vvp-bins floor -- \
+        "$tmp/r.csv" "$tmp/r.y4m" engine=$e vvp-kernel=scharr vvp-bins=floor
+    same "ride $e scharr k=4" "${R[@]}" --engine $e --vvp-kernel scharr --decimate 4 -- \
+        "$tmp/r.csv" "$tmp/r.y4m" engine=$e vvp-kernel=scharr decimate=4
 done
 # the ride has a camera, so SVC-VV is available after the first frame: the
 # comparison above covered numbers, not only empty fields

@@ -10,7 +10,7 @@ const char *const sim_row_columns[SIM_ROW_NCOLS] = {
     "gx", "gy", "gz", "flags", "status", "msdv_z", "imu_flags"};
 
 void sim_app_config(app_config_t *c, const engine_opts_t *eo, int no_camera_vv, int camera,
-                    int k, int border)
+                    int k, int border, int kernel, int bins)
 {
     app_config_default(c);
     c->model.hill_n = (uint8_t)eo->hill_n;
@@ -21,15 +21,17 @@ void sim_app_config(app_config_t *c, const engine_opts_t *eo, int no_camera_vv, 
     c->camera = camera != 0;
     c->vvp_k = (uint8_t)k;
     c->vvp_border = (uint8_t)border;
+    c->vvp_kernel = (uint8_t)kernel;
+    c->vvp_bins = (uint8_t)bins;
 }
 
-void sim_vvp_ref_config(vvp_ref_cfg_t *c, int k, int border)
+void sim_vvp_ref_config(vvp_ref_cfg_t *c, int k, int border, int kernel, int bins)
 {
     c->k = k;
     c->border = border == VVP_BORDER_REFLECT101 ? VVP_REF_BORDER_REFLECT101
                                                 : VVP_REF_BORDER_INTERIOR;
-    c->kernel = VVP_REF_KERNEL_SOBEL;
-    c->bins = VVP_REF_BINS_ROUND;
+    c->kernel = kernel == VVP_KERNEL_SCHARR ? VVP_REF_KERNEL_SCHARR : VVP_REF_KERNEL_SOBEL;
+    c->bins = bins == VVP_BINS_FLOOR ? VVP_REF_BINS_FLOOR : VVP_REF_BINS_ROUND;
 }
 
 void sim_row_fixed(const app_t *a, double t, unsigned imu_flags, sim_row_t *y)
