@@ -49,6 +49,8 @@ $B/ridegen --condition LAD --minutes 0.5 --seed 1 --width 160 --height 64 \
 ref ride_fixed --imu "$tmp/ride.csv" --video "$tmp/ride.y4m"
 ref ride_double --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" --engine double
 ref ride_opts --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" --decimate 1 --vvp-border reflect101
+ref ride_kernel --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" --vvp-kernel scharr --vvp-bins floor
+ref ride_kernel_double --imu "$tmp/ride.csv" --video "$tmp/ride.y4m" --vvp-kernel scharr --vvp-bins floor --engine double
 
 # octave-counts LOG: add the script's "octave-checks: P passed, F failed"
 octave_counts() {

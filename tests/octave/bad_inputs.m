@@ -53,7 +53,5 @@ function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
   c(end + 1, :) = {'svcvv:unknownOption', @() svcvv_vvp (frames(:, :, 1), struct ('hill_n', 2)), 'svcvv_vvp option of the model'};
   c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_vvp (frames(:, :, 1), struct ('decimate', 9)), 'svcvv_vvp decimate 9'};
   c(end + 1, :) = {'svcvv:vvp', @() svcvv_vvp (big), 'svcvv_vvp a 1921 x 1081 frame'};
-  % options the fixed engine of this build does not have (the double one does)
-  c(end + 1, :) = {'svcvv:run', @() svcvv_run (rt, racc, rgyro, struct ('frames', frames(:, :, 1:3), 'frame_times', ftimes(1:3), 'vvp_kernel', 'scharr')), 'fixed engine, vvp_kernel scharr'};
-  c(end + 1, :) = {'svcvv:vvp', @() svcvv_vvp (frames(:, :, 1), struct ('vvp_bins', 'floor')), 'svcvv_vvp fixed engine, vvp_bins floor'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_vvp (frames(:, :, 1), struct ('vvp_kernel', 'prewitt')), 'svcvv_vvp vvp_kernel prewitt'};
 end

@@ -171,14 +171,16 @@ vo = svcvv_vvp (frames, struct ('decimate', 1, 'vvp_border', 'reflect101'));
 check (isequal (vo.theta(has), ro.theta_vv(krow)) && ~isequal (vo.theta, v.theta), ...
        'svcvv_vvp decimate 1 reflect101 = that run''s theta_vv, not the default''s');
 
-% vvp_kernel and vvp_bins (no msisim option yet; the double engine's, the
-% fixed engine of this build refuses them): both MEX functions pass them
-% on; the run's theta_vv is svcvv_vvp's, and differs from the default
-ko = struct ('vvp_kernel', 'scharr', 'vvp_bins', 'floor', 'engine', 'double');
-rk = svcvv_run (rt, racc, rgyro, setfield (setfield (ko, 'frames', frames), 'frame_times', ftimes));
-vk = svcvv_vvp (frames, ko);
-check (isequal (vk.theta(has), rk.theta_vv(krow)) && ~isequal (vk.theta, vd.theta) && ~isequal (rk.theta_vv, rd.theta_vv), ...
-       'vvp_kernel scharr, vvp_bins floor: svcvv_vvp = the run''s theta_vv, both unlike the default');
+% vvp_kernel and vvp_bins: msisim's rows in both engines, and svcvv_vvp
+% with the same options gives the run's theta_vv
+ko = struct ('vvp_kernel', 'scharr', 'vvp_bins', 'floor', 'frames', frames, 'frame_times', ftimes);
+rk = svcvv_run (rt, racc, rgyro, ko);
+compare (rk, fullfile (dir, 'ride_kernel.csv'), 0, 'ride, scharr floor, fixed');
+ko.engine = 'double';
+compare (svcvv_run (rt, racc, rgyro, ko), fullfile (dir, 'ride_kernel_double.csv'), 1e-12, 'ride, scharr floor, double');
+vk = svcvv_vvp (frames, struct ('vvp_kernel', 'scharr', 'vvp_bins', 'floor'));
+check (isequal (vk.theta(has), rk.theta_vv(krow)) && ~isequal (vk.theta, v.theta), ...
+       'svcvv_vvp scharr floor = that run''s theta_vv, not the default''s');
 
 % ---- theta_vv measured elsewhere: the predictor's own output at the frame
 % times gives the frames' run, every column (the same bits)
