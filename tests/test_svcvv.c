@@ -186,11 +186,26 @@ static void test_errors(void)
     CHECK(svcvv_imu(s, 3, bt, f, w) == -1 && has(s, "times must increase"), "backwards: %s",
           svcvv_error(s));
     CHECK(svcvv_imu(s, 3, NULL, f, w) == -1 && has(s, "NULL"), "NULL array");
+    {
+        double big[3] = {0.0, 2000.0, 0.0}, fast[3] = {0.0, 0.0, 300.0}, far = 8 * 86400.0;
+        CHECK(svcvv_imu(s, 1, t, big, w) == -1 && has(s, "beyond the model's input range"),
+              "|f| > 1024: %s", svcvv_error(s));
+        CHECK(svcvv_imu(s, 1, t, f, fast) == -1 && has(s, "beyond the model's input range"),
+              "|w| > 256: %s", svcvv_error(s));
+        CHECK(svcvv_step(z, 0.0, big, w, row) == -1 && has(z, "input range") && !svcvv_ended(z),
+              "step |f| > 1024: %s", svcvv_error(z));
+        CHECK(svcvv_imu(clean, 1, &far, f, w) == -1, "imu after the run");
+        CHECK(svcvv_ended(s) == 0 && svcvv_ended(NULL) == -1, "refusals do not end a run");
+    }
     CHECK(svcvv_imu(s, N / 2, t, f, w) == 0, "first half: %s", svcvv_error(s));
     CHECK(svcvv_imu(s, 1, t, f, w) == -1 && has(s, "times must increase"), "across calls: %s",
           svcvv_error(s));
     CHECK(svcvv_set(s, "engine", "double") == -1 && has(s, "before any input"), "late option: %s",
           svcvv_error(s));
+    {
+        double far = t[N / 2 - 1] + 7 * 86400.0 + 1.0;
+        CHECK(svcvv_imu(s, 1, &far, f, w) == -1 && has(s, "7 days"), "span: %s", svcvv_error(s));
+    }
     CHECK(svcvv_imu(s, N - N / 2, t + N / 2, f + 3 * (N / 2), w + 3 * (N / 2)) == 0,
           "second half: %s", svcvv_error(s));
     CHECK(svcvv_frame(s, 0.0, &frames[0][0][0], 6, 5, W) == -1 && has(s, "too small"),
@@ -217,6 +232,7 @@ static void test_errors(void)
     /* a first sample with |f| < 1 m/s^2 ends the run */
     CHECK(svcvv_step(z, 0.0, zf, w, row) == -1 && has(z, "|f| < 1 m/s^2"), "no gravity: %s",
           svcvv_error(z));
+    CHECK(svcvv_ended(z) == 1, "the run has ended");
     CHECK(svcvv_step(z, 0.01, f, w, row) == -1 && has(z, "ended with an error") &&
           has(z, "|f| < 1 m/s^2"), "after the end: %s", svcvv_error(z));
     svcvv_free(clean);

@@ -184,6 +184,11 @@ void svcvv_free(svcvv_t *s)
     free(s);
 }
 
+int svcvv_ended(const svcvv_t *s)
+{
+    return s ? s->failed : -1;
+}
+
 const char *svcvv_error(const svcvv_t *s)
 {
     return s ? s->err : "no run (NULL)";
@@ -292,9 +297,31 @@ int svcvv_set(svcvv_t *s, const char *name, const char *value)
 
 /* ---- input checks ----------------------------------------------------- */
 
+/* Times: |t| below 1e12 s (the 1 us clock stays in int64), and a batch
+ * run's samples within SVCVV_SPAN_MAX of its first (its rows are kept in
+ * memory: 7 days are 60 million rows, 6.8 GB). */
+#define T_ABS_MAX 1e12
+#define SPAN_MAX (7.0 * 86400.0)
+
 static int finite3(const double *v)
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+/* f (m/s^2) and w (rad/s) within the fixed engine's Q formats (model/fx.h:
+ * |f| < 1024 m/s^2, |w| < 256 rad/s), far beyond what a head meets: the
+ * fixed engine would clamp beyond them and the double engine overflow, so
+ * both refuse. */
+static int in_range(const double *f, const double *w)
+{
+    const double fmax = ldexp(1.0, 31 - FX_ACC_FRAC), wmax = ldexp(1.0, 31 - FX_RATE_FRAC);
+    int j;
+    for (j = 0; j < 3; j++) {
+        if (!(fabs(f[j]) < fmax) || !(fabs(w[j]) < wmax)) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 static int grow(void **p, size_t *cap, size_t need, size_t size)
@@ -338,8 +365,8 @@ int svcvv_imu(svcvv_t *s, size_t n, const double *t, const double *f, const doub
     }
     for (i = 0; i < n; i++) {
         double prev = i ? t[i - 1] : s->in ? s->it[s->in - 1] : -INFINITY;
-        if (!isfinite(t[i])) {
-            return fail(s, "imu: t[%zu] is not a finite number", i);
+        if (!isfinite(t[i]) || fabs(t[i]) >= T_ABS_MAX) {
+            return fail(s, "imu: t[%zu] is not a finite number below 1e12 s", i);
         }
         if (!finite3(f + 3 * i) || !finite3(w + 3 * i)) {
             return fail(s, "imu: sample %zu (t = %.6f s) has a value that is not a finite "
@@ -348,6 +375,16 @@ int svcvv_imu(svcvv_t *s, size_t n, const double *t, const double *f, const doub
         if (!(t[i] > prev)) {
             return fail(s, "imu: t[%zu] = %.9g s is not after the sample before it (%.9g s): "
                         "times must increase", i, t[i], prev);
+        }
+        if (t[i] - (s->in ? s->it[0] : t[0]) > SPAN_MAX) {
+            return fail(s, "imu: t[%zu] = %.9g s is more than 7 days after the first sample: "
+                        "a batch run keeps its rows in memory (use streaming for longer)",
+                        i, t[i]);
+        }
+        if (!in_range(f + 3 * i, w + 3 * i)) {
+            return fail(s, "imu: sample %zu (t = %.6f s) is beyond the model's input range "
+                        "(|f| < 1024 m/s^2, |w| < 256 rad/s per axis): are the units m/s^2 "
+                        "and rad/s?", i, t[i]);
         }
     }
     cap = s->icap;
@@ -398,8 +435,8 @@ static int frame_ok(svcvv_t *s, double t, int width, int height)
     if (s->cam == CAM_THETA) {
         return fail(s, "this run takes visual verticals (svcvv_theta_vv): not frames too");
     }
-    if (!isfinite(t)) {
-        return fail(s, "frame time is not a finite number");
+    if (!isfinite(t) || fabs(t) >= T_ABS_MAX) {
+        return fail(s, "frame time is not a finite number below 1e12 s");
     }
     if (s->fn > 0 && (width != s->fw || height != s->fh)) {
         return fail(s, "frame at t = %.6f s is %d x %d: the run's frames are %d x %d", t,
@@ -530,8 +567,9 @@ int svcvv_theta_vv(svcvv_t *s, size_t n, const double *t, const double *theta)
     }
     for (i = 0; i < n; i++) {
         double prev = i ? t[i - 1] : s->vn ? s->cam_t_last : -INFINITY;
-        if (!isfinite(t[i]) || !isfinite(theta[i])) {
-            return fail(s, "theta_vv[%zu]: the time or the angle is not a finite number", i);
+        if (!isfinite(t[i]) || !isfinite(theta[i]) || fabs(t[i]) >= T_ABS_MAX) {
+            return fail(s, "theta_vv[%zu]: the time or the angle is not a finite number (times "
+                        "below 1e12 s)", i);
         }
         if (!(t[i] > prev)) {
             return fail(s, "theta_vv: t[%zu] = %.9g s is not after the value before it "
@@ -826,9 +864,13 @@ int svcvv_step(svcvv_t *s, double t, const double f[3], const double w[3], doubl
     if (!f || !w || !row) {
         return fail(s, "svcvv_step: NULL argument");
     }
-    if (!isfinite(t) || !finite3(f) || !finite3(w)) {
+    if (!isfinite(t) || !finite3(f) || !finite3(w) || fabs(t) >= T_ABS_MAX) {
         return fail(s, "imu: sample at t = %g s has a value that is not a finite number "
-                    "(NaN or infinity)", t);
+                    "(NaN or infinity; times below 1e12 s)", t);
+    }
+    if (!in_range(f, w)) {
+        return fail(s, "imu: sample at t = %.6f s is beyond the model's input range (|f| < "
+                    "1024 m/s^2, |w| < 256 rad/s per axis): are the units m/s^2 and rad/s?", t);
     }
     if (s->n > 0 && !(to_us(t) > to_us(s->t_last))) {
         return fail(s, "imu: t = %.9g s is not after the previous step's %.9g s (on the 1 us "

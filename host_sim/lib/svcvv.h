@@ -73,6 +73,10 @@ svcvv_t *svcvv_new(void);
 /* Free a run and everything it holds (NULL: nothing). */
 void svcvv_free(svcvv_t *s);
 
+/* 1 when an error ended the run (every later call fails), 0 while it
+ * takes calls, -1 for NULL. */
+int svcvv_ended(const svcvv_t *s);
+
 /* The message of the last failure ("" when none). Valid until the next
  * call on s. */
 const char *svcvv_error(const svcvv_t *s);
@@ -106,8 +110,10 @@ int svcvv_set(svcvv_t *s, const char *name, const char *value);
 
 /*
  * Batch: append n IMU samples. t[n] in s, strictly increasing (also across
- * calls), finite; f and w are n x 3, row-major (sample i at f[3i..3i+2]),
- * finite, head frame. Copied.
+ * calls), |t| < 1e12 s, at most 7 days after the first sample (the rows
+ * are kept in memory); f and w are n x 3, row-major (sample i at f[3i..3i+2]),
+ * finite, head frame, within the fixed engine's input range (|f| < 1024
+ * m/s^2, |w| < 256 rad/s per axis; both engines refuse more). Copied.
  */
 int svcvv_imu(svcvv_t *s, size_t n, const double *t, const double *f, const double *w);
 
