@@ -1,0 +1,173 @@
+/* libsvcvv's IMU importer; see svcvv_io.h. The options are applied as
+ * msisim's parse_args() applies them: the preset first, then each import
+ * option over it in the order given. */
+#include "svcvv_io.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../io/errmsg.h"
+#include "../io/imu_csv.h"
+#include "../io/imu_formats.h"
+
+static const char *const import_opts[] = {"imu-col", "time-unit", "acc-unit", "gyro-unit",
+                                          "axis-remap"};
+#define N_IMPORT_OPTS (sizeof import_opts / sizeof import_opts[0])
+#define VALID_KEYS "imu-format, imu-col, time-unit, acc-unit, gyro-unit, axis-remap"
+
+/* The options into *o. 0, or -1 with a message. */
+static int apply_opts(imu_csv_opts_t *o, const char *const *keys, const char *const *values,
+                      int nopt, char *err, size_t errlen)
+{
+    char e[256];
+    int i, have_fmt = 0;
+    size_t k;
+    imu_format_t fmt = IMU_FMT_CSV;
+
+    imu_csv_opts_default(o);
+    for (i = 0; i < nopt; i++) { /* the preset first */
+        if (keys[i] == NULL || values[i] == NULL) {
+            errmsg_set(err, errlen, "import option %d: NULL name or value", i);
+            return -1;
+        }
+        if (strcmp(keys[i], "imu-format") != 0) {
+            continue;
+        }
+        if (have_fmt) {
+            errmsg_set(err, errlen, "imu-format given twice");
+            return -1;
+        }
+        have_fmt = 1;
+        if (imu_format_parse(values[i], &fmt, e, sizeof e) != 0) {
+            errmsg_set(err, errlen, "imu-format: %s", e);
+            return -1;
+        }
+        if (imu_format_is_folder(fmt)) {
+            errmsg_set(err, errlen,
+                       "imu-format %s reads a folder of two files (accelerometer and "
+                       "gyroscope, each at its own times, which msisim merges on the 10 ms "
+                       "grid); svcvv_read_imu reads the single-file formats csv, xio and euroc",
+                       imu_format_name(fmt));
+            return -1;
+        }
+        if (imu_format_apply(fmt, o, e, sizeof e) != 0) {
+            errmsg_set(err, errlen, "imu-format: %s", e);
+            return -1;
+        }
+    }
+    for (i = 0; i < nopt; i++) {
+        if (strcmp(keys[i], "imu-format") == 0) {
+            continue;
+        }
+        for (k = 0; k < N_IMPORT_OPTS && strcmp(keys[i], import_opts[k]) != 0; k++) {
+        }
+        if (k == N_IMPORT_OPTS) {
+            errmsg_set(err, errlen, "unknown import option '%s' (valid: " VALID_KEYS ")", keys[i]);
+            return -1;
+        }
+        if (imu_csv_opt(o, keys[i], values[i], e, sizeof e) != 0) {
+            errmsg_set(err, errlen, "%s: %s", keys[i], e);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Room for at least want rows in the three arrays. 0, or -1 out of memory. */
+static int grow(double **t, double **f, double **w, size_t *cap, size_t want)
+{
+    size_t c = *cap ? *cap : 1024;
+    double *p;
+
+    while (c < want) {
+        if (c > SIZE_MAX / (2 * 3 * sizeof(double))) {
+            return -1;
+        }
+        c *= 2;
+    }
+    if (c == *cap) {
+        return 0;
+    }
+    if (c > SIZE_MAX / (3 * sizeof(double))) {
+        return -1;
+    }
+    /* each realloc on its own, so that a failure leaves the others valid */
+    if ((p = realloc(*t, c * sizeof(double))) == NULL) {
+        return -1;
+    }
+    *t = p;
+    if ((p = realloc(*f, 3 * c * sizeof(double))) == NULL) {
+        return -1;
+    }
+    *f = p;
+    if ((p = realloc(*w, 3 * c * sizeof(double))) == NULL) {
+        return -1;
+    }
+    *w = p;
+    *cap = c;
+    return 0;
+}
+
+int svcvv_read_imu(const char *path, const char *const *keys, const char *const *values,
+                   int nopt, double **t, double **f, double **w, size_t *n, char *err,
+                   size_t errlen)
+{
+    imu_csv_opts_t o;
+    imu_csv_t r;
+    imu_csv_row_t row;
+    double *bt = NULL, *bf = NULL, *bw = NULL;
+    size_t m = 0, cap = 0;
+    int rc;
+
+    if (err != NULL && errlen > 0) {
+        err[0] = '\0';
+    }
+    if (t == NULL || f == NULL || w == NULL || n == NULL) {
+        errmsg_set(err, errlen, "svcvv_read_imu: NULL output pointer");
+        return -1;
+    }
+    *t = *f = *w = NULL;
+    *n = 0;
+    if (path == NULL || nopt < 0 || (nopt > 0 && (keys == NULL || values == NULL))) {
+        errmsg_set(err, errlen, "svcvv_read_imu: NULL path or option arrays, or nopt < 0");
+        return -1;
+    }
+    if (apply_opts(&o, keys, values, nopt, err, errlen) != 0) {
+        return -1;
+    }
+    if (imu_csv_open(&r, path, &o, err, errlen) != 0) {
+        return -1;
+    }
+    while ((rc = imu_csv_next(&r, &row, err, errlen)) == 1) {
+        if (m == cap && grow(&bt, &bf, &bw, &cap, m + 1) != 0) {
+            errmsg_set(err, errlen, "%s: out of memory after %lu rows", path, (unsigned long)m);
+            rc = -1;
+            break;
+        }
+        bt[m] = row.t;
+        memcpy(bf + 3 * m, row.f, sizeof row.f);
+        memcpy(bw + 3 * m, row.w, sizeof row.w);
+        m++;
+    }
+    imu_csv_close(&r);
+    if (rc < 0) {
+        free(bt);
+        free(bf);
+        free(bw);
+        return -1;
+    }
+    if (m == 0) {
+        free(bt);
+        free(bf);
+        free(bw);
+        return 0;
+    }
+    *t = bt;
+    *f = bf;
+    *w = bw;
+    *n = m;
+    return 0;
+}
+
+void svcvv_free_array(double *p) { free(p); }
