@@ -1,0 +1,430 @@
+"""run(), Model, vvp() and VVP: the model runs of svcvv.h over NumPy arrays.
+
+Units and frames are those of docs/interfaces.md section 1: head frame x
+right, y up, z backward; specific force in m/s^2 (upright and still:
+(0, +9.81, 0)); angular velocity in rad/s; angles in degrees from +x toward
++y (upright 90); time in s; MSI in %.
+"""
+
+import collections
+import ctypes
+import numbers
+
+import numpy as np
+
+from . import _lib
+
+
+class SvcvvError(ValueError):
+    """A failure reported by libsvcvv (its one-line message), or bad input."""
+
+
+# Columns holding integer codes (bit flags), returned as int64 arrays.
+INT_COLUMNS = frozenset(("flags", "status", "imu_flags"))
+
+# Options whose value is on|off (the others take 0|1 for a bool).
+_BOOL_WORDS = {"gravity-check": ("off", "on")}
+
+_columns = None
+_options = None
+_Row = None
+
+
+def columns():
+    """The output column names, in msisim's --out order (svcvv_column)."""
+    global _columns
+    if _columns is None:
+        L = _lib.lib()
+        _columns = tuple(L.svcvv_column(i).decode() for i in range(_lib.NCOLS))
+    return _columns
+
+
+def options():
+    """The option names svcvv_set takes, in the C spelling ('hill-n'); as
+    keyword arguments they are written with '_' (hill_n=2)."""
+    global _options
+    if _options is None:
+        L = _lib.lib()
+        names = []
+        while True:
+            s = L.svcvv_option(len(names))
+            if s is None:
+                break
+            names.append(s.decode())
+        _options = tuple(names)
+    return _options
+
+
+def _row_type():
+    global _Row
+    if _Row is None:
+        _Row = collections.namedtuple("Row", columns())
+    return _Row
+
+
+def _option_string(name, value):
+    """The string svcvv_set gets for a Python option value."""
+    if isinstance(value, (bool, np.bool_)):
+        off, on = _BOOL_WORDS.get(name, ("0", "1"))
+        return on if value else off
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))  # round-trips: strtod gives the same double
+    if isinstance(value, str):
+        if "\0" in value:
+            raise ValueError("option %s: value contains a NUL character" % name)
+        return value
+    raise TypeError("option %s: a %s is not a number, a bool or a string"
+                    % (name.replace("-", "_"), type(value).__name__))
+
+
+def _check_options(opts):
+    """{'hill_n': 2, ...} -> [('hill-n', '2'), ...]; unknown names raise."""
+    valid = options()
+    out = []
+    for key, value in opts.items():
+        name = key.replace("_", "-")
+        if name not in valid:
+            raise TypeError("unknown option %r; the options are: %s"
+                            % (key, ", ".join(v.replace("-", "_") for v in valid)))
+        if value is None:  # the default
+            continue
+        out.append((name, _option_string(name, value)))
+    return out
+
+
+class _Run:
+    """One svcvv_t, freed by close() (or when garbage collected)."""
+
+    def __init__(self, opts):
+        self._L = _lib.lib()
+        self._s = None
+        settings = _check_options(opts)  # before allocating anything
+        s = self._L.svcvv_new()
+        if not s:
+            raise MemoryError("svcvv_new: out of memory")
+        self._s = s
+        for name, value in settings:
+            self._call("svcvv_set", name.encode(), value.encode(), what="option %s=%s"
+                       % (name.replace("-", "_"), value))
+
+    def _error(self):
+        msg = self._L.svcvv_error(self._s)
+        return msg.decode(errors="replace") if msg else "failed"
+
+    def _call(self, fn, *args, what=None):
+        if self._s is None:
+            raise ValueError("the run is closed")
+        rc = getattr(self._L, fn)(self._s, *args)
+        if rc < 0:
+            msg = self._error()
+            raise SvcvvError("%s: %s" % (what, msg) if what else msg)
+        return rc
+
+    def close(self):
+        if self._s is not None:
+            self._L.svcvv_free(self._s)
+            self._s = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def rows(self):
+        n = self._L.svcvv_nrows(self._s)
+        if n == 0:
+            return np.empty((0, _lib.NCOLS))
+        p = self._L.svcvv_rows(self._s)
+        buf = (ctypes.c_double * (n * _lib.NCOLS)).from_address(p)
+        return np.frombuffer(buf, dtype=np.float64).reshape(n, _lib.NCOLS).copy()
+
+
+def _real_array(x, name):
+    a = np.asarray(x)
+    if a.dtype.kind not in "fiu":
+        raise TypeError("%s: need real numbers, got an array of dtype %s" % (name, a.dtype))
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _imu_arrays(t, acc, gyro):
+    t = _real_array(t, "t")
+    if t.ndim != 1:
+        raise ValueError("t: need a 1-D array (n,) of times in s, got shape %s" % (t.shape,))
+    n = t.shape[0]
+    out = [t]
+    for a, name, unit in ((acc, "acc", "m/s^2"), (gyro, "gyro", "rad/s")):
+        a = _real_array(a, name)
+        if a.shape != (n, 3):
+            raise ValueError("%s: need shape (n, 3) = (%d, 3) (%s, head frame; n = len(t)), "
+                             "got %s" % (name, n, unit, a.shape))
+        out.append(a)
+    return out
+
+
+def _times(t, name, n=None):
+    t = _real_array(t, name)
+    if t.ndim == 0:
+        t = t.reshape(1)
+    if t.ndim != 1:
+        raise ValueError("%s: need a 1-D array of times in s, got shape %s" % (name, t.shape))
+    if n is not None and t.shape[0] != n:
+        raise ValueError("%s: %d times for %d values" % (name, t.shape[0], n))
+    return t
+
+
+def _frame2d(frame, name="frame"):
+    """A 2-D uint8 luma image, rows of positive stride and unit pixel step."""
+    f = np.asarray(frame)
+    if f.dtype != np.uint8:
+        raise TypeError("%s: need 8-bit luma (dtype uint8), got dtype %s" % (name, f.dtype))
+    if f.ndim != 2:
+        raise ValueError("%s: need a 2-D array (height, width), got shape %s" % (name, f.shape))
+    if f.strides[1] != 1 or f.strides[0] < f.shape[1]:
+        f = np.ascontiguousarray(f)
+    return f
+
+
+def _frames3d(frames, frame_times):
+    f = np.asarray(frames)
+    if f.dtype != np.uint8:
+        raise TypeError("frames: need 8-bit luma (dtype uint8), got dtype %s" % f.dtype)
+    if f.ndim != 3:
+        raise ValueError("frames: need a 3-D array (n, height, width), got shape %s" % (f.shape,))
+    f = np.ascontiguousarray(f)
+    if frame_times is None:
+        raise TypeError("frames need frame_times (s, the IMU's clock; read_y4m returns them)")
+    return f, _times(frame_times, "frame_times", f.shape[0])
+
+
+def _result(rows, dataframe):
+    out = {}
+    for i, name in enumerate(columns()):
+        col = rows[:, i].copy()
+        out[name] = col.astype(np.int64) if name in INT_COLUMNS else col
+    if dataframe:
+        return to_dataframe(out)
+    return out
+
+
+def to_dataframe(result):
+    """A dict of columns (run(), Model.feed()) as a pandas DataFrame."""
+    try:
+        import pandas
+    except ImportError:
+        raise ImportError("svcvv: dataframe=True needs pandas (Debian: python3-pandas)") from None
+    return pandas.DataFrame({k: result[k] for k in columns()})
+
+
+def run(t, acc, gyro, theta_vv=None, theta_vv_t=None, frames=None, frame_times=None,
+        dataframe=False, **options):
+    """Run both models over a recording, as `msisim --out` does.
+
+    t (n,) s, strictly increasing; acc (n, 3) specific force m/s^2; gyro
+    (n, 3) rad/s; head frame, at any rate 20..2000 Hz (put onto the 10 ms
+    grid unless resample="off"). The camera: frames (m, height, width) uint8
+    luma taken at frame_times (m,) s, or visual verticals theta_vv (k,) deg
+    at theta_vv_t (k,) s; neither: no camera (msi_svcvv NaN unless
+    no_camera_vv="upright"). options: msisim's options with '_' for '-'
+    (engine="double", hill_n=1, cf_gain=0.02, decimate=1, ...).
+
+    Returns a dict of arrays keyed by column name (columns()), one row per
+    model step; a pandas DataFrame with dataframe=True.
+    """
+    t, acc, gyro = _imu_arrays(t, acc, gyro)
+    if frames is not None and theta_vv is not None:
+        raise ValueError("give frames or theta_vv, not both")
+    if frames is None and frame_times is not None:
+        raise TypeError("frame_times without frames")
+    if theta_vv is None and theta_vv_t is not None:
+        raise TypeError("theta_vv_t without theta_vv")
+    if frames is not None:
+        frames, frame_times = _frames3d(frames, frame_times)
+    if theta_vv is not None:
+        theta_vv = _times(theta_vv, "theta_vv")
+        if theta_vv_t is None:
+            raise TypeError("theta_vv needs theta_vv_t (s, the IMU's clock)")
+        theta_vv_t = _times(theta_vv_t, "theta_vv_t", theta_vv.shape[0])
+    r = _Run(options)
+    try:
+        r._call("svcvv_imu", t.shape[0], t.ctypes.data, acc.ctypes.data, gyro.ctypes.data,
+                what="IMU")
+        if frames is not None:
+            n, h, w = frames.shape
+            # not copied by the library: frames stays referenced here until
+            # svcvv_run() has returned
+            r._call("svcvv_frames", n, frame_times.ctypes.data, frames.ctypes.data, w, h,
+                    what="frames")
+        if theta_vv is not None:
+            r._call("svcvv_theta_vv", theta_vv.shape[0], theta_vv_t.ctypes.data,
+                    theta_vv.ctypes.data, what="theta_vv")
+        r._call("svcvv_run")
+        rows = r.rows()
+    finally:
+        r.close()
+    return _result(rows, dataframe)
+
+
+class Model:
+    """A streaming run (live use): one model step (10 ms) per IMU sample.
+
+    with svcvv.Model(engine="fixed") as m:
+        m.frame(t_cam, luma)           # a camera frame (or m.theta_vv(t, deg))
+        row = m.step(t, f, w)          # one sample -> one output row
+        rows = m.feed(t, acc, gyro)    # many samples -> dict of arrays
+
+    A frame or visual vertical is used from the first step whose time is at
+    or after its own. Rows are not kept by the library: memory stays flat.
+    After a failed step the run is over (every later call raises).
+    """
+
+    def __init__(self, **options):
+        self._r = _Run(options)
+        self._row = np.empty(_lib.NCOLS)
+        self._f = np.empty(3)
+        self._w = np.empty(3)
+
+    def close(self):
+        """Free the run (also on leaving a with block)."""
+        self._r.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def step(self, t, f, w):
+        """One IMU sample (t s, f (3,) m/s^2, w (3,) rad/s) -> a Row (a
+        namedtuple of the columns; row._asdict() for a dict)."""
+        f = _real_array(f, "f")
+        w = _real_array(w, "w")
+        if f.shape != (3,) or w.shape != (3,):
+            raise ValueError("step: f and w need shape (3,), got %s and %s" % (f.shape, w.shape))
+        if not isinstance(t, numbers.Real):
+            raise TypeError("step: t must be a number (s), got %s" % type(t).__name__)
+        self._r._call("svcvv_step", float(t), f.ctypes.data, w.ctypes.data, self._row.ctypes.data,
+                      what="step at t = %r" % t)
+        vals = [int(v) if c in INT_COLUMNS else float(v) for c, v in zip(columns(), self._row)]
+        return _row_type()(*vals)
+
+    def feed(self, t, acc, gyro, frames=None, frame_times=None, theta_vv=None, theta_vv_t=None,
+             dataframe=False):
+        """Many IMU samples -> a dict of arrays (one row per sample), as
+        step() would give one by one. Camera frames (or visual verticals)
+        given here are passed in before the first step at or after their
+        time, so feed() of a whole recording equals run(..., resample="off")."""
+        t, acc, gyro = _imu_arrays(t, acc, gyro)
+        n = t.shape[0]
+        cam = []  # (time, kind, value) in time order
+        if frames is not None:
+            frames, frame_times = _frames3d(frames, frame_times)
+            cam = [(frame_times[i], 0, i) for i in range(frames.shape[0])]
+        elif frame_times is not None:
+            raise TypeError("frame_times without frames")
+        if theta_vv is not None:
+            if frames is not None:
+                raise ValueError("give frames or theta_vv, not both")
+            theta_vv = _times(theta_vv, "theta_vv")
+            if theta_vv_t is None:
+                raise TypeError("theta_vv needs theta_vv_t (s, the IMU's clock)")
+            theta_vv_t = _times(theta_vv_t, "theta_vv_t", theta_vv.shape[0])
+            cam = [(theta_vv_t[i], 1, theta_vv[i]) for i in range(theta_vv.shape[0])]
+        rows = np.empty((n, _lib.NCOLS))
+        L, s = self._r._L, self._r._s
+        if s is None:
+            raise ValueError("the run is closed")
+        step = L.svcvv_step
+        fa, wa, ra = acc.ctypes.data, gyro.ctypes.data, rows.ctypes.data
+        tl = t.tolist()
+        k = 0
+        for i in range(n):
+            while k < len(cam) and cam[k][0] <= tl[i]:
+                if cam[k][1] == 0:
+                    self.frame(cam[k][0], frames[cam[k][2]])
+                else:
+                    self.theta_vv(cam[k][0], cam[k][2])
+                k += 1
+            if step(s, tl[i], fa + 24 * i, wa + 24 * i, ra + 8 * _lib.NCOLS * i) < 0:
+                raise SvcvvError("step %d (t = %r): %s" % (i, tl[i], self._r._error()))
+        return _result(rows, dataframe)
+
+    def frame(self, t, frame):
+        """A camera frame: 2-D uint8 luma (row 0 the top), taken at t (s).
+        Copied by the library."""
+        f = _frame2d(frame)
+        h, w = f.shape
+        self._r._call("svcvv_frame", float(t), f.ctypes.data, w, h, f.strides[0],
+                      what="frame at t = %r" % t)
+
+    def theta_vv(self, t, theta):
+        """Visual verticals measured elsewhere: theta (deg) at times t (s),
+        scalars or 1-D arrays."""
+        theta = _times(theta, "theta")
+        t = _times(t, "t", theta.shape[0])
+        self._r._call("svcvv_theta_vv", theta.shape[0], t.ctypes.data, theta.ctypes.data,
+                      what="theta_vv")
+
+
+def _vvp_result(out):
+    return {"theta": float(out[0]), "theta_raw": float(out[1]), "no_edges": bool(out[2]),
+            "bins": out[3:6].copy(), "weights": out[6:9].copy()}
+
+
+class VVP:
+    """The visual-vertical predictor alone over a sequence of frames (one
+    video: it smooths over frames). Options: engine, decimate, vvp_border,
+    vvp_kernel, vvp_bins (the others are accepted and have no effect)."""
+
+    def __init__(self, **options):
+        self._r = _Run(options)
+        self._out = np.empty(_lib.VVP_NOUT)
+
+    def close(self):
+        self._r.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def frame(self, frame):
+        """One 2-D uint8 luma frame -> dict(theta deg (smoothed), theta_raw
+        deg, no_edges bool, bins (3,) deg (the top-3 bin labels), weights (3,)
+        (sum 1))."""
+        f = _frame2d(frame)
+        h, w = f.shape
+        self._r._call("svcvv_vvp", f.ctypes.data, w, h, f.strides[0], self._out.ctypes.data,
+                      what="vvp")
+        return _vvp_result(self._out)
+
+    __call__ = frame
+
+    def frames(self, frames):
+        """(n, height, width) uint8 -> dict of arrays: theta (n,), theta_raw
+        (n,), no_edges (n,) bool, bins (n, 3), weights (n, 3)."""
+        f = np.asarray(frames)
+        if f.ndim != 3:
+            raise ValueError("frames: need a 3-D array (n, height, width), got shape %s"
+                             % (f.shape,))
+        n = f.shape[0]
+        out = {"theta": np.empty(n), "theta_raw": np.empty(n), "no_edges": np.empty(n, bool),
+               "bins": np.empty((n, 3)), "weights": np.empty((n, 3))}
+        for i in range(n):
+            r = self.frame(f[i])
+            for k, v in r.items():
+                out[k][i] = v
+        return out
+
+
+def vvp(frame, decimate=2, engine="fixed", **options):
+    """The visual vertical of one frame (a fresh predictor: no smoothing
+    history) -> dict(theta, theta_raw, no_edges, bins, weights); VVP for a
+    video."""
+    with VVP(decimate=decimate, engine=engine, **options) as p:
+        return p.frame(frame)
