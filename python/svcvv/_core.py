@@ -25,6 +25,10 @@ INT_COLUMNS = frozenset(("flags", "status", "imu_flags"))
 # Options whose value is on|off (the others take 0|1 for a bool).
 _BOOL_WORDS = {"gravity-check": ("off", "on")}
 
+# feed() passes a frame this much before its step (s): more than the library's
+# 1 us time rounding, far less than a 10 ms step
+_EARLY = 2e-6
+
 _columns = None
 _options = None
 _Row = None
@@ -315,8 +319,10 @@ class Model:
              dataframe=False):
         """Many IMU samples -> a dict of arrays (one row per sample), as
         step() would give one by one. Camera frames (or visual verticals)
-        given here are passed in before the first step at or after their
-        time, so feed() of a whole recording equals run(..., resample="off")."""
+        given here are handed to the library a little before the first step
+        at or after their time (the library holds them until then, comparing
+        times on its 1 us clock), so feed() of a whole recording equals
+        run(..., resample="off")."""
         t, acc, gyro = _imu_arrays(t, acc, gyro)
         n = t.shape[0]
         cam = []  # (time, kind, value) in time order
@@ -342,7 +348,7 @@ class Model:
         tl = t.tolist()
         k = 0
         for i in range(n):
-            while k < len(cam) and cam[k][0] <= tl[i]:
+            while k < len(cam) and cam[k][0] <= tl[i] + _EARLY:
                 if cam[k][1] == 0:
                     self.frame(cam[k][0], frames[cam[k][2]])
                 else:

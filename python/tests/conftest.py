@@ -74,7 +74,7 @@ def compare(py, ref, engine):
     for name in svcvv.columns():
         assert name in ref, "msisim has no column %s" % name
         a = np.asarray(py[name], dtype=np.float64)
-        b = ref[name]
+        b = np.asarray(ref[name], dtype=np.float64)
         assert a.shape == b.shape, "%s: %s rows, msisim %s" % (name, a.shape, b.shape)
         na, nb = np.isnan(a), np.isnan(b)
         assert np.array_equal(na, nb), "%s: NaN at rows %s (python) vs %s (msisim)" % (

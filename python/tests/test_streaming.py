@@ -50,7 +50,7 @@ def test_pieces_and_steps(data):
     with svcvv.Model() as m:
         k = 0
         for i in range(300):
-            while k < len(times) and times[k] <= t[i]:
+            while k < len(times) and times[k] <= t[i] + 2e-6:  # held by the library until due
                 m.frame(times[k], frames[k])
                 k += 1
             row = m.step(t[i], f[i], w[i])
@@ -75,7 +75,7 @@ def test_theta_vv_stream_equals_batch(data):
         k = 0
         rows = []
         for i in range(len(t)):
-            while k < len(tv) and tv[k] <= t[i]:
+            while k < len(tv) and tv[k] <= t[i] + 2e-6:
                 m.theta_vv(tv[k], th[k])
                 k += 1
             rows.append(m.step(t[i], imu.acc[i], imu.gyro[i]))
