@@ -66,8 +66,8 @@ static int apply_opts(imu_csv_opts_t *o, const char *const *keys, const char *co
             errmsg_set(err, errlen, "unknown import option '%s' (valid: " VALID_KEYS ")", keys[i]);
             return -1;
         }
-        if (imu_csv_opt(o, keys[i], values[i], e, sizeof e) != 0) {
-            errmsg_set(err, errlen, "%s: %s", keys[i], e);
+        if (imu_csv_opt(o, keys[i], values[i], e, sizeof e) != 0) { /* names the option */
+            errmsg_set(err, errlen, "%s", e);
             return -1;
         }
     }
