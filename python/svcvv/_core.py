@@ -110,8 +110,7 @@ class _Run:
             raise MemoryError("svcvv_new: out of memory")
         self._s = s
         for name, value in settings:
-            self._call("svcvv_set", name.encode(), value.encode(), what="option %s=%s"
-                       % (name.replace("-", "_"), value))
+            self._call("svcvv_set", name.encode(), value.encode())  # names the option
 
     def _error(self):
         msg = self._L.svcvv_error(self._s)
@@ -253,17 +252,15 @@ def run(t, acc, gyro, theta_vv=None, theta_vv_t=None, frames=None, frame_times=N
         theta_vv_t = _times(theta_vv_t, "theta_vv_t", theta_vv.shape[0])
     r = _Run(options)
     try:
-        r._call("svcvv_imu", t.shape[0], t.ctypes.data, acc.ctypes.data, gyro.ctypes.data,
-                what="IMU")
+        r._call("svcvv_imu", t.shape[0], t.ctypes.data, acc.ctypes.data, gyro.ctypes.data)
         if frames is not None:
             n, h, w = frames.shape
             # not copied by the library: frames stays referenced here until
             # svcvv_run() has returned
-            r._call("svcvv_frames", n, frame_times.ctypes.data, frames.ctypes.data, w, h,
-                    what="frames")
+            r._call("svcvv_frames", n, frame_times.ctypes.data, frames.ctypes.data, w, h)
         if theta_vv is not None:
             r._call("svcvv_theta_vv", theta_vv.shape[0], theta_vv_t.ctypes.data,
-                    theta_vv.ctypes.data, what="theta_vv")
+                    theta_vv.ctypes.data)
         r._call("svcvv_run")
         rows = r.rows()
     finally:
@@ -371,8 +368,7 @@ class Model:
         scalars or 1-D arrays."""
         theta = _times(theta, "theta")
         t = _times(t, "t", theta.shape[0])
-        self._r._call("svcvv_theta_vv", theta.shape[0], t.ctypes.data, theta.ctypes.data,
-                      what="theta_vv")
+        self._r._call("svcvv_theta_vv", theta.shape[0], t.ctypes.data, theta.ctypes.data)
 
 
 def _vvp_result(out):
