@@ -197,7 +197,8 @@ $(eval $(call BIN,host,build/host/bench_render,host_sim/bench/bench_render.c,sim
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix python3-pandas can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
-             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
+             python3-numpy python3-pytest python3-pip python3-setuptools python3-wheel
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 # make bench alone: the OpenCV float pipeline it compares the VVP with
@@ -207,14 +208,14 @@ BENCH_DEPS := python3-opencv python3-numpy
 # Test programs and scripts, run by tests/run.sh two at a time. The slow
 # ones (about 30 s or more each here) start first so that the two lanes
 # finish together; the order of the rest does not matter.
-SCRIPT_TESTS := tests/test_resample.sh tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
+SCRIPT_TESTS := tests/test_resample.sh tests/test_python.sh tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
                 tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_socket.sh \
                 tests/check_budget.sh tests/test_ridegen.sh tests/check_model.sh tests/check_layers.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
                 tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
                 tests/test_cam_dropout.sh tests/test_video_sync.sh tests/test_bench_build.sh \
                 tests/qemu/test_qemu_vvp_fast.sh tests/test_stream.sh tests/test_msistudy_rides.sh
-SLOW_TESTS   := tests/test_asan_tools.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh tests/test_video_sync.sh $(LONG_TESTS) \
+SLOW_TESTS   := tests/test_asan_tools.sh tests/test_python.sh tests/fuzz/run_fuzz.sh tests/test_ridegen.sh tests/test_video_sync.sh $(LONG_TESTS) \
                 build/asan/tests/test_vvp_parity tests/test_valgrind.sh build/host/tests/test_vvp_parity \
                 tests/test_bad_input.sh build/asan/tests/test_model
 ALL_TESTS    := $(UNIT_TESTS) $(LONG_TESTS) $(SCRIPT_TESTS) $(ASAN_TESTS)
