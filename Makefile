@@ -198,7 +198,8 @@ TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg 
              python3 python3-canmatrix python3-pandas can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm clang libclang-rt-14-dev valgrind \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
-             python3-numpy python3-pytest python3-pip python3-setuptools python3-wheel
+             python3-numpy python3-pytest python3-pip python3-setuptools python3-wheel \
+             python3-matplotlib
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
              libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 # make bench alone: the OpenCV float pipeline it compares the VVP with

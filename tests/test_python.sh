@@ -3,7 +3,8 @@
 #  1. python3 -m pytest python/tests against build/host/libsvcvv.so: the
 #     same outputs as msisim --out-format exact (Fusion, EuRoC, a ridegen
 #     ride with video; fixed bit for bit, double within 1e-12), the lab's In1
-#     vertical test, the streaming Model, the VVP, the readers, bad inputs;
+#     vertical test, the streaming Model, the VVP, the readers, bad inputs,
+#     and the worked examples of docs/python.md (python/examples/);
 #  2. the same tests under build/asan/libsvcvv.so (ASan + UBSan preloaded
 #     into Debian's python3, leak detection on; tests/python_lsan.supp hides
 #     only what Python and NumPy themselves keep at exit), no report allowed;
@@ -53,7 +54,8 @@ asan() {
     LSAN_OPTIONS="suppressions=$PWD/tests/python_lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$tmp/san/$1.ubsan" "${@:2}"
 }
-asan asan "${PYTEST[@]}" >"$tmp/asan.log" 2>&1; count "build/asan/libsvcvv.so, ASan + UBSan" $? "$tmp/asan.log"
+# (not the examples: matplotlib's and joblib's own C code is not what this checks)
+asan asan "${PYTEST[@]}" --ignore python/tests/test_examples.py >"$tmp/asan.log" 2>&1; count "build/asan/libsvcvv.so, ASan + UBSan" $? "$tmp/asan.log"
 if ls "$tmp/san"/asan* >/dev/null 2>&1; then
     for f in "$tmp/san"/asan*; do bad "sanitizer report $f: $(head -n 30 "$f")"; done
 else ok; fi
