@@ -95,3 +95,36 @@ def test_closed_model_raises():
     m.close()  # twice is harmless
     with pytest.raises(ValueError, match="closed"):
         m.step(0.01, [0, 9.81, 0], [0, 0, 0])
+
+
+def test_runs_in_threads(data):
+    """Runs are independent (svcvv.h: one thread per run; ctypes releases the
+    GIL during each call): four runs on two threads give the serial bits."""
+    from concurrent.futures import ThreadPoolExecutor
+    imu, frames, times = data
+    opts = [dict(), dict(engine="double"), dict(cf_gain=0.03), dict(decimate=1)]
+
+    def one(o):
+        return svcvv.run(*imu, frames=frames, frame_times=times, **o)
+
+    serial = [one(o) for o in opts]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        threaded = list(pool.map(one, opts))
+    for a, b in zip(threaded, serial):
+        compare(a, b, "fixed")
+    assert not np.array_equal(serial[0]["msi_svcvv"], serial[2]["msi_svcvv"])
+
+
+def test_camera_starting_later(data):
+    """Frames from 0.5 s on: the batch run knows it has a camera; a stream
+    must be told (camera="on"), else the first late frame is refused."""
+    imu, frames, times = data
+    late = times >= 0.5
+    batch = svcvv.run(*imu, frames=frames[late], frame_times=times[late], resample="off")
+    assert np.isnan(batch["msi_svcvv"][:50]).all() and np.isfinite(batch["msi_svcvv"][60])
+    with svcvv.Model() as m:
+        with pytest.raises(ValueError, match="camera on"):
+            m.feed(*imu, frames=frames[late], frame_times=times[late])
+    with svcvv.Model(camera="on") as m:
+        live = m.feed(*imu, frames=frames[late], frame_times=times[late])
+    compare(live, batch, "fixed")
