@@ -109,8 +109,12 @@ class _Run:
         if not s:
             raise MemoryError("svcvv_new: out of memory")
         self._s = s
-        for name, value in settings:
-            self._call("svcvv_set", name.encode(), value.encode())  # names the option
+        try:
+            for name, value in settings:
+                self._call("svcvv_set", name.encode(), value.encode())  # names the option
+        except BaseException:
+            self.close()
+            raise
 
     def _error(self):
         msg = self._L.svcvv_error(self._s)
@@ -172,7 +176,7 @@ def _times(t, name, n=None):
     if t.ndim == 0:
         t = t.reshape(1)
     if t.ndim != 1:
-        raise ValueError("%s: need a 1-D array of times in s, got shape %s" % (name, t.shape))
+        raise ValueError("%s: need a number or a 1-D array, got shape %s" % (name, t.shape))
     if n is not None and t.shape[0] != n:
         raise ValueError("%s: %d times for %d values" % (name, t.shape[0], n))
     return t
@@ -284,8 +288,6 @@ class Model:
     def __init__(self, **options):
         self._r = _Run(options)
         self._row = np.empty(_lib.NCOLS)
-        self._f = np.empty(3)
-        self._w = np.empty(3)
 
     def close(self):
         """Free the run (also on leaving a with block)."""

@@ -8,8 +8,6 @@ import os
 import subprocess
 import sys
 
-import pytest
-
 import svcvv
 from conftest import REPO
 
