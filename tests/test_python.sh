@@ -36,13 +36,13 @@ count() {
     pass=$((pass + p))
     if [ "$rc" != 0 ] || [ "$f" != 0 ]; then
         fail=$((fail + (f > 0 ? f : 1)))
-        grep -E '^(FAILED|ERROR)|Error:|^E ' "$log" | head -n 30 >&2
+        grep -E '^(FAILED|ERROR)|^E ' "$log" | head -n 30 >&2
     fi
 }
-PYTEST=("$PY" -m pytest -q -p no:cacheprovider -s python/tests)
+PYTEST=("$PY" -m pytest -q -p no:cacheprovider python/tests)
 
 # 1. the host library
-env -u SVCVV_LIB "${PYTEST[@]}" >"$tmp/host.log" 2>&1; count "build/host/libsvcvv.so" $? "$tmp/host.log"
+env -u SVCVV_LIB "${PYTEST[@]}" -s >"$tmp/host.log" 2>&1; count "build/host/libsvcvv.so" $? "$tmp/host.log"
 grep -oE '  (fixed|double) MSI_SVC at.*|  camera_320x240.*' "$tmp/host.log"
 
 # 2. under ASan + UBSan, leaks included

@@ -72,8 +72,10 @@ def stub(tmp_path, name, *defines):
     src = tmp_path / "stub.c"
     src.write_text(STUB)
     out = tmp_path / name
+    env = dict(os.environ)
+    env.pop("LD_PRELOAD", None)  # gcc itself is not under test (the ASan run)
     subprocess.run(["gcc", "-shared", "-fPIC", "-o", str(out), str(src)] + list(defines),
-                   check=True)
+                   check=True, env=env)
     return str(out)
 
 
