@@ -45,7 +45,7 @@ cmp -s "$tmp/full.out" "$tmp/int.out" && ok || bad "resumed study differs from t
 
 # a corrupted finished trial (result changed, or its record) is redone
 echo "0,0,0,0,0" >>"$tmp/int.study/P2-WAD.msi.csv"
-sed -i 's/^[0-9a-f]/0/' "$tmp/int.study/P3-LAD.done"
+sed -i 's/^0/1/;t;s/^[0-9a-f]/0/' "$tmp/int.study/P3-LAD.done"  # a key that starts with 0 too
 $M -j 2 "$tmp/int.csv" >"$tmp/cor.out" 2>"$tmp/cor.err" && ok || bad "corrupted run"
 grep -q '4 of 6 trials already complete' "$tmp/cor.err" && ok || bad "corrupted trials kept: $(head -2 "$tmp/cor.err")"
 cmp -s "$tmp/full.out" "$tmp/cor.out" && ok || bad "redone trials give another report"
