@@ -96,3 +96,18 @@ def test_vvp_angle_convention():
     print("  leaning stripes: theta_raw %.3f, mirrored %.3f deg" % (a["theta_raw"], b["theta_raw"]))
     assert abs(a["theta_raw"] - 90.0) > 5
     assert abs(a["theta_raw"] + b["theta_raw"] - 180.0) < 1.0
+
+
+def test_vvp_kernel_and_bins_options():
+    """vvp_kernel and vvp_bins reach the library (msisim has no such options,
+    so no msisim parity here): with the double engine each changes the
+    estimate a little on a camera picture; the fixed engine refuses them."""
+    img = camera_image()
+    base = svcvv.vvp(img, engine="double")
+    for opt in (dict(vvp_kernel="scharr"), dict(vvp_bins="floor")):
+        r = svcvv.vvp(img, engine="double", **opt)
+        print("  %s: theta_raw %.4f deg (sobel, round: %.4f)" % (opt, r["theta_raw"],
+                                                                base["theta_raw"]))
+        assert r["theta_raw"] != base["theta_raw"] and abs(r["theta_raw"] - base["theta_raw"]) < 3
+        with pytest.raises(svcvv.SvcvvError, match="not in the fixed engine"):
+            svcvv.vvp(img, engine="fixed", **opt)
