@@ -81,6 +81,8 @@ RIDE_CASES = [
     ("double", dict(engine="double")),
     ("fixed-decimate1-reflect", dict(decimate=1, vvp_border="reflect101")),
     ("double-decimate3", dict(engine="double", decimate=3, cf_gain=0.05)),
+    ("fixed-scharr-floor", dict(vvp_kernel="scharr", vvp_bins="floor")),
+    ("double-scharr-floor", dict(engine="double", vvp_kernel="scharr", vvp_bins="floor")),
 ]
 
 

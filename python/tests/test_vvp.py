@@ -99,15 +99,18 @@ def test_vvp_angle_convention():
 
 
 def test_vvp_kernel_and_bins_options():
-    """vvp_kernel and vvp_bins reach the library (msisim has no such options,
-    so no msisim parity here): with the double engine each changes the
-    estimate a little on a camera picture; the fixed engine refuses them."""
+    """vvp_kernel and vvp_bins reach the library: with the double engine each
+    changes the estimate a little on a camera picture, and the fixed engine
+    gives the same top-3 bins and theta_raw within the parity bar of
+    tests/test_vvp_parity.c (0.5 deg) under each."""
     img = camera_image()
     base = svcvv.vvp(img, engine="double")
-    for opt in (dict(vvp_kernel="scharr"), dict(vvp_bins="floor")):
+    for opt in (dict(vvp_kernel="scharr"), dict(vvp_bins="floor"),
+                dict(vvp_kernel="scharr", vvp_bins="floor")):
         r = svcvv.vvp(img, engine="double", **opt)
         print("  %s: theta_raw %.4f deg (sobel, round: %.4f)" % (opt, r["theta_raw"],
                                                                 base["theta_raw"]))
         assert r["theta_raw"] != base["theta_raw"] and abs(r["theta_raw"] - base["theta_raw"]) < 3
-        with pytest.raises(svcvv.SvcvvError, match="not in the fixed engine"):
-            svcvv.vvp(img, engine="fixed", **opt)
+        q = svcvv.vvp(img, engine="fixed", **opt)
+        assert list(q["bins"]) == list(r["bins"]), (opt, q["bins"], r["bins"])
+        assert abs(q["theta_raw"] - r["theta_raw"]) < 0.5, (opt, q["theta_raw"], r["theta_raw"])
