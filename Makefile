@@ -185,10 +185,10 @@ lib-asan: build/asan/libsvcvv.so
 # (mkoctfile hands its link line to a shell: hence \$ORIGIN)
 MKOCTFILE ?= mkoctfile
 OCT_DIR   := build/host/octave
-OCT_MEX   := $(OCT_DIR)/svcvv_run.mex $(OCT_DIR)/svcvv_vvp.mex
+OCT_MEX   := $(OCT_DIR)/svcvv_run.mex $(OCT_DIR)/svcvv_vvp.mex $(OCT_DIR)/svcvv_read_imu.mex
 OCT_M     := $(patsubst octave/%,$(OCT_DIR)/%,$(wildcard octave/*.m))
 OCT_CFLAGS := $(CSTD) $(WARN) -O2 -g
-$(OCT_DIR)/%.mex: octave/%.c octave/svcvv_mexutil.c octave/svcvv_mexutil.h host_sim/lib/svcvv.h \
+$(OCT_DIR)/%.mex: octave/%.c octave/svcvv_mexutil.c octave/svcvv_mexutil.h host_sim/lib/svcvv.h host_sim/lib/svcvv_io.h \
                   build/host/libsvcvv.so
 	@mkdir -p $(@D)
 	CFLAGS='$(OCT_CFLAGS)' $(MKOCTFILE) --mex -o $@ $< octave/svcvv_mexutil.c \

@@ -18,8 +18,8 @@ headers) and must point at a layer the including layer may use:
   host_sim/sim/      sim, ref, io, model
   host_sim/lib/      lib, ref, io, model, hal, firmware headers (libsvcvv:
                      the firmware loop on a port of its own over memory)
-  octave/            octave, host_sim/lib/svcvv.h (the MEX: the library's
-                     public header only)
+  octave/            octave, host_sim/lib/svcvv.h and svcvv_io.h (the MEX:
+                     the library's public headers only)
   host_sim/tools/, host_sim/bench/   anything but tests/
   tests/             anything
 
@@ -86,8 +86,8 @@ def check(src, target):
         return 'includes another port (%s)' % lt[5:]
     if lt not in allowed:
         return '%s may not include %s (%s)' % (ls, lt, target)
-    if ls == 'octave' and lt == 'lib' and target != 'host_sim/lib/svcvv.h':
-        return 'the MEX may use only host_sim/lib/svcvv.h, the library\'s API'
+    if ls == 'octave' and lt == 'lib' and target not in ('host_sim/lib/svcvv.h', 'host_sim/lib/svcvv_io.h'):
+        return 'the MEX may use only host_sim/lib/svcvv.h and svcvv_io.h, the library\'s API'
     if (ls.startswith('port:') or ls == 'replay') and lt == 'firmware' and not target.endswith('.h'):
         return 'a port may use only firmware/ headers'
     return None
@@ -130,6 +130,7 @@ def main():
                  ('octave/svcvv_run.c', 'host_sim/lib/svcvv.h', True),
                  ('octave/svcvv_run.c', 'octave/svcvv_mexutil.h', True),
                  ('octave/svcvv_run.c', 'host_sim/lib/simrow.h', False),
+                 ('octave/svcvv_read_imu.c', 'host_sim/lib/svcvv_io.h', True),
                  ('octave/svcvv_run.c', 'model/svc.h', False)]
         for s, t, ok in cases:
             got = check(s, t) is None

@@ -15,12 +15,12 @@ for i = 2:numel (args)
   end
   opts.(kv{1}) = v;
 end
-raw = dlmread (csv, ',', 1, 0);
+[t, acc, gyro] = svcvv_read_imu (csv);
 y4m = regexprep (csv, '\.csv$', '.y4m');
 if (exist (y4m, 'file'))
   [opts.frames, opts.frame_times] = svcvv_read_y4m (y4m);
 end
-r = svcvv_run (raw(:, 1), raw(:, 2:4), raw(:, 5:7), opts);
+r = svcvv_run (t, acc, gyro, opts);
 out = regexprep (csv, '\.csv$', '_msi.csv');
 fid = fopen (out, 'w');
 fprintf (fid, 't,msi_svc,msi_svcvv\n');

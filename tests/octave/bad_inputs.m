@@ -1,9 +1,15 @@
-function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
+function [c, badcsv] = bad_inputs (rt, racc, rgyro, frames, ftimes)
   % The bad inputs of the MEX functions, each {error id, call, what}: for
   % tests/octave/test_svcvv.m and the valgrind run (leak_svcvv.m). RT, RACC,
-  % RGYRO a good IMU recording (ridegen), FRAMES/FTIMES its video.
+  % RGYRO a good IMU recording (ridegen), FRAMES/FTIMES its video. BADCSV
+  % is a malformed IMU file written here for svcvv_read_imu (the caller
+  % deletes it).
   n = numel (rt);
   c = cell (0, 3);
+  badcsv = [tempname() '.csv'];
+  fid = fopen (badcsv, 'w');
+  fprintf (fid, 't,ax,ay,az,wx,wy,wz\n0,0,9.81,0,0,0,0\n0.01,0,nan,0,0,0,0\n');
+  fclose (fid);
   c(end + 1, :) = {'svcvv:nargin', @() svcvv_run (rt), 'two arguments'};
   c(end + 1, :) = {'svcvv:badShape', @() svcvv_run (rt, racc(:, 1:2), rgyro), 'acc n x 2'};
   c(end + 1, :) = {'svcvv:badShape', @() svcvv_run (rt, racc(1:end-1, :), rgyro), 'acc one row short'};
@@ -54,4 +60,12 @@ function c = bad_inputs (rt, racc, rgyro, frames, ftimes)
   c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_vvp (frames(:, :, 1), struct ('decimate', 9)), 'svcvv_vvp decimate 9'};
   c(end + 1, :) = {'svcvv:vvp', @() svcvv_vvp (big), 'svcvv_vvp a 1921 x 1081 frame'};
   c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_vvp (frames(:, :, 1), struct ('vvp_kernel', 'prewitt')), 'svcvv_vvp vvp_kernel prewitt'};
+  % svcvv_read_imu
+  c(end + 1, :) = {'svcvv:readImu', @() svcvv_read_imu ('/nonexistent/imu.csv'), 'svcvv_read_imu missing file'};
+  c(end + 1, :) = {'svcvv:readImu', @() svcvv_read_imu (badcsv), 'svcvv_read_imu NaN on line 3'};
+  c(end + 1, :) = {'svcvv:unknownOption', @() svcvv_read_imu (badcsv, struct ('imu_fmt', 'xio')), 'svcvv_read_imu unknown option'};
+  c(end + 1, :) = {'svcvv:readImu', @() svcvv_read_imu (badcsv, struct ('acc_unit', 'furlong')), 'svcvv_read_imu acc_unit furlong'};
+  c(end + 1, :) = {'svcvv:readImu', @() svcvv_read_imu (badcsv, struct ('imu_format', 'phyphox')), 'svcvv_read_imu a folder format'};
+  c(end + 1, :) = {'svcvv:badOptionValue', @() svcvv_read_imu (badcsv, struct ('imu_col', {{'t=time', 5}})), 'svcvv_read_imu imu_col not strings'};
+  c(end + 1, :) = {'svcvv:badClass', @() svcvv_read_imu (5), 'svcvv_read_imu path a number'};
 end

@@ -1,6 +1,7 @@
 % What tests/test_octave.sh runs under valgrind: every path of the MEX
 % functions once on a short ride (argv: DIR with ride.csv, ride.y4m): good
-% runs of both engines with frames (both layouts) and with theta_vv, svcvv_vvp, every bad
+% runs of both engines with frames (both layouts) and with theta_vv,
+% svcvv_read_imu, svcvv_vvp, every bad
 % input of bad_inputs.m, and leak_selftest(), a MEX that leaks one run on
 % purpose (the log must show that leak and no other of ours).
 args = argv ();
@@ -14,7 +15,7 @@ w = svcvv_run (rt, racc, rgyro, struct ('frames', fwh, 'frame_times', ftimes, 'l
 v = svcvv_vvp (frames);
 vw = svcvv_vvp (fwh, struct ('layout', 'wh'));
 tv = svcvv_run (rt, racc, rgyro, struct ('theta_vv', v.theta, 'theta_vv_t', ftimes, 'no_camera_vv', 'upright'));
-bad = bad_inputs (rt, racc, rgyro, frames, ftimes);
+[bad, badcsv] = bad_inputs (rt, racc, rgyro, frames, ftimes);
 nraised = 0;
 for i = 1:size (bad, 1)
   try
@@ -23,7 +24,9 @@ for i = 1:size (bad, 1)
     nraised = nraised + strcmp (err.identifier, bad{i, 1});
   end
 end
-r2 = svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ftimes));
+delete (badcsv);
+[t2, a2, g2] = svcvv_read_imu (fullfile (args{1}, 'ride.csv'));
+r2 = svcvv_run (t2, a2, g2, struct ('frames', frames, 'frame_times', ftimes));
 leak_selftest ();
 lib = unique (regexp (fileread ('/proc/self/maps'), '[^ \n]*libsvcvv[.]so', 'match'));
 printf ('leak-run: library %s\n', strjoin (lib, ' '));

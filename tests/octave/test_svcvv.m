@@ -117,10 +117,26 @@ compare (svcvv_run (ft, facc, fgyro, o), fullfile (dir, 'fusion_opts.csv'), 0, '
 compare (svcvv_run (ft, facc, fgyro, struct ('cf_gain', 0.05, 'no_camera_vv', 'upright')), ...
          fullfile (dir, 'fusion_cf.csv'), 0, 'fusion, cf_gain 0.05 upright');
 
+% svcvv_read_imu (the library's importer): the xio preset, and the seven
+% options spelled out, give the arrays converted above, bit for bit
+fpath = fullfile (dir, 'fusion_sensor_data_slice.csv');
+[t2, a2, g2] = svcvv_read_imu (fpath, struct ('imu_format', 'xio'));
+check (isequal (t2, ft) && isequal (a2, facc) && isequal (g2, fgyro), 'svcvv_read_imu xio = dlmread and the conversion');
+o7 = struct ('imu_col', {{'t=Time (s)', 'ax=Accelerometer X (g)', 'ay=Accelerometer Y (g)', 'az=Accelerometer Z (g)', ...
+                          'wx=Gyroscope X (deg/s)', 'wy=Gyroscope Y (deg/s)', 'wz=Gyroscope Z (deg/s)'}}, ...
+             'acc_unit', 'g', 'gyro_unit', 'dps', 'axis_remap', 'x=x,y=z,z=-y');
+[t3, a3, g3] = svcvv_read_imu (fpath, o7);
+check (isequal (t3, ft) && isequal (a3, facc) && isequal (g3, fgyro), 'svcvv_read_imu, the seven options = the preset');
+compare (svcvv_run (t2, a2, g2), fullfile (dir, 'fusion_fixed.csv'), 0, 'fusion via svcvv_read_imu, fixed');
+t1 = svcvv_read_imu (fpath, struct ('imu_format', 'xio'));
+check (isequal (t1, ft), 'svcvv_read_imu: one output');
+
 % ---- a ridegen ride with video: the Y4M read here, frame i at i / fps
 [rt, racc, rgyro] = read_imu (fullfile (dir, 'ride.csv'));
 [frames, ftimes, fps] = svcvv_read_y4m (fullfile (dir, 'ride.y4m'));
 check (fps == 30 && size (frames, 3) == numel (ftimes), 'ride.y4m: 30 fps, one time per frame');
+[t4, a4, g4] = svcvv_read_imu (fullfile (dir, 'ride.csv'));
+check (isequal (t4, rt) && isequal (a4, racc) && isequal (g4, rgyro), 'svcvv_read_imu of the ridegen CSV = dlmread');
 cam = struct ('frames', frames, 'frame_times', ftimes);
 rx = svcvv_run (rt, racc, rgyro, cam);
 compare (rx, fullfile (dir, 'ride_fixed.csv'), 0, 'ride with video, fixed');
@@ -211,7 +227,7 @@ end
 clear r tk fy acc
 
 % ---- bad inputs: each raises, and the next run is right
-bad = bad_inputs (rt, racc, rgyro, frames, ftimes);
+[bad, badcsv] = bad_inputs (rt, racc, rgyro, frames, ftimes);
 % after each: a short run with frames and svcvv_vvp give what they gave before
 small = @() svcvv_run (rt(1:500), racc(1:500, :), rgyro(1:500, :), ...
                        struct ('frames', frames(:, :, 1:150), 'frame_times', ftimes(1:150)));
@@ -230,4 +246,5 @@ compare (svcvv_run (rt, racc, rgyro, struct ('frames', frames, 'frame_times', ft
          fullfile (dir, 'ride_fixed.csv'), 0, 'ride, after the bad inputs');
 check (isequal (svcvv_vvp (frames), v), 'svcvv_vvp after the bad inputs: the same');
 
+delete (badcsv);
 printf ('octave-checks: %d passed, %d failed\n', npass, nfail);
