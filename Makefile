@@ -50,9 +50,7 @@ FW_DEFS ?=
 
 # ---- the one home of each flavour's compiler and flags ------------------
 CC_host      = $(CC)
-# -fPIC: the same objects also make build/host/libsvcvv.so (make lib);
-# -fno-semantic-interposition keeps calls between them direct
-CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS) -fPIC -fno-semantic-interposition
+CFLAGS_host  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) $(CFLAGS)
 LDFLAGS_host =
 # FFmpeg's libraries (host_sim/io/video_ff.c) for the host and asan
 # binaries; the fuzz and ARM flavours never link them
@@ -64,7 +62,17 @@ LDLIBS_host  = $(FFMPEG_LIBS)
 # code is integer-only, so the results are the same bits (tests/test_vvp_fast.c,
 # the parity tests and golden.sh compare them)
 build/host/obj/model/%.o: CFLAGS_host += -O3
+# pic: the host flavour's code position-independent, for the shared library
+# build/host/libsvcvv.so (make lib) alone; the tools stay in the host flavour
+# (PIE), where the VVP runs 6-8 % faster than with -fPIC. -fvisibility=hidden:
+# only the API its header marks is exported (host_sim/lib/svcvv.h)
+CC_pic       = $(CC)
+CFLAGS_pic   = $(CFLAGS_host) -fPIC -fvisibility=hidden
+LDFLAGS_pic  = $(LDFLAGS_host)
+LDLIBS_pic   = $(LDLIBS_host)
+build/pic/obj/model/%.o: CFLAGS_pic += -O3
 CC_asan      = $(CC)
+# -fPIC: the same objects also make build/asan/libsvcvv.so (make lib-asan)
 CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE) -fPIC
 LDFLAGS_asan = $(SANITIZE)
 LDLIBS_asan  = $(FFMPEG_LIBS)
@@ -80,7 +88,7 @@ CFLAGS_arm-m4 = $(CSTD) $(WARN) -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -g 
 LDFLAGS_arm-m4 = -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -nostartfiles --specs=nano.specs -Wl,--gc-sections
 CC_arm-m0    = $(ARM_CC)
 CFLAGS_arm-m0 = $(CSTD) $(WARN) -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 -ffreestanding
-FLAVOURS := host asan fuzz nofp arm-m4 arm-m0
+FLAVOURS := host pic asan fuzz nofp arm-m4 arm-m0
 
 # ---- layers: one static library each ------------------------------------
 # (the direction they may include each other in: docs/architecture.md,
@@ -163,15 +171,17 @@ build/host/tests/msisim_vg: build/host/obj/host_sim/tools/msisim.o build/host/ob
 # libsvcvv (docs/interfaces.md section 7): the svcvv layer whole, and what
 # it uses; only the svcvv_* symbols are exported (host_sim/lib/svcvv.map)
 SVCVV_DEPS := sim hostio firmware hal model
+# SHLIB flavour, the library file
 define SHLIB
-build/$(1)/libsvcvv.so: $(call lib,$(1),svcvv $(SVCVV_DEPS)) host_sim/lib/svcvv.map
+$(2): $(call lib,$(1),svcvv $(SVCVV_DEPS)) host_sim/lib/svcvv.map
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $$(LDFLAGS_$(1)) -shared -Wl,-soname,libsvcvv.so \
 	    -Wl,--version-script=host_sim/lib/svcvv.map -o $$@ \
 	    -Wl,--whole-archive build/$(1)/lib/libsvcvv.a -Wl,--no-whole-archive \
 	    $(call lib,$(1),$(SVCVV_DEPS)) $$(LDLIBS_$(1)) -lm
 endef
-$(foreach f,host asan,$(eval $(call SHLIB,$(f))))
+$(eval $(call SHLIB,pic,build/host/libsvcvv.so))
+$(eval $(call SHLIB,asan,build/asan/libsvcvv.so))
 .PHONY: lib lib-asan
 lib: build/host/libsvcvv.so
 lib-asan: build/asan/libsvcvv.so

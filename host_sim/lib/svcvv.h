@@ -43,6 +43,11 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* The library's objects are built with -fvisibility=hidden (the Makefile's
+ * host flavour): only these declarations are exported. */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* Incremented on an incompatible change of this header (never so far). */
 #define SVCVV_API_VERSION 1
@@ -171,6 +176,10 @@ int svcvv_step(svcvv_t *s, double t, const double f[3], const double w[3], doubl
 #define SVCVV_VVP_NOUT 9
 int svcvv_vvp(svcvv_t *s, const unsigned char *luma, int width, int height, size_t stride,
               double out[SVCVV_VVP_NOUT]);
+
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 
 #ifdef __cplusplus
 }

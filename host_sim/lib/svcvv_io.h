@@ -25,6 +25,11 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* The library's objects are built with -fvisibility=hidden (the Makefile's
+ * host flavour): only these declarations are exported. */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /*
  * Read the IMU recording at path. keys[i], values[i] (i < nopt) are
@@ -60,6 +65,10 @@ int svcvv_read_imu(const char *path, const char *const *keys, const char *const 
 
 /* Free an array returned by svcvv_read_imu() (NULL: nothing). */
 void svcvv_free_array(double *p);
+
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 
 #ifdef __cplusplus
 }
