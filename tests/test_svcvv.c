@@ -229,6 +229,25 @@ static void test_errors(void)
     CHECK(svcvv_run(s) == -1 && has(s, "once"), "second run: %s", svcvv_error(s));
     CHECK(svcvv_imu(s, 1, t, f, w) == -1, "imu after the run");
 
+    /* a head starting upside down, its other components of 1e-200 (found by
+     * fuzz_svcvv: the double reference's start quaternion underflowed to
+     * NaN): finite rows from both engines, and the same gravity */
+    {
+        double uf[3] = {-7.4e-200, -22.2, 2.6e-289}, tiny[3] = {2.6e-289, 3.9e-311, 0.0}, r2[2][SVCVV_NCOLS];
+        int e2, k2;
+        for (e2 = 0; e2 < 2; e2++) {
+            svcvv_t *u = new_run(e2 ? "double" : "fixed");
+            int fin = 1;
+            CHECK(svcvv_step(u, 0.0, uf, tiny, r2[e2]) == 0, "upside down: %s", svcvv_error(u));
+            for (k2 = 1; k2 < 5; k2++) {
+                CHECK(svcvv_step(u, 0.01 * k2, tiny, tiny, r2[e2]) == 0, "tiny f: %s", svcvv_error(u));
+                fin &= isfinite(r2[e2][3]) && isfinite(r2[e2][5]) && isfinite(r2[e2][8]);
+            }
+            CHECK(fin, "%s engine: finite rows after an upside-down start", e2 ? "double" : "fixed");
+            svcvv_free(u);
+        }
+        CHECK_NEAR(r2[0][8], r2[1][8], 1e-3, "upside down: gy fixed vs double");
+    }
     /* a first sample with |f| < 1 m/s^2 ends the run */
     CHECK(svcvv_step(z, 0.0, zf, w, row) == -1 && has(z, "|f| < 1 m/s^2"), "no gravity: %s",
           svcvv_error(z));

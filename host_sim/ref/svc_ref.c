@@ -138,7 +138,12 @@ int svc_ref_start(svc_ref_t *m, const double f0[3], double theta_vv_deg)
     m->q[1] = -a[2];
     m->q[2] = 0.0;
     m->q[3] = a[0];
-    if (m->q[0] == 0 && m->q[1] == 0 && m->q[3] == 0) {
+    /* a head upside down (a = -y): the half-way vector vanishes, so the
+     * half turn about x. Also within 1e-9 of it: components like 1e-200
+     * (fuzz_svcvv) would make its norm underflow to 0 and the state NaN;
+     * the turn differs from the exact one by less than 1e-9 rad */
+    if (fabs(m->q[0]) + fabs(m->q[1]) + fabs(m->q[3]) < 1e-9) {
+        m->q[0] = m->q[2] = m->q[3] = 0.0;
         m->q[1] = 1.0;
     }
     qnormalize(m->q);

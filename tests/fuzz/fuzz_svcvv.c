@@ -112,7 +112,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         switch (code % 9) {
         case 0:
             what = "svcvv_set";
-            rc = svcvv_set(s, names[fz_u8(&in) % NNAMES], values[fz_u8(&in) % NVALUES]);
+            {
+                const char *nm = names[fz_u8(&in) % NNAMES], *vl = values[fz_u8(&in) % NVALUES];
+                rc = svcvv_set(s, nm, vl);
+                if (getenv("FUZZ_TRACE")) {
+                    fprintf(stderr, "set %s=%s\n", nm, vl);
+                }
+            }
             break;
         case 1:
         case 2:
@@ -194,9 +200,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             for (i = 0; i < n && rc == 0 && total < MAX_TOTAL; i++, total++) {
                 sample(&in, &tt, tlast, ff, ww);
                 rc = svcvv_step(s, tt, ff, ww, row);
+                if (getenv("FUZZ_TRACE")) {
+                    fprintf(stderr, "step %.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g -> %d msi %g\n",
+                            tt, ff[0], ff[1], ff[2], ww[0], ww[1], ww[2], rc, row[3]);
+                }
                 if (rc == 0) {
                     tlast = tt;
-                    FZ_ASSERT(row[0] == tt && isfinite(row[3]), "step row");
+                    FZ_ASSERT(row[0] == tt && isfinite(row[3]), "step row: t %.17g vs %.17g, "
+                              "msi %g, f %g %g %g w %g %g %g", row[0], tt, row[3], ff[0], ff[1],
+                              ff[2], ww[0], ww[1], ww[2]);
                 }
             }
             break;
