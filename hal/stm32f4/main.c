@@ -24,6 +24,7 @@
 #include <stdint.h>
 
 #include "../../firmware/app.h"
+#include "../../firmware/build_options.h"
 #include "board.h"
 #include "bxcan.h"
 #include "clock.h"
@@ -31,25 +32,6 @@
 #include "loop.h"
 #include "ov7670.h" /* camera sensor bring-up (ov7670.c, sccb.c) */
 #include "port.h"
-
-/* The SVC-VV options of issue 15 (docs/model.md "vv_scale", docs/can.md):
- * the defaults are app_config_default()'s; a build may choose others, e.g.
- * make firmware FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED */
-#ifndef FW_VV_SCALE
-#define FW_VV_SCALE SVC_VV_PAPER
-#endif
-#ifndef FW_NO_CAMERA_VV
-#define FW_NO_CAMERA_VV APP_NOCAM_VV_NA
-#endif
-/* The VVP's kernel and bin options (docs/vvp.md "Kernel and bin options"),
- * off by default, e.g. FW_DEFS="-DFW_VVP_KERNEL=VVP_KERNEL_SCHARR
- * -DFW_VVP_BINS=VVP_BINS_FLOOR" */
-#ifndef FW_VVP_KERNEL
-#define FW_VVP_KERNEL VVP_KERNEL_SOBEL
-#endif
-#ifndef FW_VVP_BINS
-#define FW_VVP_BINS VVP_BINS_ROUND
-#endif
 
 #define IMU_RETRY_US 1000000
 #define HSI_HZ 16000000u
@@ -103,10 +85,7 @@ static void start_app(const board_boot_t *boot)
     app_config_default(&c);
     c.camera = 1;
     c.vvp_k = 2;
-    c.model.vv_scale = FW_VV_SCALE;
-    c.no_camera_vv = FW_NO_CAMERA_VV;
-    c.vvp_kernel = FW_VVP_KERNEL;
-    c.vvp_bins = FW_VVP_BINS;
+    app_config_build_options(&c); /* FW_DEFS (firmware/build_options.h) */
     if (app_init(&app, &c) != 0) {
         for (;;) { /* configuration refused: constant, cannot recover */
         }

@@ -1,0 +1,37 @@
+/*
+ * The firmware's build-time options, shared by the board ports (hal/stm32f4,
+ * hal/qemu): model and VVP choices a build may make with FW_DEFS, e.g.
+ *   make firmware FW_DEFS=-DFW_VV_SCALE=SVC_VV_PROJECTED
+ *   make firmware FW_DEFS="-DFW_VVP_KERNEL=VVP_KERNEL_SCHARR -DFW_VVP_BINS=VVP_BINS_FLOOR"
+ * The defaults are app_config_default()'s: the SVC-VV options of issue 15
+ * (docs/model.md "vv_scale", docs/can.md) and the VVP's kernel and bin
+ * options (docs/vvp.md "Kernel and bin options"), all off.
+ */
+#ifndef FIRMWARE_BUILD_OPTIONS_H
+#define FIRMWARE_BUILD_OPTIONS_H
+
+#include "app.h"
+
+#ifndef FW_VV_SCALE
+#define FW_VV_SCALE SVC_VV_PAPER
+#endif
+#ifndef FW_NO_CAMERA_VV
+#define FW_NO_CAMERA_VV APP_NOCAM_VV_NA
+#endif
+#ifndef FW_VVP_KERNEL
+#define FW_VVP_KERNEL VVP_KERNEL_SOBEL
+#endif
+#ifndef FW_VVP_BINS
+#define FW_VVP_BINS VVP_BINS_ROUND
+#endif
+
+/* Apply this build's options to c (after app_config_default). */
+static inline void app_config_build_options(app_config_t *c)
+{
+    c->model.vv_scale = FW_VV_SCALE;
+    c->no_camera_vv = FW_NO_CAMERA_VV;
+    c->vvp_kernel = FW_VVP_KERNEL;
+    c->vvp_bins = FW_VVP_BINS;
+}
+
+#endif
