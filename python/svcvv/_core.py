@@ -272,7 +272,25 @@ def run(t, acc, gyro, theta_vv=None, theta_vv_t=None, frames=None, frame_times=N
     return _result(rows, dataframe)
 
 
-class Model:
+class _Owner:
+    """Owns one library run: close() frees it, as does leaving a with block."""
+
+    def __init__(self, options):
+        self._r = _Run(options)
+
+    def close(self):
+        """Free the run (also on leaving a with block)."""
+        self._r.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+class Model(_Owner):
     """A streaming run (live use): one model step (10 ms) per IMU sample.
 
     with svcvv.Model(engine="fixed") as m:
@@ -286,19 +304,8 @@ class Model:
     """
 
     def __init__(self, **options):
-        self._r = _Run(options)
+        super().__init__(options)
         self._row = np.empty(_lib.NCOLS)
-
-    def close(self):
-        """Free the run (also on leaving a with block)."""
-        self._r.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def step(self, t, f, w):
         """One IMU sample (t s, f (3,) m/s^2, w (3,) rad/s) -> a Row (a
@@ -378,24 +385,14 @@ def _vvp_result(out):
             "bins": out[3:6].copy(), "weights": out[6:9].copy()}
 
 
-class VVP:
+class VVP(_Owner):
     """The visual-vertical predictor alone over a sequence of frames (one
     video: it smooths over frames). Options: engine, decimate, vvp_border,
     vvp_kernel, vvp_bins (the others are accepted and have no effect)."""
 
     def __init__(self, **options):
-        self._r = _Run(options)
+        super().__init__(options)
         self._out = np.empty(_lib.VVP_NOUT)
-
-    def close(self):
-        self._r.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def frame(self, frame):
         """One 2-D uint8 luma frame -> dict(theta deg (smoothed), theta_raw
