@@ -487,8 +487,6 @@ int vvp_frame_begin(vvp_t *v)
         v->hist[1][j] = 0;
     }
     v->m2min = UINT64_MAX;
-    v->m2or = 0;
-    v->m2and = UINT64_MAX;
     v->in_rows = 0;
     v->d_rows = 0;
     v->in_frame = 1;
@@ -676,8 +674,6 @@ VVP_INLINE void pixel_t(vvp_t *v, int32_t gx, int32_t gr, int bins, int wide)
     if (m2 < v->m2min) {
         v->m2min = m2;
     }
-    v->m2or |= m2;
-    v->m2and &= m2;
     add_pixel(v, gx, gr, m_arg64(v, m2), bins, wide);
 }
 
@@ -696,8 +692,6 @@ static void pixel(vvp_t *v, int32_t gx, int32_t gr)
     if (m2 < v->m2min) {
         v->m2min = m2;
     }
-    v->m2or |= m2;
-    v->m2and &= m2;
     add_pixel(v, gx, gr, m_arg64(v, m2), VVP_BINS_ROUND, 0);
 }
 
@@ -785,17 +779,15 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
 
 #define B_CS14(bins) ((bins) ? vvp_fcs14 : vvp_cs14)
 
-/* One gradient packed as (gx, gr) int16 lanes, not folded; mn, mx: the
- * row's m2 minimum, OR and AND; sl: v->m_sl (v->m_sr is 0 at k <= 5);
+/* One gradient packed as (gx, gr) int16 lanes, not folded; mn: the
+ * row's m2 minimum; sl: v->m_sl (v->m_sr is 0 at k <= 5);
  * bins: the bin rule (a constant). */
-#define DSP_PIXEL(v, g0, mn, mor, mand, sl, bins)                                    \
+#define DSP_PIXEL(v, g0, mn, sl, bins)                                                \
     do {                                                                          \
         int32_t g_ = (g0);                                                        \
         uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                             \
         int32_t gx_, gr_;                                                         \
         mn = m2_ < mn ? m2_ : mn;                                                 \
-        mor |= m2_;                                                               \
-        mand &= m2_;                                                              \
         if ((int16_t)g_ < 0) { /* fold: both lanes negated */                     \
             g_ = __ssub16(0, g_);                                                 \
         }                                                                         \
@@ -852,7 +844,7 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
     const int w = v->wd;
     const unsigned sl = v->m_sl;
     uint32_t *g = v->g;
-    uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
+    uint32_t mn = UINT32_MAX;
     uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
     int32_t gx, gr;
     int p, c;
@@ -915,13 +907,11 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
         g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     }
     for (c = 1; c <= w - 2; c++) {
-        DSP_PIXEL(v, (int32_t)g[c], mn, mor, mand, sl, bins);
+        DSP_PIXEL(v, (int32_t)g[c], mn, sl, bins);
     }
     if (mn < v->m2min) {
         v->m2min = mn;
     }
-    v->m2or |= mor;
-    v->m2and &= mand;
 }
 
 /* grad_interior_dsp_t() for each bin rule */
@@ -944,7 +934,7 @@ VVP_NOINLINE void grad_interior_dsp_opt(vvp_t *v, const uint16_t *a, const uint1
 }
 #else
 /* The interior columns 1..w-2 at gmax <= VVP_G32 (vvp_t.fast) in two
- * passes: gradients, folding, m2 and its minimum and maximum in simple
+ * passes: gradients, folding, m2 and its minimum in simple
  * loops over the row that a compiler vectorises; then the binning, pixel
  * by pixel. kernel, bins: VVP_KERNEL_*, VVP_BINS_* (constants). */
 VVP_INLINE void grad_interior32_t(vvp_t *v, const uint16_t *a, const uint16_t *m,
@@ -954,7 +944,7 @@ VVP_INLINE void grad_interior32_t(vvp_t *v, const uint16_t *a, const uint16_t *m
     const unsigned sl = v->m_sl, sr = v->m_sr;
     int32_t *gx = v->gx, *gr = v->gr;
     uint32_t *m2 = v->m2;
-    uint32_t mn = UINT32_MAX, mor = 0, mand = UINT32_MAX;
+    uint32_t mn = UINT32_MAX;
     int c;
     for (c = 1; c < w - 1; c++) {
         int32_t x = K_GX(kernel, a, m, b, c - 1, c + 1);
@@ -968,14 +958,10 @@ VVP_INLINE void grad_interior32_t(vvp_t *v, const uint16_t *a, const uint16_t *m
         gr[c] = y;
         m2[c] = q;
         mn = q < mn ? q : mn;
-        mor |= q;
-        mand &= q;
     }
     if (mn < v->m2min) {
         v->m2min = mn;
     }
-    v->m2or |= mor;
-    v->m2and &= mand;
     if (v->use_recip) {
         /* whether a pixel is inside goes either way at random in an image:
          * list those inside without a branch, then bin them */
@@ -1194,14 +1180,13 @@ int vvp_row(vvp_t *v, const uint8_t *row)
 /* The three heaviest bins by normalised magnitude (M - min M)/(max M -
  * min M), summed per bin: the common factor 1/(max - min) cancels in step 7,
  * the offset is sum(M) - n min M, exactly. Returns their total weight (0:
- * no edges). */
+ * no edges). A frame whose M are all the same (max M = min M, where the
+ * paper's normalisation divides by zero) has every weight 0 and so a total
+ * of 0: no test of the maximum is needed, nor a maximum. */
 static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
 {
     uint64_t mmin, w;
     int j, i;
-    if ((v->m2or & ~v->m2and) == 0) { /* every m2 the same (or none) */
-        return 0;
-    }
     mmin = fx_isqrt32(m_arg64(v, v->m2min));
     for (j = 0; j < VVP_NB; j++) {
         uint64_t h = v->hist[0][j + 1] + v->hist[1][j + 1];

@@ -111,8 +111,6 @@ typedef struct {
                                      each); slots 0 and VVP_NB + 1 are
                                      discarded */
     uint64_t m2min;              /* min of gx^2 + gr^2 over the region */
-    uint64_t m2or, m2and;        /* OR and AND of them: equal iff all are
-                                    the same (a frame without edges) */
     /* (after the 64-bit members: the rows start 8-byte aligned, and
      * VVP_MAX_W is even, so the Cortex-M4 path reads them as 32-bit pairs) */
     uint16_t acc[VVP_MAX_W];     /* block sums of the block row in progress */

@@ -123,8 +123,8 @@ static int same_frame(int kind, int w, int h, int k, int border)
     }
     d = prev_vvp_diff(&v, &p, &a, &b);
     if (d == 1) {
-        CHECK(0, "%s %dx%d k=%d border %d: m2 min %llu (all equal: %d), previously %llu/%llu", kind_name[kind],
-              w, h, k, border, (unsigned long long)v.m2min, (v.m2or & ~v.m2and) == 0,
+        CHECK(0, "%s %dx%d k=%d border %d: m2 min %llu, previously %llu (max %llu)", kind_name[kind],
+              w, h, k, border, (unsigned long long)v.m2min,
               (unsigned long long)p.m2min, (unsigned long long)p.m2max);
         return 0;
     }
@@ -269,7 +269,7 @@ static int same_paths(void)
     memset(&a, 0, sizeof a);
     memset(&b, 0, sizeof b);
     if (vvp_frame(&v, &img[0][0], FW, &a) != VVP_OK || vvp_frame(&vp, &img[0][0], FW, &b) != VVP_OK) return 0;
-    if (v.m2min != vp.m2min || ((v.m2or & ~v.m2and) == 0) != ((vp.m2or & ~vp.m2and) == 0)) return 0;
+    if (v.m2min != vp.m2min) return 0;
     for (j = 0; j < VVP_NB + 2; j++)
         if (v.hist[0][j] + v.hist[1][j] != vp.hist[0][j] + vp.hist[1][j]) return 0;
     for (i = 0; i < 3; i++)

@@ -70,9 +70,9 @@ static int prev_vvp_diff(const vvp_t *v, const prev_vvp_t *p, const vvp_result_t
                          const vvp_result_t *b)
 {
     int j, i;
-    /* the maximum became an OR and an AND: they agree iff every m2 is the
-     * same, which is all the maximum was used for */
-    if (v->m2min != p->m2min || ((v->m2or & ~v->m2and) == 0) != (p->m2max <= p->m2min)) {
+    /* (the maximum is gone: a frame whose m2 are all the same has every
+     * weight 0, which the outputs below compare) */
+    if (v->m2min != p->m2min) {
         return 1;
     }
     for (j = 0; j < VVP_NB; j++) {
@@ -591,9 +591,9 @@ static int prev_vvp_diff(const vvp_t *v, const prev_vvp_t *p, const vvp_result_t
                          const vvp_result_t *b)
 {
     int j, i;
-    /* the maximum became an OR and an AND: they agree iff every m2 is the
-     * same, which is all the maximum was used for */
-    if (v->m2min != p->m2min || ((v->m2or & ~v->m2and) == 0) != (p->m2max <= p->m2min)) {
+    /* (the maximum is gone: a frame whose m2 are all the same has every
+     * weight 0, which the outputs below compare) */
+    if (v->m2min != p->m2min) {
         return 1;
     }
     for (j = 0; j < VVP_NB; j++) {

@@ -164,7 +164,6 @@ int main(void)
                                 d |= vvp_frame(&v, &img[0][0], FW, &ra) != VVP_OK;
                                 d |= vvp_frame(&vp, &img[0][0], FW, &rb) != VVP_OK;
                                 d |= v.m2min != vp.m2min;
-                                d |= ((v.m2or & ~v.m2and) == 0) != ((vp.m2or & ~vp.m2and) == 0);
                                 for (j = 0; j < VVP_NB + 2; j++) {
                                     d |= v.hist[0][j] + v.hist[1][j] != vp.hist[0][j] + vp.hist[1][j];
                                 }
