@@ -373,6 +373,33 @@ static const uint8_t vvp_fqbin[VVP_FQ_MAX - VVP_FQ_MIN + 1] = {
     0, 0, 0, 0, 0, 0,
 };
 
+/* (sin c, cos c) of the slots' centres c = 29 + s deg in Q.14, packed
+ * (vvp.h); written by a one-line round(16384 sin/cos) of each, checked by
+ * tests/test_vvp.c. */
+const uint32_t vvp_centre14[VVP_NB + 2] = {
+    0x37FA1F07u, 0x376D2000u, 0x36DC20F6u, 0x364621EAu, 0x35AD22DBu, 0x350F23CAu,
+    0x346D24B5u, 0x33C7259Eu, 0x331D2684u, 0x326F2767u, 0x31BD2847u, 0x31072923u,
+    0x304D29FDu, 0x2F902AD3u, 0x2ECE2BA6u, 0x2E0A2C75u, 0x2D412D41u, 0x2C752E0Au,
+    0x2BA62ECEu, 0x2AD32F90u, 0x29FD304Du, 0x29233107u, 0x284731BDu, 0x2767326Fu,
+    0x2684331Du, 0x259E33C7u, 0x24B5346Du, 0x23CA350Fu, 0x22DB35ADu, 0x21EA3646u,
+    0x20F636DCu, 0x2000376Du, 0x1F0737FAu, 0x1E0C3882u, 0x1D0E3906u, 0x1C0E3986u,
+    0x1B0C3A01u, 0x1A083A78u, 0x19023AEAu, 0x17FA3B57u, 0x16F03BC0u, 0x15E43C24u,
+    0x14D63C83u, 0x13C73CDEu, 0x12B63D34u, 0x11A43D85u, 0x10903DD2u, 0x0F7C3E19u,
+    0x0E663E5Cu, 0x0D4E3E9Au, 0x0C363ED3u, 0x0B1D3F07u, 0x0A033F36u, 0x08E83F61u,
+    0x07CD3F86u, 0x06B13FA6u, 0x05943FC2u, 0x04773FD8u, 0x03593FEAu, 0x023C3FF6u,
+    0x011E3FFEu, 0x00004000u, 0xFEE23FFEu, 0xFDC43FF6u, 0xFCA73FEAu, 0xFB893FD8u,
+    0xFA6C3FC2u, 0xF94F3FA6u, 0xF8333F86u, 0xF7183F61u, 0xF5FD3F36u, 0xF4E33F07u,
+    0xF3CA3ED3u, 0xF2B23E9Au, 0xF19A3E5Cu, 0xF0843E19u, 0xEF703DD2u, 0xEE5C3D85u,
+    0xED4A3D34u, 0xEC393CDEu, 0xEB2A3C83u, 0xEA1C3C24u, 0xE9103BC0u, 0xE8063B57u,
+    0xE6FE3AEAu, 0xE5F83A78u, 0xE4F43A01u, 0xE3F23986u, 0xE2F23906u, 0xE1F43882u,
+    0xE0F937FAu, 0xE000376Du, 0xDF0A36DCu, 0xDE163646u, 0xDD2535ADu, 0xDC36350Fu,
+    0xDB4B346Du, 0xDA6233C7u, 0xD97C331Du, 0xD899326Fu, 0xD7B931BDu, 0xD6DD3107u,
+    0xD603304Du, 0xD52D2F90u, 0xD45A2ECEu, 0xD38B2E0Au, 0xD2BF2D41u, 0xD1F62C75u,
+    0xD1322BA6u, 0xD0702AD3u, 0xCFB329FDu, 0xCEF92923u, 0xCE432847u, 0xCD912767u,
+    0xCCE32684u, 0xCC39259Eu, 0xCB9324B5u, 0xCAF123CAu, 0xCA5322DBu, 0xC9BA21EAu,
+    0xC92420F6u, 0xC8932000u, 0xC8061F07u,
+};
+
 /* Even shift s of m2 = gx^2 + gr^2 before the square root, the largest that
  * keeps m2 2^s below 2^32 for the kernel and k in use (m2 <= 2 gmax^2, gmax
  * = g_max() = 1020 k^2 for Sobel), so the magnitude M = round(sqrt(m2 2^s))
@@ -779,29 +806,51 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
 
 #define B_CS14(bins) ((bins) ? vvp_fcs14 : vvp_cs14)
 
-/* One gradient packed as (gx, gr) int16 lanes, not folded; mn: the
- * row's m2 minimum; sl: v->m_sl (v->m_sr is 0 at k <= 5);
- * bins: the bin rule (a constant). */
-#define DSP_PIXEL(v, g0, mn, sl, bins)                                                \
-    do {                                                                          \
-        int32_t g_ = (g0);                                                        \
-        uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                             \
-        int32_t gx_, gr_;                                                         \
-        mn = m2_ < mn ? m2_ : mn;                                                 \
-        if ((int16_t)g_ < 0) { /* fold: both lanes negated */                     \
-            g_ = __ssub16(0, g_);                                                 \
-        }                                                                         \
-        gx_ = (int16_t)g_;                                                        \
-        gr_ = g_ >> 16; /* arithmetic (GCC): the high lane */                    \
-        n_ = (uint32_t)(__smlabb(g_, B_QOFF(bins), 0) + gr_ * 256);               \
-        if (n_ < (uint32_t)(VVP_NCELL * gx_)) { /* inside: cell_of() */         \
-            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];                            \
-            int32_t d_ = __smuad(g_, (int32_t)B_CS14(bins)[j_]);                  \
-            int32_t tol_ = gx_ + (gr_ < 0 ? -gr_ : gr_);                          \
-            j_ += __builtin_expect((uint32_t)(d_ + tol_) <= 2u * (uint32_t)tol_, 0) \
-                      ? GE_EXACT(bins, gx_, gr_, j_) : d_ > tol_; /* (rarely exact) */ \
-            (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));     \
-        }                                                                         \
+/* One folded gradient packed as (gx, gr) int16 lanes (gx >= 0; gx = 0
+ * lies outside the cells either way, whatever the sign of gr); mn: the
+ * row's m2 minimum; sl: v->m_sl (v->m_sr is 0 at k <= 5); hist: v->hist[0]; bins: the bin rule (a constant).
+ * n = QOFF gx + 256 gr is one __smuad with the packed (QOFF, 256). The
+ * boundary test is ge()'s with the tolerance 2 gx instead of gx + |gr|:
+ * inside the cells |gr| < 1.81 gx (gr / gx = cot theta, theta in [29.4,
+ * 151.1] deg), so the Q.14 rounding's effect, at most (gx + |gr|) / 2, is
+ * below 2 gx too, and only -2 gx <= d <= 2 gx needs the exact test (u = d
+ * + 2 gx, unsigned u <= 4 gx), else d > 2 gx decides. The magnitude comes
+ * first, independent of the test: vvp_isqrt_near (fx_isqrt32's value) from
+ * the centre of slot j + 1 (j = the cell's candidate), which lies within
+ * 1 deg of every gradient of the cell: a cell is narrower than 0.23 deg
+ * (1/256 in cot) and meets boundary b_j, and the centre is b_j + 0.5 deg
+ * (round bins) or b_j (floor bins). */
+typedef char vvp_hist_one_is_2_40[(HIST_ONE >> 32) == 256 ? 1 : -1]; /* dsp_hist_add's #256 */
+/* *h += HIST_ONE + m as LDRD, ADDS, ADC, STRD (GCC splits the 64-bit add
+ * into two loads and two stores); "Q": the address in one register. */
+static inline void dsp_hist_add(uint64_t *h, uint32_t m)
+{
+    uint32_t lo, hi;
+    __asm__("ldrd %0, %1, %2\n\tadds %0, %0, %3\n\tadc %1, %1, #256\n\tstrd %0, %1, %2"
+            : "=&r"(lo), "=&r"(hi), "+Q"(*h)
+            : "r"(m)
+            : "cc");
+}
+
+#define DSP_QK(bins) ((int32_t)((256u << 16) | (uint32_t)B_QOFF(bins)))
+#define DSP_PIXEL(hist, g0, mn, sl, bins)                                          \
+    do {                                                                           \
+        int32_t g_ = (g0);                                                         \
+        uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                              \
+        int32_t gx_ = g_ & 0xFFFF;                                                 \
+        mn = m2_ < mn ? m2_ : mn;                                                  \
+        n_ = (uint32_t)__smuad(g_, DSP_QK(bins));                                  \
+        if (n_ < (uint32_t)(VVP_NCELL * gx_)) { /* inside: cell_of() */          \
+            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];                             \
+            uint32_t m_ = vvp_isqrt_near(                                          \
+                vvp_near_estimate(__smuad(g_, (int32_t)vvp_centre14[j_ + 1]), sl), m2_ << (sl)); \
+            int32_t u_ = __smuad(g_, (int32_t)B_CS14(bins)[j_]) + 2 * gx_;         \
+            uint32_t t_ = (uint32_t)(4 * gx_ - u_) >> 31; /* d > 2 gx */           \
+            if (__builtin_expect((uint32_t)u_ <= 4u * (uint32_t)gx_, 0)) {         \
+                t_ = (uint32_t)GE_EXACT(bins, gx_, g_ >> 16, j_); /* (rarely) */   \
+            }                                                                      \
+            dsp_hist_add(&(hist)[j_ + t_], m_);                                    \
+        }                                                                          \
     } while (0)
 
 /* The kernel's sums on packed pairs (kernel a constant). Sobel: vs = a +
@@ -830,24 +879,27 @@ static const uint32_t vvp_cs14[VVP_NB + 1] = {
 #define DSP_GR1(kernel, l, c, r) ((kernel) ? 3 * ((l) + (r)) + 10 * (c) : (l) + 2 * (c) + (r))
 
 /* Interior columns 1..w-2, Sobel at k <= 5 or Scharr at k <= 2, in two
- * passes (one loop would
- * need more registers than the M4 has). First the gradients, packed
- * (gx, gr) into v->g: pair p holds columns 2p, 2p+1; vs = a + 2m + b and
- * vd = b - a per pair, then for the columns 2p, 2p+1 gx = vs(c+1) - vs(c-1)
- * from the pairs shifted by one column, and gr = vd(c-1) + 2 vd(c) +
- * vd(c+1). Reads the pair holding column w (inside the VVP_MAX_W row,
- * VVP_MAX_W even) but uses no column >= w. Then each pixel. */
+ * passes (one loop would need more registers than the M4 has). First the
+ * gradients, folded and packed (gx, gr) into v->g: pair p holds columns
+ * 2p, 2p+1; vs = a + 2m + b and vd = b - a per pair, then for the columns
+ * 2p, 2p+1 gx = vs(c+1) - vs(c-1) from the pairs shifted by one column,
+ * and gr = vd(c-1) + 2 vd(c) + vd(c+1); the fold negates both lanes of the
+ * pixels with gx <= 0 (__ssub16 sets a GE flag per lane, __sel picks). Reads
+ * the pair holding column w (inside the VVP_MAX_W row, VVP_MAX_W even) but
+ * uses no column >= w. Then each pixel. */
 VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
-                                    const uint16_t *b16, int kernel, int bins)
+                                    const uint16_t *b16, int kernel, int bins, unsigned slc)
 {
     const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
     const int w = v->wd;
-    const unsigned sl = v->m_sl;
-    uint32_t *g = v->g;
+    /* slc: v->m_sl as a constant (the board's k), or 0: read it */
+    const unsigned sl = slc ? slc : v->m_sl;
+    uint32_t *g = v->g, *gp;
+    uint64_t *hist = v->hist[0];
     uint32_t mn = UINT32_MAX;
     uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
     int32_t gx, gr;
-    int p, c;
+    int p;
     /* Scharr: the offset that keeps vd's lanes >= 0 (255 k^2), and 16 times
      * it, which the kernel's 3 + 10 + 3 weights add to gr's lanes */
     const uint32_t off = kernel ? 0x00010001u * (255u * v->c.k * v->c.k) : 0u, off16 = off << 4;
@@ -864,12 +916,16 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
     /* column 1: gx = vs(2) - vs(0), gr = vd(0) + 2 vd(1) + vd(2) */
     gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
     gr = DSP_GR1(kernel, DSP_LO(kernel, vd, off), DSP_HI(kernel, vd, off), DSP_LO(kernel, vdn, off));
+    if (gx < 0) { /* fold */
+        gx = -gx;
+        gr = -gr;
+    }
     g[1] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     /* columns 2p and 2p+1 from pairs p-1 (xp, xdp: shifted), p (vs, vd)
      * and p+1 (loaded into vsn, vdn); x, xd: the shifted pair p */
 #define DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd)                                            \
     do {                                                                                      \
-        int32_t GX, GR;                                                                       \
+        int32_t GX, GR, NX, NR;                                                               \
         A = a[p + 1]; M = m[p + 1]; B = b[p + 1];                                             \
         vsn = DSP_VS(kernel, A, M, B);                                                        \
         vdn = DSP_VD(kernel, A, B, off);                                                      \
@@ -877,6 +933,10 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
         xd = (vd >> 16) | (vdn << 16);                                                        \
         GX = __ssub16((int32_t)x, (int32_t)xp);                                               \
         GR = DSP_GR(kernel, xdp, xd, vd, off16);                                              \
+        NR = __ssub16(0, GR);                                                                 \
+        NX = __ssub16(0, GX); /* GE per lane: gx <= 0 */                                      \
+        GX = __sel(NX, GX);   /* fold both lanes of those pixels */                           \
+        GR = __sel(NR, GR);                                                                   \
         g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);                          \
         g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);                  \
     } while (0)
@@ -904,20 +964,32 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
         gx = (int32_t)(vs >> 16) - (int32_t)(xp & 0xFFFFu);    /* vs(2p+1) - vs(2p-1) */
         gr = DSP_GR1(kernel, DSP_LO(kernel, xdp, off), DSP_LO(kernel, vd, off),
                      DSP_HI(kernel, vd, off)); /* vd(2p-1), vd(2p), vd(2p+1) */
+        if (gx < 0) { /* fold */
+            gx = -gx;
+            gr = -gr;
+        }
         g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
     }
-    for (c = 1; c <= w - 2; c++) {
-        DSP_PIXEL(v, (int32_t)g[c], mn, sl, bins);
+    for (gp = g + 1; gp != g + w - 1; gp++) { /* columns 1..w-2 */
+        DSP_PIXEL(hist, (int32_t)*gp, mn, sl, bins);
     }
     if (mn < v->m2min) {
         v->m2min = mn;
     }
 }
 
-/* grad_interior_dsp_t() for each bin rule */
+/* grad_interior_dsp_t() for the defaults, Sobel and round bins, with the
+ * square root's shift a constant at k = 1 and 2 (m_shift(): 10 and 6;
+ * tests/qemu/vvp_fast_m4.c compares them with the per-pixel path) */
 static void grad_interior_dsp(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
 {
-    grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND);
+    if (v->c.k == 1) {
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 10u);
+    } else if (v->c.k == 2) {
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 6u);
+    } else {
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 0u);
+    }
 }
 
 /* the other combinations, outside grad_row() */
@@ -925,11 +997,11 @@ VVP_NOINLINE void grad_interior_dsp_opt(vvp_t *v, const uint16_t *a, const uint1
                                         const uint16_t *b)
 {
     if (v->c.kernel == VVP_KERNEL_SOBEL) {
-        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_FLOOR);
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_FLOOR, 0u);
     } else if (v->c.bins == VVP_BINS_ROUND) {
-        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND);
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND, 0u);
     } else {
-        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR);
+        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR, 0u);
     }
 }
 #else

@@ -183,6 +183,53 @@ int vvp_bin(int32_t gx, int32_t gr);
  * outside [30, 151) are -1. Exactly what vvp_row() bins. */
 int vvp_bin_rule(int32_t gx, int32_t gr, uint8_t bins);
 
+/* The bin centres c = 29 + s deg of the histogram's slots s = 0..VVP_NB + 1
+ * (slot s holds bin s - 1: round bins' labels; slots 0 and VVP_NB + 1 are
+ * the discarded neighbours of the range), packed as int16 lanes in Q.14:
+ * sin c in the low lane, cos c in the high one (checked against libm by
+ * tests/test_vvp.c). A folded gradient (gx, gr) of edge angle theta =
+ * atan2(gx, gr) has gx sin c + gr cos c = |g| cos(theta - c): its
+ * magnitude to within cos(1 deg) when theta is within 1 deg of c, as it is
+ * in its own slot under either bin rule. */
+extern const uint32_t vvp_centre14[VVP_NB + 2];
+
+/* The Cortex-M4's square root in the VVP (vvp.c; one division, which is
+ * one instruction there): round(sqrt(x)) for x = (gx^2 + gr^2) 2^sl < 2^32
+ * of an integer gradient g != 0 (sl even, 0..28), from an estimate E =
+ * vvp_near_estimate(dot, sl) of sqrt(x), where dot = gx S + gr C and (S, C)
+ * = vvp_centre14[s] is a centre c within 1 deg of g's angle theta.
+ * vvp_isqrt_near(E, x) equals fx_isqrt32(x) for every such input
+ * (tests/test_vvp.c checks every gradient of Sobel at k = 1, 2 and Scharr
+ * at k = 1 against it, with every centre within 1 deg, and samples the
+ * rest). Why: with s = sqrt(x) = 2^h |g| >= 1 (h = sl / 2) and the
+ * lanes' rounding e (|e| <= (|gx| + |gr|) / 2 <= 0.708 |g|), dot / 2^(14 -
+ * h) = s cos(theta - c) + e 2^(h - 14), within (s (1 - 1.96e-4), s (1 +
+ * 4.33e-5)] (cos 1 deg = 1 - 1.52e-4). So E = floor(dot / 2^(14 - h)) lies
+ * in (s (1 - d) - 1, s (1 + d')] (d = 1.96e-4, d' = 4.33e-5) and is >= 1
+ * when h >= 1 (s >= 2); at h = 0 one more keeps E >= 1. For any E >= 1 in
+ * (s (1 - d) - 1, s (1 + d') + 1], one Newton step r = floor((E +
+ * floor(x / E)) / 2) = floor((E + x / E) / 2) is >= floor(s) (E + x/E >= 2
+ * s) and at most floor(s + (E - s)^2 / (2 E)), where (E - s)^2 < 2 E for
+ * every s in [1, 2^16): above s, (d' s + 1)^2 < 2 s <= 2 E; below, (d s +
+ * 1)^2 < 2 E (< 2 for s <= 2; for s > 2, 2 E > 2 s (1 - d) - 2 and d^2 s^2
+ * + 4 d s + 3 < 2 s). So r is floor(s) or floor(s) + 1, and so is
+ * round(s): it is r iff (r - 1/2)^2 <= x < (r + 1/2)^2, that is -r < t <=
+ * r for t = x - r^2 (integers), r + 1 if t > r, r - 1 if t <= -r. As
+ * fx_isqrt32, with no saturation needed: round(sqrt(x)) <= 65535 for x <
+ * 65535.5^2, and the VVP's m_shift() keeps x <= 2.7e9. */
+static inline uint32_t vvp_near_estimate(int32_t dot, unsigned sl)
+{
+    return ((uint32_t)dot >> (14u - sl / 2u)) + (sl == 0u);
+}
+
+static inline uint32_t vvp_isqrt_near(uint32_t e, uint32_t x)
+{
+    uint32_t r = (e + x / e) >> 1;
+    int32_t t = (int32_t)(x - r * r); /* |t| <= 2 r + 1 */
+    /* + (t > r) - (t <= -r), as sign bits (r - t < 0, t + r - 1 < 0) */
+    return r + ((uint32_t)((int32_t)r - t) >> 31) - ((uint32_t)(t + (int32_t)r - 1) >> 31);
+}
+
 /* Static working memory in bytes actually used for a configuration (the
  * arrays are sized for VVP_MAX_W): per decimated column 8 bytes of block
  * sums and the gradients of a row, 4 bytes on the Cortex-M4 path, 14 on the

@@ -441,11 +441,95 @@ static void test_options_refused(void)
     free(v);
 }
 
+/* vvp_isqrt_near (model/vvp.h: the Cortex-M4's square root in the VVP, an
+ * estimate from a bin centre and one Newton step) against fx_isqrt32:
+ * for a gradient (gx >= 1 after folding) and every slot whose centre
+ * 29 + s deg lies within 1 deg of its angle. Every gradient where the
+ * Cortex-M4 path uses it at k = 1 (Sobel: |g| <= 1020, sl = 10) and k = 2
+ * (|g| <= 4080, sl = 6; also Scharr at k = 1); at the other shifts of the
+ * M4 path (Sobel k = 3, 4, 5 and Scharr k = 2: 9180 / 4, 16320 / 2, 25500 /
+ * 0), every |gx|, |gr| <= 300, the edges of the square (the largest |g|)
+ * and 3,000,000 random gradients each. Also the centre table against libm. */
+static long near_n, near_bad;
+
+static void near_one(int32_t gx, int32_t gr, unsigned sl)
+{
+    double th = atan2((double)gx, (double)gr) * 180 / PI;
+    uint64_t m2 = (uint64_t)((int64_t)gx * gx) + (uint64_t)((int64_t)gr * gr);
+    uint32_t x = (uint32_t)(m2 << sl);
+    int s, s0 = (int)floor(th) - 30;
+    for (s = s0; s <= s0 + 3; s++) {
+        int32_t S, C;
+        uint32_t r;
+        if (s < 0 || s > VVP_NB + 1 || fabs(29.0 + s - th) > 1.0) {
+            continue;
+        }
+        S = (int16_t)(vvp_centre14[s] & 0xFFFFu);
+        C = (int16_t)(vvp_centre14[s] >> 16);
+        r = vvp_isqrt_near(vvp_near_estimate(gx * S + gr * C, sl), x);
+        near_n++;
+        if (r != fx_isqrt32(x) && near_bad++ < 5) {
+            printf("  isqrt_near(%d, %d) sl %u slot %d: %u, fx_isqrt32 %u\n", gx, gr, sl, s, r,
+                   (unsigned)fx_isqrt32(x));
+        }
+    }
+}
+
+static void test_isqrt_near(void)
+{
+    static const int32_t gmax[5] = {1020, 4080, 9180, 16320, 25500};
+    static const unsigned shift[5] = {10, 6, 4, 2, 0};
+    uint32_t seed = 777u;
+    int t, s, bad_tab = 0;
+    for (s = 0; s < VVP_NB + 2; s++) {
+        double c = (29.0 + s) * PI / 180;
+        int32_t S = (int16_t)(vvp_centre14[s] & 0xFFFFu), C = (int16_t)(vvp_centre14[s] >> 16);
+        bad_tab += fabs(S - 16384 * sin(c)) > 0.5 || fabs(C - 16384 * cos(c)) > 0.5;
+    }
+    CHECK(bad_tab == 0, "vvp_centre14: %d entries not round(16384 (sin, cos))", bad_tab);
+    for (t = 0; t < 5; t++) {
+        const int32_t g = gmax[t];
+        int32_t gx, gr;
+        long i;
+        CHECK((2 * (uint64_t)g * (uint64_t)g << shift[t]) < ((uint64_t)1 << 32), "shift %u fits", shift[t]);
+        if (t < 2) {
+            for (gx = 1; gx <= g; gx++) {
+                for (gr = -g; gr <= g; gr++) {
+                    near_one(gx, gr, shift[t]);
+                }
+            }
+            continue;
+        }
+        for (gx = 1; gx <= 300; gx++) {
+            for (gr = -300; gr <= 300; gr++) {
+                near_one(gx, gr, shift[t]);
+            }
+        }
+        for (i = -g; i <= g; i++) {
+            near_one(g, (int32_t)i, shift[t]);
+            if (i >= 1) {
+                near_one((int32_t)i, g, shift[t]);
+                near_one((int32_t)i, -g, shift[t]);
+            }
+        }
+        for (i = 0; i < 3000000; i++) {
+            seed = seed * 1664525u + 1013904223u;
+            gx = 1 + (int32_t)((seed >> 8) % (uint32_t)g);
+            seed = seed * 1664525u + 1013904223u;
+            gr = (int32_t)((seed >> 4) % (uint32_t)(2 * g + 1)) - g;
+            near_one(gx, gr, shift[t]);
+        }
+    }
+    CHECK(near_bad == 0, "vvp_isqrt_near differs from fx_isqrt32 in %ld of %ld cases", near_bad, near_n);
+    printf("  vvp_isqrt_near = fx_isqrt32 in %ld cases (gradient, centre within 1 deg)\n", near_n);
+}
+
 int main(void)
 {
     test_table();
     test_bin_exact();
     test_bin_rule();
+    test_isqrt_near();
     test_options_refused();
     test_convention();
     test_ties();
