@@ -777,6 +777,23 @@ static void pixel_border(vvp_t *v, int32_t gx, int32_t gr)
  * alignment: the M4 loads unaligned words) */
 typedef uint32_t __attribute__((__may_alias__)) vvp_w32;
 typedef uint32_t __attribute__((__may_alias__, __aligned__(1))) vvp_w32u;
+typedef uint64_t __attribute__((__may_alias__)) vvp_w64;
+
+/* PKHBT / PKHTB: (lo's low half, hi's low half) and (lo's high half, hi's
+ * high half) as 16-bit lanes (GCC does not form them from the C) */
+static inline uint32_t dsp_pkhbt(uint32_t lo, uint32_t hi)
+{
+    uint32_t d;
+    __asm__("pkhbt %0, %1, %2, lsl #16" : "=r"(d) : "r"(lo), "r"(hi));
+    return d;
+}
+
+static inline uint32_t dsp_pkhtb(uint32_t hi, uint32_t lo)
+{
+    uint32_t d;
+    __asm__("pkhtb %0, %1, %2, asr #16" : "=r"(d) : "r"(hi), "r"(lo));
+    return d;
+}
 
 /* (c14, -s14) of each boundary, packed for __smuad: (gx, gr) . (c, -s) is
  * the Q.14 test of ge(); the same numbers as vvp_bcos14 and vvp_bsin14. */
@@ -871,12 +888,6 @@ static inline void dsp_hist_add(uint64_t *h, uint32_t m)
 #define DSP_GR(kernel, xdp, xd, vd, off16)                                              \
     ((kernel) ? __ssub16((int32_t)(DSP_T3((xdp) + (xd)) + DSP_T10(vd)), (int32_t)(off16)) \
               : __sadd16(__sadd16((int32_t)(xdp), (int32_t)(xd)), __sadd16((int32_t)(vd), (int32_t)(vd))))
-/* one lane of vd as a signed difference, and gr of one column from three */
-#define DSP_LO(kernel, vd, off) \
-    ((kernel) ? (int32_t)((vd) & 0xFFFFu) - (int32_t)((off) & 0xFFFFu) : (int32_t)(int16_t)(vd))
-#define DSP_HI(kernel, vd, off) \
-    ((kernel) ? (int32_t)((vd) >> 16) - (int32_t)((off) & 0xFFFFu) : (int32_t)(int16_t)((vd) >> 16))
-#define DSP_GR1(kernel, l, c, r) ((kernel) ? 3 * ((l) + (r)) + 10 * (c) : (l) + 2 * (c) + (r))
 
 /* Interior columns 1..w-2, Sobel at k <= 5 or Scharr at k <= 2, in two
  * passes (one loop would need more registers than the M4 has). First the
@@ -891,86 +902,58 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
                                     const uint16_t *b16, int kernel, int bins, unsigned slc)
 {
     const vvp_w32 *a = (const vvp_w32 *)a16, *m = (const vvp_w32 *)m16, *b = (const vvp_w32 *)b16;
-    const int w = v->wd;
+    const int w = v->wd, pmax = (w - 1) / 2;
     /* slc: v->m_sl as a constant (the board's k), or 0: read it */
     const unsigned sl = slc ? slc : v->m_sl;
     uint32_t *g = v->g, *gp;
     uint64_t *hist = v->hist[0];
     uint32_t mn = UINT32_MAX;
-    uint32_t vs, vd, vsn, vdn, x, xd, xp, xdp, A, M, B;
-    int32_t gx, gr;
+    uint32_t P0, Q0, P1, Q1, A, M, B;
     int p;
     /* Scharr: the offset that keeps vd's lanes >= 0 (255 k^2), and 16 times
      * it, which the kernel's 3 + 10 + 3 weights add to gr's lanes */
     const uint32_t off = kernel ? 0x00010001u * (255u * v->c.k * v->c.k) : 0u, off16 = off << 4;
     (void)off16;
-    /* pairs 0 and 1 */
+    /* pair 0: vs(0), vs(1) and vd(0), vd(1) */
     A = a[0]; M = m[0]; B = b[0];
-    vs = DSP_VS(kernel, A, M, B);
-    vd = DSP_VD(kernel, A, B, off);
-    A = a[1]; M = m[1]; B = b[1];
-    vsn = DSP_VS(kernel, A, M, B);
-    vdn = DSP_VD(kernel, A, B, off);
-    x = (vs >> 16) | (vsn << 16);  /* vs(1), vs(2) */
-    xd = (vd >> 16) | (vdn << 16); /* vd(1), vd(2) */
-    /* column 1: gx = vs(2) - vs(0), gr = vd(0) + 2 vd(1) + vd(2) */
-    gx = (int32_t)(x >> 16) - (int32_t)(vs & 0xFFFFu);
-    gr = DSP_GR1(kernel, DSP_LO(kernel, vd, off), DSP_HI(kernel, vd, off), DSP_LO(kernel, vdn, off));
-    if (gx < 0) { /* fold */
-        gx = -gx;
-        gr = -gr;
-    }
-    g[1] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
-    /* columns 2p and 2p+1 from pairs p-1 (xp, xdp: shifted), p (vs, vd)
-     * and p+1 (loaded into vsn, vdn); x, xd: the shifted pair p */
-#define DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd)                                            \
+    P0 = DSP_VS(kernel, A, M, B);
+    Q0 = DSP_VD(kernel, A, B, off);
+    /* Columns 2p-1 and 2p from pairs p-1 (Pp, Qp) and p (loaded into Pn,
+     * Qn), into g[2p-2], g[2p-1] (one 8-byte store: g is 8-byte aligned):
+     * gx = vs(c+1) - vs(c-1) is the pairs' difference, lane by lane; gr's
+     * outer terms vd(c-1) + vd(c+1) are their sum, its middle 2 vd(c) the
+     * pair (vd(2p-1), vd(2p)) across them. */
+#define DSP_PAIR(Pp, Qp, Pn, Qn)                                                              \
     do {                                                                                      \
         int32_t GX, GR, NX, NR;                                                               \
-        A = a[p + 1]; M = m[p + 1]; B = b[p + 1];                                             \
-        vsn = DSP_VS(kernel, A, M, B);                                                        \
-        vdn = DSP_VD(kernel, A, B, off);                                                      \
-        x = (vs >> 16) | (vsn << 16);                                                         \
-        xd = (vd >> 16) | (vdn << 16);                                                        \
-        GX = __ssub16((int32_t)x, (int32_t)xp);                                               \
-        GR = DSP_GR(kernel, xdp, xd, vd, off16);                                              \
+        uint32_t X;                                                                           \
+        A = a[p]; M = m[p]; B = b[p];                                                         \
+        Pn = DSP_VS(kernel, A, M, B);                                                         \
+        Qn = DSP_VD(kernel, A, B, off);                                                       \
+        GX = __ssub16((int32_t)Pn, (int32_t)Pp);                                              \
+        X = (Qp >> 16) | (Qn << 16);                                                          \
+        GR = DSP_GR(kernel, Qp, Qn, X, off16);                                                \
         NR = __ssub16(0, GR);                                                                 \
         NX = __ssub16(0, GX); /* GE per lane: gx <= 0 */                                      \
         GX = __sel(NX, GX);   /* fold both lanes of those pixels */                           \
         GR = __sel(NR, GR);                                                                   \
-        g[2 * p] = ((uint32_t)GX & 0xFFFFu) | ((uint32_t)GR << 16);                          \
-        g[2 * p + 1] = ((uint32_t)GX >> 16) | ((uint32_t)GR & 0xFFFF0000u);                  \
+        *(vvp_w64 *)&g[2 * p - 2] = (uint64_t)dsp_pkhbt((uint32_t)GX, (uint32_t)GR) |      \
+                                    (uint64_t)dsp_pkhtb((uint32_t)GR, (uint32_t)GX) << 32;  \
     } while (0)
     /* two pairs an iteration, the roles of the variables swapped instead
-     * of copied */
-    for (p = 1; 2 * p + 3 <= w - 2; p++) {
-        DSP_PAIR(x, xd, vsn, vdn, vs, vd, xp, xdp);
+     * of copied; the last pair may hold column w - 1 (then column w too,
+     * inside the VVP_MAX_W row: VVP_MAX_W is even), whose gradient is not
+     * used */
+    for (p = 1; p + 1 <= pmax; p++) {
+        DSP_PAIR(P0, Q0, P1, Q1);
         p++;
-        DSP_PAIR(xp, xdp, vs, vd, vsn, vdn, x, xd);
+        DSP_PAIR(P1, Q1, P0, Q0);
     }
-    if (2 * p + 1 <= w - 2) { /* one pair left */
-        DSP_PAIR(x, xd, vsn, vdn, vs, vd, xp, xdp);
-        p++;
-        x = xp;
-        xd = xdp;
-        vsn = vs;
-        vdn = vd;
+    if (p <= pmax) {
+        DSP_PAIR(P0, Q0, P1, Q1);
     }
 #undef DSP_PAIR
-    if (2 * p <= w - 2) { /* the last column, even: pairs p-1, p */
-        xp = x;
-        xdp = xd;
-        vs = vsn;
-        vd = vdn;
-        gx = (int32_t)(vs >> 16) - (int32_t)(xp & 0xFFFFu);    /* vs(2p+1) - vs(2p-1) */
-        gr = DSP_GR1(kernel, DSP_LO(kernel, xdp, off), DSP_LO(kernel, vd, off),
-                     DSP_HI(kernel, vd, off)); /* vd(2p-1), vd(2p), vd(2p+1) */
-        if (gx < 0) { /* fold */
-            gx = -gx;
-            gr = -gr;
-        }
-        g[2 * p] = ((uint32_t)gx & 0xFFFFu) | ((uint32_t)gr << 16);
-    }
-    for (gp = g + 1; gp != g + w - 1; gp++) { /* columns 1..w-2 */
+    for (gp = g; gp != g + w - 2; gp++) { /* columns 1..w-2 */
         DSP_PIXEL(hist, (int32_t)*gp, mn, sl, bins);
     }
     if (mn < v->m2min) {

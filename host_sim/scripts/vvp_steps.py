@@ -11,7 +11,10 @@ global sink so that the compiler cannot drop it (a few instructions).
 
 usage: vvp_steps.py [TREE]   TREE: the source tree to measure (default:
        this one; it builds make qemu-parts there first); for the code before
-       issue 12:
+       issue 12's last part (the m2 OR / AND, fx_isqrt32 per pixel):
+         mkdir /tmp/v1 && git archive 317390d | tar -x -C /tmp/v1
+         host_sim/scripts/vvp_steps.py /tmp/v1
+       and before issue 12:
          mkdir /tmp/before && git archive 4bb8bfc | tar -x -C /tmp/before
          host_sim/scripts/vvp_steps.py /tmp/before
 """
@@ -32,25 +35,46 @@ SINK = "\nextern uint32_t vvp_steps_sink;\nuint32_t vvp_steps_sink;\n"
 CUT_GRAD_ROW = ("static void grad_row(vvp_t *v, const uint16_t *a, const uint16_t *m,\n"
                 "                     const uint16_t *b)\n{\n")
 
+# the Cortex-M4 path since issue 12's last part (folding in the pair pass,
+# the magnitude from the bin centre)
 STEPS_DSP = [
     ("frame: begin, end, top 3 (no rows)",
      [("int vvp_row(vvp_t *v, const uint8_t *row)\n{\n",
        "int vvp_row(vvp_t *v, const uint8_t *row)\n{\n    if (v->in_rows < v->c.height) { v->in_rows++; return VVP_OK; }\n")]),
     ("+ decimation", [(CUT_GRAD_ROW, CUT_GRAD_ROW + "    if (v) return;\n")]),
-    ("+ Sobel sums (two columns per DSP instruction)",
+    ("+ Sobel sums and folding (two columns per DSP instruction)",
      [("        uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;",
        "        vvp_steps_sink += (uint32_t)g_; if (1) break; uint32_t m2_ = 0, n_;")]),
-    ("+ gx^2 + gr^2, its min / OR / AND, folding",
-     [("        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);",
-       "        vvp_steps_sink += (uint32_t)(gx_ + gr_); if (1) break; \\\n"
-       "        n_ = (uint32_t)(__smlabb(g_, 453, 0) + gr_ * 256);")]),
+    ("+ gx^2 + gr^2 and its minimum",
+     [("        n_ = (uint32_t)__smuad(g_, DSP_QK(bins));",
+       "        vvp_steps_sink += m2_ ^ (uint32_t)gx_; if (1) break; \\\n"
+       "        n_ = (uint32_t)__smuad(g_, DSP_QK(bins));")]),
     ("+ inside 30..150 (one multiply-compare)",
-     [("            int j_ = vvp_qbin[n_ / (uint32_t)gx_];",
-       "            vvp_steps_sink += n_; if (1) break; \\\n            int j_ = vvp_qbin[n_ / (uint32_t)gx_];")]),
+     [("            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];",
+       "            vvp_steps_sink += n_; if (1) break; \\\n            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];")]),
+    ("+ bin: division, cell table, boundary test, count",
+     [("            uint32_t m_ = vvp_isqrt_near(                                          \\\n"
+       "                vvp_near_estimate(__smuad(g_, (int32_t)vvp_centre14[j_ + 1]), sl), m2_ << (sl));",
+       "            uint32_t m_ = 0;")]),
+    ("+ square root and its sum (the full pipeline)", []),
+]
+
+# the Cortex-M4 path before it (commit 317390d: folding per pixel, the m2
+# OR and AND, fx_isqrt32)
+STEPS_DSP_V1 = [
+    STEPS_DSP[0], STEPS_DSP[1],
+    ("+ Sobel sums (two columns per DSP instruction)", STEPS_DSP[2][1]),
+    ("+ gx^2 + gr^2, its min / OR / AND, folding",
+     [("        n_ = (uint32_t)(__smlabb(g_, B_QOFF(bins), 0) + gr_ * 256);",
+       "        vvp_steps_sink += (uint32_t)(gx_ + gr_); if (1) break; \\\n"
+       "        n_ = (uint32_t)(__smlabb(g_, B_QOFF(bins), 0) + gr_ * 256);")]),
+    ("+ inside 30..150 (one multiply-compare)",
+     [("            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];",
+       "            vvp_steps_sink += n_; if (1) break; \\\n            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];")]),
     ("+ bin: division, cell table, boundary test, count",
      [("            (v)->hist[0][j_] += HIST_ONE + fx_isqrt32(m2_ << (sl));",
        "            (v)->hist[0][j_] += HIST_ONE; if (1) break;")]),
-    ("+ square root and its sum (the full pipeline)", []),
+    STEPS_DSP[6],
 ]
 
 STEPS_PREV = [
@@ -82,7 +106,11 @@ def flags(tree):
 def main():
     tree = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else ROOT)
     src = open(os.path.join(tree, "model", "vvp.c")).read()
-    steps = STEPS_DSP if "DSP_PIXEL" in src else STEPS_PREV
+    # the first list whose anchors all match once
+    steps = next((st for st in (STEPS_DSP, STEPS_DSP_V1, STEPS_PREV)
+                  if all(src.count(a) == 1 for _, e in st for a, _ in e)), None)
+    if steps is None:
+        sys.exit("vvp_steps: no list of cuts matches %s/model/vvp.c" % tree)
     run(["make", "-s", "--no-print-directory", "-C", tree, "-j2", "qemu-parts", "build/host/synthride"])
     cc, cflags, ldflags = flags(tree)
     with tempfile.TemporaryDirectory() as tmp:
