@@ -144,59 +144,12 @@ static const int16_t vvp_bsin14[VVP_NB + 1] = {
  * gx > 0, q = floor(256 gr / gx) (-453..452) puts gr / gx = cot(theta) in a
  * cell of width 1/256. The narrowest bin in cot space (the one at 90 deg,
  * 2 tan(0.5 deg) = 0.0175 wide) is over four cells wide, so a cell meets at
- * most two bins: vvp_qbin[q - VVP_Q_MIN], the bin of the cell's left end
- * (256, q), and the one below it. Written by host_sim/scripts/gen_vvp_qbin.py
- * from the Q.44 tables above; checked against atan2 by tests/test_vvp.c. */
+ * most two bins: the table's entry q - VVP_Q_MIN (vvp_rule_tab[0].qbin,
+ * below), the bin of the cell's left end (256, q), and the one below it.
+ * Written by host_sim/scripts/gen_vvp_qbin.py from the Q.44 tables above;
+ * checked against atan2 by tests/test_vvp.c. */
 #define VVP_Q_MIN (-453)
 #define VVP_Q_MAX 452
-static const uint8_t vvp_qbin[VVP_Q_MAX - VVP_Q_MIN + 1] = {
-    121, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 119,
-    119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 118, 118, 118, 118,
-    118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 117, 117, 117, 117, 117, 117, 117, 117,
-    117, 117, 117, 117, 117, 117, 117, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116,
-    116, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 114, 114, 114, 114, 114,
-    114, 114, 114, 114, 114, 114, 114, 114, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113,
-    112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 111, 111, 111, 111, 111, 111, 111, 111,
-    111, 111, 111, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 109, 109, 109, 109, 109, 109,
-    109, 109, 109, 109, 108, 108, 108, 108, 108, 108, 108, 108, 108, 108, 107, 107, 107, 107, 107, 107,
-    107, 107, 107, 107, 106, 106, 106, 106, 106, 106, 106, 106, 106, 105, 105, 105, 105, 105, 105, 105,
-    105, 105, 104, 104, 104, 104, 104, 104, 104, 104, 104, 103, 103, 103, 103, 103, 103, 103, 103, 102,
-    102, 102, 102, 102, 102, 102, 102, 101, 101, 101, 101, 101, 101, 101, 101, 100, 100, 100, 100, 100,
-    100, 100, 99, 99, 99, 99, 99, 99, 99, 99, 98, 98, 98, 98, 98, 98, 98, 97, 97, 97,
-    97, 97, 97, 97, 96, 96, 96, 96, 96, 96, 96, 95, 95, 95, 95, 95, 95, 95, 94, 94,
-    94, 94, 94, 94, 93, 93, 93, 93, 93, 93, 92, 92, 92, 92, 92, 92, 92, 91, 91, 91,
-    91, 91, 91, 90, 90, 90, 90, 90, 90, 89, 89, 89, 89, 89, 89, 88, 88, 88, 88, 88,
-    87, 87, 87, 87, 87, 87, 86, 86, 86, 86, 86, 85, 85, 85, 85, 85, 85, 84, 84, 84,
-    84, 84, 83, 83, 83, 83, 83, 82, 82, 82, 82, 82, 82, 81, 81, 81, 81, 81, 80, 80,
-    80, 80, 80, 79, 79, 79, 79, 79, 78, 78, 78, 78, 78, 77, 77, 77, 77, 77, 76, 76,
-    76, 76, 76, 75, 75, 75, 75, 74, 74, 74, 74, 74, 73, 73, 73, 73, 73, 72, 72, 72,
-    72, 71, 71, 71, 71, 71, 70, 70, 70, 70, 70, 69, 69, 69, 69, 68, 68, 68, 68, 68,
-    67, 67, 67, 67, 66, 66, 66, 66, 66, 65, 65, 65, 65, 64, 64, 64, 64, 64, 63, 63,
-    63, 63, 62, 62, 62, 62, 62, 61, 61, 61, 61, 60, 60, 60, 60, 60, 59, 59, 59, 59,
-    58, 58, 58, 58, 58, 57, 57, 57, 57, 56, 56, 56, 56, 56, 55, 55, 55, 55, 54, 54,
-    54, 54, 54, 53, 53, 53, 53, 52, 52, 52, 52, 52, 51, 51, 51, 51, 50, 50, 50, 50,
-    50, 49, 49, 49, 49, 49, 48, 48, 48, 48, 47, 47, 47, 47, 47, 46, 46, 46, 46, 46,
-    45, 45, 45, 45, 44, 44, 44, 44, 44, 43, 43, 43, 43, 43, 42, 42, 42, 42, 42, 41,
-    41, 41, 41, 41, 40, 40, 40, 40, 40, 39, 39, 39, 39, 39, 38, 38, 38, 38, 38, 38,
-    37, 37, 37, 37, 37, 36, 36, 36, 36, 36, 35, 35, 35, 35, 35, 35, 34, 34, 34, 34,
-    34, 33, 33, 33, 33, 33, 33, 32, 32, 32, 32, 32, 31, 31, 31, 31, 31, 31, 30, 30,
-    30, 30, 30, 30, 29, 29, 29, 29, 29, 29, 28, 28, 28, 28, 28, 28, 28, 27, 27, 27,
-    27, 27, 27, 26, 26, 26, 26, 26, 26, 25, 25, 25, 25, 25, 25, 25, 24, 24, 24, 24,
-    24, 24, 24, 23, 23, 23, 23, 23, 23, 23, 22, 22, 22, 22, 22, 22, 22, 21, 21, 21,
-    21, 21, 21, 21, 21, 20, 20, 20, 20, 20, 20, 20, 19, 19, 19, 19, 19, 19, 19, 19,
-    18, 18, 18, 18, 18, 18, 18, 18, 17, 17, 17, 17, 17, 17, 17, 17, 16, 16, 16, 16,
-    16, 16, 16, 16, 16, 15, 15, 15, 15, 15, 15, 15, 15, 15, 14, 14, 14, 14, 14, 14,
-    14, 14, 14, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 12, 12, 12, 12, 12, 12, 12,
-    12, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 10, 10, 10, 10, 10, 10, 10,
-    10, 10, 10, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 8, 8, 8, 8, 8,
-    8, 8, 8, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 6,
-    6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5, 5, 5, 5, 5, 5,
-    5, 5, 5, 5, 5, 5, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,
-    3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 2, 2, 2, 2, 2,
-    2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0,
-};
 
 /* Floor bins (VVP_BINS_FLOOR): boundaries b_j = 30 + j deg, j = 0..121, and
  * their cotangent cells q = -462..443; written by
@@ -299,106 +252,204 @@ static const int16_t vvp_fsin14[VVP_NB + 1] = {
     10531, 10311, 10087, 9860, 9630, 9397, 9162, 8923, 8682, 8438,
     8192, 7943,
 };
-#if VVP_DSP
-static const uint32_t vvp_fcs14[VVP_NB + 1] = {
-    0xE000376Du, 0xDF0A36DCu, 0xDE163646u, 0xDD2535ADu, 0xDC36350Fu, 0xDB4B346Du,
-    0xDA6233C7u, 0xD97C331Du, 0xD899326Fu, 0xD7B931BDu, 0xD6DD3107u, 0xD603304Du,
-    0xD52D2F90u, 0xD45A2ECEu, 0xD38B2E0Au, 0xD2BF2D41u, 0xD1F62C75u, 0xD1322BA6u,
-    0xD0702AD3u, 0xCFB329FDu, 0xCEF92923u, 0xCE432847u, 0xCD912767u, 0xCCE32684u,
-    0xCC39259Eu, 0xCB9324B5u, 0xCAF123CAu, 0xCA5322DBu, 0xC9BA21EAu, 0xC92420F6u,
-    0xC8932000u, 0xC8061F07u, 0xC77E1E0Cu, 0xC6FA1D0Eu, 0xC67A1C0Eu, 0xC5FF1B0Cu,
-    0xC5881A08u, 0xC5161902u, 0xC4A917FAu, 0xC44016F0u, 0xC3DC15E4u, 0xC37D14D6u,
-    0xC32213C7u, 0xC2CC12B6u, 0xC27B11A4u, 0xC22E1090u, 0xC1E70F7Cu, 0xC1A40E66u,
-    0xC1660D4Eu, 0xC12D0C36u, 0xC0F90B1Du, 0xC0CA0A03u, 0xC09F08E8u, 0xC07A07CDu,
-    0xC05A06B1u, 0xC03E0594u, 0xC0280477u, 0xC0160359u, 0xC00A023Cu, 0xC002011Eu,
-    0xC0000000u, 0xC002FEE2u, 0xC00AFDC4u, 0xC016FCA7u, 0xC028FB89u, 0xC03EFA6Cu,
-    0xC05AF94Fu, 0xC07AF833u, 0xC09FF718u, 0xC0CAF5FDu, 0xC0F9F4E3u, 0xC12DF3CAu,
-    0xC166F2B2u, 0xC1A4F19Au, 0xC1E7F084u, 0xC22EEF70u, 0xC27BEE5Cu, 0xC2CCED4Au,
-    0xC322EC39u, 0xC37DEB2Au, 0xC3DCEA1Cu, 0xC440E910u, 0xC4A9E806u, 0xC516E6FEu,
-    0xC588E5F8u, 0xC5FFE4F4u, 0xC67AE3F2u, 0xC6FAE2F2u, 0xC77EE1F4u, 0xC806E0F9u,
-    0xC893E000u, 0xC924DF0Au, 0xC9BADE16u, 0xCA53DD25u, 0xCAF1DC36u, 0xCB93DB4Bu,
-    0xCC39DA62u, 0xCCE3D97Cu, 0xCD91D899u, 0xCE43D7B9u, 0xCEF9D6DDu, 0xCFB3D603u,
-    0xD070D52Du, 0xD132D45Au, 0xD1F6D38Bu, 0xD2BFD2BFu, 0xD38BD1F6u, 0xD45AD132u,
-    0xD52DD070u, 0xD603CFB3u, 0xD6DDCEF9u, 0xD7B9CE43u, 0xD899CD91u, 0xD97CCCE3u,
-    0xDA62CC39u, 0xDB4BCB93u, 0xDC36CAF1u, 0xDD25CA53u, 0xDE16C9BAu, 0xDF0AC924u,
-    0xE000C893u, 0xE0F9C806u,
-};
-#endif
-static const uint8_t vvp_fqbin[VVP_FQ_MAX - VVP_FQ_MIN + 1] = {
-    121, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 119,
-    119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 118, 118, 118, 118,
-    118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 117, 117, 117, 117, 117, 117, 117,
-    117, 117, 117, 117, 117, 117, 117, 117, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116,
-    116, 116, 116, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 114, 114, 114,
-    114, 114, 114, 114, 114, 114, 114, 114, 114, 114, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113,
-    113, 113, 113, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 111, 111, 111, 111, 111,
-    111, 111, 111, 111, 111, 111, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 109, 109, 109,
-    109, 109, 109, 109, 109, 109, 109, 109, 108, 108, 108, 108, 108, 108, 108, 108, 108, 108, 107, 107,
-    107, 107, 107, 107, 107, 107, 107, 107, 106, 106, 106, 106, 106, 106, 106, 106, 106, 105, 105, 105,
-    105, 105, 105, 105, 105, 105, 105, 104, 104, 104, 104, 104, 104, 104, 104, 103, 103, 103, 103, 103,
-    103, 103, 103, 103, 102, 102, 102, 102, 102, 102, 102, 102, 101, 101, 101, 101, 101, 101, 101, 101,
-    100, 100, 100, 100, 100, 100, 100, 100, 99, 99, 99, 99, 99, 99, 99, 98, 98, 98, 98, 98,
-    98, 98, 97, 97, 97, 97, 97, 97, 97, 97, 96, 96, 96, 96, 96, 96, 96, 95, 95, 95,
-    95, 95, 95, 94, 94, 94, 94, 94, 94, 94, 93, 93, 93, 93, 93, 93, 92, 92, 92, 92,
-    92, 92, 92, 91, 91, 91, 91, 91, 91, 90, 90, 90, 90, 90, 90, 89, 89, 89, 89, 89,
-    89, 88, 88, 88, 88, 88, 87, 87, 87, 87, 87, 87, 86, 86, 86, 86, 86, 86, 85, 85,
-    85, 85, 85, 84, 84, 84, 84, 84, 84, 83, 83, 83, 83, 83, 82, 82, 82, 82, 82, 81,
-    81, 81, 81, 81, 80, 80, 80, 80, 80, 79, 79, 79, 79, 79, 78, 78, 78, 78, 78, 77,
-    77, 77, 77, 77, 76, 76, 76, 76, 76, 75, 75, 75, 75, 75, 74, 74, 74, 74, 74, 73,
-    73, 73, 73, 72, 72, 72, 72, 72, 71, 71, 71, 71, 71, 70, 70, 70, 70, 69, 69, 69,
-    69, 69, 68, 68, 68, 68, 68, 67, 67, 67, 67, 66, 66, 66, 66, 66, 65, 65, 65, 65,
-    64, 64, 64, 64, 64, 63, 63, 63, 63, 62, 62, 62, 62, 62, 61, 61, 61, 61, 60, 60,
-    60, 60, 60, 59, 59, 59, 59, 58, 58, 58, 58, 57, 57, 57, 57, 57, 56, 56, 56, 56,
-    55, 55, 55, 55, 55, 54, 54, 54, 54, 53, 53, 53, 53, 53, 52, 52, 52, 52, 51, 51,
-    51, 51, 51, 50, 50, 50, 50, 50, 49, 49, 49, 49, 48, 48, 48, 48, 48, 47, 47, 47,
-    47, 47, 46, 46, 46, 46, 45, 45, 45, 45, 45, 44, 44, 44, 44, 44, 43, 43, 43, 43,
-    43, 42, 42, 42, 42, 42, 41, 41, 41, 41, 41, 40, 40, 40, 40, 40, 39, 39, 39, 39,
-    39, 38, 38, 38, 38, 38, 37, 37, 37, 37, 37, 36, 36, 36, 36, 36, 35, 35, 35, 35,
-    35, 35, 34, 34, 34, 34, 34, 33, 33, 33, 33, 33, 33, 32, 32, 32, 32, 32, 32, 31,
-    31, 31, 31, 31, 30, 30, 30, 30, 30, 30, 29, 29, 29, 29, 29, 29, 28, 28, 28, 28,
-    28, 28, 27, 27, 27, 27, 27, 27, 27, 26, 26, 26, 26, 26, 26, 25, 25, 25, 25, 25,
-    25, 25, 24, 24, 24, 24, 24, 24, 23, 23, 23, 23, 23, 23, 23, 22, 22, 22, 22, 22,
-    22, 22, 22, 21, 21, 21, 21, 21, 21, 21, 20, 20, 20, 20, 20, 20, 20, 19, 19, 19,
-    19, 19, 19, 19, 19, 18, 18, 18, 18, 18, 18, 18, 18, 17, 17, 17, 17, 17, 17, 17,
-    17, 16, 16, 16, 16, 16, 16, 16, 16, 16, 15, 15, 15, 15, 15, 15, 15, 15, 15, 14,
-    14, 14, 14, 14, 14, 14, 14, 14, 13, 13, 13, 13, 13, 13, 13, 13, 13, 12, 12, 12,
-    12, 12, 12, 12, 12, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 10, 10, 10,
-    10, 10, 10, 10, 10, 10, 10, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 8,
-    8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7,
-    7, 7, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5, 5, 5,
-    5, 5, 5, 5, 5, 5, 5, 5, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,
-    4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 2, 2, 2,
-    2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0,
+
+/* The tables of the two bin rules (vvp.h vvp_rule_tab_t), [VVP_BINS_ROUND]
+ * and [VVP_BINS_FLOOR]: the cotangent cells' candidate boundaries (the
+ * round rule's cells as above; the floor rule's q = -462..443, written by
+ * host_sim/scripts/gen_vvp_floor.py) and the Cortex-M4's per-boundary
+ * words (low: the Q.14 (cos b_j, -sin b_j) of vvp_bcos14 / vvp_bsin14 or
+ * vvp_fcos14 / vvp_fsin14 packed for __smuad; high: (sin c, cos c) of c =
+ * 30 + j deg in Q.14); checked against libm by tests/test_vvp.c. */
+const vvp_rule_tab_t vvp_rule_tab[2] = {
+    {
+        {
+            121, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 119,
+            119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 118, 118, 118, 118,
+            118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 117, 117, 117, 117, 117, 117, 117, 117,
+            117, 117, 117, 117, 117, 117, 117, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116,
+            116, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 114, 114, 114, 114, 114,
+            114, 114, 114, 114, 114, 114, 114, 114, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113,
+            112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 111, 111, 111, 111, 111, 111, 111, 111,
+            111, 111, 111, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 109, 109, 109, 109, 109, 109,
+            109, 109, 109, 109, 108, 108, 108, 108, 108, 108, 108, 108, 108, 108, 107, 107, 107, 107, 107, 107,
+            107, 107, 107, 107, 106, 106, 106, 106, 106, 106, 106, 106, 106, 105, 105, 105, 105, 105, 105, 105,
+            105, 105, 104, 104, 104, 104, 104, 104, 104, 104, 104, 103, 103, 103, 103, 103, 103, 103, 103, 102,
+            102, 102, 102, 102, 102, 102, 102, 101, 101, 101, 101, 101, 101, 101, 101, 100, 100, 100, 100, 100,
+            100, 100, 99, 99, 99, 99, 99, 99, 99, 99, 98, 98, 98, 98, 98, 98, 98, 97, 97, 97,
+            97, 97, 97, 97, 96, 96, 96, 96, 96, 96, 96, 95, 95, 95, 95, 95, 95, 95, 94, 94,
+            94, 94, 94, 94, 93, 93, 93, 93, 93, 93, 92, 92, 92, 92, 92, 92, 92, 91, 91, 91,
+            91, 91, 91, 90, 90, 90, 90, 90, 90, 89, 89, 89, 89, 89, 89, 88, 88, 88, 88, 88,
+            87, 87, 87, 87, 87, 87, 86, 86, 86, 86, 86, 85, 85, 85, 85, 85, 85, 84, 84, 84,
+            84, 84, 83, 83, 83, 83, 83, 82, 82, 82, 82, 82, 82, 81, 81, 81, 81, 81, 80, 80,
+            80, 80, 80, 79, 79, 79, 79, 79, 78, 78, 78, 78, 78, 77, 77, 77, 77, 77, 76, 76,
+            76, 76, 76, 75, 75, 75, 75, 74, 74, 74, 74, 74, 73, 73, 73, 73, 73, 72, 72, 72,
+            72, 71, 71, 71, 71, 71, 70, 70, 70, 70, 70, 69, 69, 69, 69, 68, 68, 68, 68, 68,
+            67, 67, 67, 67, 66, 66, 66, 66, 66, 65, 65, 65, 65, 64, 64, 64, 64, 64, 63, 63,
+            63, 63, 62, 62, 62, 62, 62, 61, 61, 61, 61, 60, 60, 60, 60, 60, 59, 59, 59, 59,
+            58, 58, 58, 58, 58, 57, 57, 57, 57, 56, 56, 56, 56, 56, 55, 55, 55, 55, 54, 54,
+            54, 54, 54, 53, 53, 53, 53, 52, 52, 52, 52, 52, 51, 51, 51, 51, 50, 50, 50, 50,
+            50, 49, 49, 49, 49, 49, 48, 48, 48, 48, 47, 47, 47, 47, 47, 46, 46, 46, 46, 46,
+            45, 45, 45, 45, 44, 44, 44, 44, 44, 43, 43, 43, 43, 43, 42, 42, 42, 42, 42, 41,
+            41, 41, 41, 41, 40, 40, 40, 40, 40, 39, 39, 39, 39, 39, 38, 38, 38, 38, 38, 38,
+            37, 37, 37, 37, 37, 36, 36, 36, 36, 36, 35, 35, 35, 35, 35, 35, 34, 34, 34, 34,
+            34, 33, 33, 33, 33, 33, 33, 32, 32, 32, 32, 32, 31, 31, 31, 31, 31, 31, 30, 30,
+            30, 30, 30, 30, 29, 29, 29, 29, 29, 29, 28, 28, 28, 28, 28, 28, 28, 27, 27, 27,
+            27, 27, 27, 26, 26, 26, 26, 26, 26, 25, 25, 25, 25, 25, 25, 25, 24, 24, 24, 24,
+            24, 24, 24, 23, 23, 23, 23, 23, 23, 23, 22, 22, 22, 22, 22, 22, 22, 21, 21, 21,
+            21, 21, 21, 21, 21, 20, 20, 20, 20, 20, 20, 20, 19, 19, 19, 19, 19, 19, 19, 19,
+            18, 18, 18, 18, 18, 18, 18, 18, 17, 17, 17, 17, 17, 17, 17, 17, 16, 16, 16, 16,
+            16, 16, 16, 16, 16, 15, 15, 15, 15, 15, 15, 15, 15, 15, 14, 14, 14, 14, 14, 14,
+            14, 14, 14, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 12, 12, 12, 12, 12, 12, 12,
+            12, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 10, 10, 10, 10, 10, 10, 10,
+            10, 10, 10, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 8, 8, 8, 8, 8,
+            8, 8, 8, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 6,
+            6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5, 5, 5, 5, 5, 5,
+            5, 5, 5, 5, 5, 5, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,
+            3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 2, 2, 2, 2, 2,
+            2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+            1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+            0, 0, 0, 0, 0, 0,
+        },
+        {
+            0x376D2000E07C37B4ULL, 0x36DC20F6DF843725ULL, 0x364621EADE8F3692ULL,
+            0x35AD22DBDD9D35FAULL, 0x350F23CADCAD355EULL, 0x346D24B5DBC034BEULL,
+            0x33C7259EDAD6341AULL, 0x331D2684D9EE3372ULL, 0x326F2767D90A32C6ULL,
+            0x31BD2847D8293216ULL, 0x31072923D74A3162ULL, 0x304D29FDD66F30AAULL,
+            0x2F902AD3D5982FEFULL, 0x2ECE2BA6D4C32F30ULL, 0x2E0A2C75D3F22E6DULL,
+            0x2D412D41D3242DA6ULL, 0x2C752E0AD25A2CDCULL, 0x2BA62ECED1932C0EULL,
+            0x2AD32F90D0D02B3DULL, 0x29FD304DD0112A68ULL, 0x29233107CF562991ULL,
+            0x284731BDCE9E28B6ULL, 0x2767326FCDEA27D7ULL, 0x2684331DCD3A26F6ULL,
+            0x259E33C7CC8E2612ULL, 0x24B5346DCBE6252AULL, 0x23CA350FCB422440ULL,
+            0x22DB35ADCAA22353ULL, 0x21EA3646CA062263ULL, 0x20F636DCC96E2171ULL,
+            0x2000376DC8DB207CULL, 0x1F0737FAC84C1F84ULL, 0x1E0C3882C7C11E8AULL,
+            0x1D0E3906C73B1D8DULL, 0x1C0E3986C6B91C8FULL, 0x1B0C3A01C63C1B8DULL,
+            0x1A083A78C5C31A8AULL, 0x19023AEAC54F1985ULL, 0x17FA3B57C4DF187EULL,
+            0x16F03BC0C4741775ULL, 0x15E43C24C40E166AULL, 0x14D63C83C3AC155DULL,
+            0x13C73CDEC34F144FULL, 0x12B63D34C2F6133FULL, 0x11A43D85C2A3122DULL,
+            0x10903DD2C254111AULL, 0x0F7C3E19C20A1006ULL, 0x0E663E5CC1C50EF1ULL,
+            0x0D4E3E9AC1840DDAULL, 0x0C363ED3C1490CC2ULL, 0x0B1D3F07C1120BAAULL,
+            0x0A033F36C0E10A90ULL, 0x08E83F61C0B40976ULL, 0x07CD3F86C08C085BULL,
+            0x06B13FA6C069073FULL, 0x05943FC2C04B0622ULL, 0x04773FD8C0330505ULL,
+            0x03593FEAC01F03E8ULL, 0x023C3FF6C01002CBULL, 0x011E3FFEC00601ADULL,
+            0x00004000C001008FULL, 0xFEE23FFEC001FF71ULL, 0xFDC43FF6C006FE53ULL,
+            0xFCA73FEAC010FD35ULL, 0xFB893FD8C01FFC18ULL, 0xFA6C3FC2C033FAFBULL,
+            0xF94F3FA6C04BF9DEULL, 0xF8333F86C069F8C1ULL, 0xF7183F61C08CF7A5ULL,
+            0xF5FD3F36C0B4F68AULL, 0xF4E33F07C0E1F570ULL, 0xF3CA3ED3C112F456ULL,
+            0xF2B23E9AC149F33EULL, 0xF19A3E5CC184F226ULL, 0xF0843E19C1C5F10FULL,
+            0xEF703DD2C20AEFFAULL, 0xEE5C3D85C254EEE6ULL, 0xED4A3D34C2A3EDD3ULL,
+            0xEC393CDEC2F6ECC1ULL, 0xEB2A3C83C34FEBB1ULL, 0xEA1C3C24C3ACEAA3ULL,
+            0xE9103BC0C40EE996ULL, 0xE8063B57C474E88BULL, 0xE6FE3AEAC4DFE782ULL,
+            0xE5F83A78C54FE67BULL, 0xE4F43A01C5C3E576ULL, 0xE3F23986C63CE473ULL,
+            0xE2F23906C6B9E371ULL, 0xE1F43882C73BE273ULL, 0xE0F937FAC7C1E176ULL,
+            0xE000376DC84CE07CULL, 0xDF0A36DCC8DBDF84ULL, 0xDE163646C96EDE8FULL,
+            0xDD2535ADCA06DD9DULL, 0xDC36350FCAA2DCADULL, 0xDB4B346DCB42DBC0ULL,
+            0xDA6233C7CBE6DAD6ULL, 0xD97C331DCC8ED9EEULL, 0xD899326FCD3AD90AULL,
+            0xD7B931BDCDEAD829ULL, 0xD6DD3107CE9ED74AULL, 0xD603304DCF56D66FULL,
+            0xD52D2F90D011D598ULL, 0xD45A2ECED0D0D4C3ULL, 0xD38B2E0AD193D3F2ULL,
+            0xD2BF2D41D25AD324ULL, 0xD1F62C75D324D25AULL, 0xD1322BA6D3F2D193ULL,
+            0xD0702AD3D4C3D0D0ULL, 0xCFB329FDD598D011ULL, 0xCEF92923D66FCF56ULL,
+            0xCE432847D74ACE9EULL, 0xCD912767D829CDEAULL, 0xCCE32684D90ACD3AULL,
+            0xCC39259ED9EECC8EULL, 0xCB9324B5DAD6CBE6ULL, 0xCAF123CADBC0CB42ULL,
+            0xCA5322DBDCADCAA2ULL, 0xC9BA21EADD9DCA06ULL, 0xC92420F6DE8FC96EULL,
+            0xC8932000DF84C8DBULL, 0xC8061F07E07CC84CULL,
+        },
+    },
+    {
+        {
+            121, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 120, 119,
+            119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 119, 118, 118, 118, 118,
+            118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 118, 117, 117, 117, 117, 117, 117, 117,
+            117, 117, 117, 117, 117, 117, 117, 117, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116, 116,
+            116, 116, 116, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 115, 114, 114, 114,
+            114, 114, 114, 114, 114, 114, 114, 114, 114, 114, 113, 113, 113, 113, 113, 113, 113, 113, 113, 113,
+            113, 113, 113, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 112, 111, 111, 111, 111, 111,
+            111, 111, 111, 111, 111, 111, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 110, 109, 109, 109,
+            109, 109, 109, 109, 109, 109, 109, 109, 108, 108, 108, 108, 108, 108, 108, 108, 108, 108, 107, 107,
+            107, 107, 107, 107, 107, 107, 107, 107, 106, 106, 106, 106, 106, 106, 106, 106, 106, 105, 105, 105,
+            105, 105, 105, 105, 105, 105, 105, 104, 104, 104, 104, 104, 104, 104, 104, 103, 103, 103, 103, 103,
+            103, 103, 103, 103, 102, 102, 102, 102, 102, 102, 102, 102, 101, 101, 101, 101, 101, 101, 101, 101,
+            100, 100, 100, 100, 100, 100, 100, 100, 99, 99, 99, 99, 99, 99, 99, 98, 98, 98, 98, 98,
+            98, 98, 97, 97, 97, 97, 97, 97, 97, 97, 96, 96, 96, 96, 96, 96, 96, 95, 95, 95,
+            95, 95, 95, 94, 94, 94, 94, 94, 94, 94, 93, 93, 93, 93, 93, 93, 92, 92, 92, 92,
+            92, 92, 92, 91, 91, 91, 91, 91, 91, 90, 90, 90, 90, 90, 90, 89, 89, 89, 89, 89,
+            89, 88, 88, 88, 88, 88, 87, 87, 87, 87, 87, 87, 86, 86, 86, 86, 86, 86, 85, 85,
+            85, 85, 85, 84, 84, 84, 84, 84, 84, 83, 83, 83, 83, 83, 82, 82, 82, 82, 82, 81,
+            81, 81, 81, 81, 80, 80, 80, 80, 80, 79, 79, 79, 79, 79, 78, 78, 78, 78, 78, 77,
+            77, 77, 77, 77, 76, 76, 76, 76, 76, 75, 75, 75, 75, 75, 74, 74, 74, 74, 74, 73,
+            73, 73, 73, 72, 72, 72, 72, 72, 71, 71, 71, 71, 71, 70, 70, 70, 70, 69, 69, 69,
+            69, 69, 68, 68, 68, 68, 68, 67, 67, 67, 67, 66, 66, 66, 66, 66, 65, 65, 65, 65,
+            64, 64, 64, 64, 64, 63, 63, 63, 63, 62, 62, 62, 62, 62, 61, 61, 61, 61, 60, 60,
+            60, 60, 60, 59, 59, 59, 59, 58, 58, 58, 58, 57, 57, 57, 57, 57, 56, 56, 56, 56,
+            55, 55, 55, 55, 55, 54, 54, 54, 54, 53, 53, 53, 53, 53, 52, 52, 52, 52, 51, 51,
+            51, 51, 51, 50, 50, 50, 50, 50, 49, 49, 49, 49, 48, 48, 48, 48, 48, 47, 47, 47,
+            47, 47, 46, 46, 46, 46, 45, 45, 45, 45, 45, 44, 44, 44, 44, 44, 43, 43, 43, 43,
+            43, 42, 42, 42, 42, 42, 41, 41, 41, 41, 41, 40, 40, 40, 40, 40, 39, 39, 39, 39,
+            39, 38, 38, 38, 38, 38, 37, 37, 37, 37, 37, 36, 36, 36, 36, 36, 35, 35, 35, 35,
+            35, 35, 34, 34, 34, 34, 34, 33, 33, 33, 33, 33, 33, 32, 32, 32, 32, 32, 32, 31,
+            31, 31, 31, 31, 30, 30, 30, 30, 30, 30, 29, 29, 29, 29, 29, 29, 28, 28, 28, 28,
+            28, 28, 27, 27, 27, 27, 27, 27, 27, 26, 26, 26, 26, 26, 26, 25, 25, 25, 25, 25,
+            25, 25, 24, 24, 24, 24, 24, 24, 23, 23, 23, 23, 23, 23, 23, 22, 22, 22, 22, 22,
+            22, 22, 22, 21, 21, 21, 21, 21, 21, 21, 20, 20, 20, 20, 20, 20, 20, 19, 19, 19,
+            19, 19, 19, 19, 19, 18, 18, 18, 18, 18, 18, 18, 18, 17, 17, 17, 17, 17, 17, 17,
+            17, 16, 16, 16, 16, 16, 16, 16, 16, 16, 15, 15, 15, 15, 15, 15, 15, 15, 15, 14,
+            14, 14, 14, 14, 14, 14, 14, 14, 13, 13, 13, 13, 13, 13, 13, 13, 13, 12, 12, 12,
+            12, 12, 12, 12, 12, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 10, 10, 10,
+            10, 10, 10, 10, 10, 10, 10, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 8,
+            8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7,
+            7, 7, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5, 5, 5,
+            5, 5, 5, 5, 5, 5, 5, 5, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,
+            4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 2, 2, 2,
+            2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1,
+            1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+            0, 0, 0, 0, 0, 0,
+        },
+        {
+            0x376D2000E000376DULL, 0x36DC20F6DF0A36DCULL, 0x364621EADE163646ULL,
+            0x35AD22DBDD2535ADULL, 0x350F23CADC36350FULL, 0x346D24B5DB4B346DULL,
+            0x33C7259EDA6233C7ULL, 0x331D2684D97C331DULL, 0x326F2767D899326FULL,
+            0x31BD2847D7B931BDULL, 0x31072923D6DD3107ULL, 0x304D29FDD603304DULL,
+            0x2F902AD3D52D2F90ULL, 0x2ECE2BA6D45A2ECEULL, 0x2E0A2C75D38B2E0AULL,
+            0x2D412D41D2BF2D41ULL, 0x2C752E0AD1F62C75ULL, 0x2BA62ECED1322BA6ULL,
+            0x2AD32F90D0702AD3ULL, 0x29FD304DCFB329FDULL, 0x29233107CEF92923ULL,
+            0x284731BDCE432847ULL, 0x2767326FCD912767ULL, 0x2684331DCCE32684ULL,
+            0x259E33C7CC39259EULL, 0x24B5346DCB9324B5ULL, 0x23CA350FCAF123CAULL,
+            0x22DB35ADCA5322DBULL, 0x21EA3646C9BA21EAULL, 0x20F636DCC92420F6ULL,
+            0x2000376DC8932000ULL, 0x1F0737FAC8061F07ULL, 0x1E0C3882C77E1E0CULL,
+            0x1D0E3906C6FA1D0EULL, 0x1C0E3986C67A1C0EULL, 0x1B0C3A01C5FF1B0CULL,
+            0x1A083A78C5881A08ULL, 0x19023AEAC5161902ULL, 0x17FA3B57C4A917FAULL,
+            0x16F03BC0C44016F0ULL, 0x15E43C24C3DC15E4ULL, 0x14D63C83C37D14D6ULL,
+            0x13C73CDEC32213C7ULL, 0x12B63D34C2CC12B6ULL, 0x11A43D85C27B11A4ULL,
+            0x10903DD2C22E1090ULL, 0x0F7C3E19C1E70F7CULL, 0x0E663E5CC1A40E66ULL,
+            0x0D4E3E9AC1660D4EULL, 0x0C363ED3C12D0C36ULL, 0x0B1D3F07C0F90B1DULL,
+            0x0A033F36C0CA0A03ULL, 0x08E83F61C09F08E8ULL, 0x07CD3F86C07A07CDULL,
+            0x06B13FA6C05A06B1ULL, 0x05943FC2C03E0594ULL, 0x04773FD8C0280477ULL,
+            0x03593FEAC0160359ULL, 0x023C3FF6C00A023CULL, 0x011E3FFEC002011EULL,
+            0x00004000C0000000ULL, 0xFEE23FFEC002FEE2ULL, 0xFDC43FF6C00AFDC4ULL,
+            0xFCA73FEAC016FCA7ULL, 0xFB893FD8C028FB89ULL, 0xFA6C3FC2C03EFA6CULL,
+            0xF94F3FA6C05AF94FULL, 0xF8333F86C07AF833ULL, 0xF7183F61C09FF718ULL,
+            0xF5FD3F36C0CAF5FDULL, 0xF4E33F07C0F9F4E3ULL, 0xF3CA3ED3C12DF3CAULL,
+            0xF2B23E9AC166F2B2ULL, 0xF19A3E5CC1A4F19AULL, 0xF0843E19C1E7F084ULL,
+            0xEF703DD2C22EEF70ULL, 0xEE5C3D85C27BEE5CULL, 0xED4A3D34C2CCED4AULL,
+            0xEC393CDEC322EC39ULL, 0xEB2A3C83C37DEB2AULL, 0xEA1C3C24C3DCEA1CULL,
+            0xE9103BC0C440E910ULL, 0xE8063B57C4A9E806ULL, 0xE6FE3AEAC516E6FEULL,
+            0xE5F83A78C588E5F8ULL, 0xE4F43A01C5FFE4F4ULL, 0xE3F23986C67AE3F2ULL,
+            0xE2F23906C6FAE2F2ULL, 0xE1F43882C77EE1F4ULL, 0xE0F937FAC806E0F9ULL,
+            0xE000376DC893E000ULL, 0xDF0A36DCC924DF0AULL, 0xDE163646C9BADE16ULL,
+            0xDD2535ADCA53DD25ULL, 0xDC36350FCAF1DC36ULL, 0xDB4B346DCB93DB4BULL,
+            0xDA6233C7CC39DA62ULL, 0xD97C331DCCE3D97CULL, 0xD899326FCD91D899ULL,
+            0xD7B931BDCE43D7B9ULL, 0xD6DD3107CEF9D6DDULL, 0xD603304DCFB3D603ULL,
+            0xD52D2F90D070D52DULL, 0xD45A2ECED132D45AULL, 0xD38B2E0AD1F6D38BULL,
+            0xD2BF2D41D2BFD2BFULL, 0xD1F62C75D38BD1F6ULL, 0xD1322BA6D45AD132ULL,
+            0xD0702AD3D52DD070ULL, 0xCFB329FDD603CFB3ULL, 0xCEF92923D6DDCEF9ULL,
+            0xCE432847D7B9CE43ULL, 0xCD912767D899CD91ULL, 0xCCE32684D97CCCE3ULL,
+            0xCC39259EDA62CC39ULL, 0xCB9324B5DB4BCB93ULL, 0xCAF123CADC36CAF1ULL,
+            0xCA5322DBDD25CA53ULL, 0xC9BA21EADE16C9BAULL, 0xC92420F6DF0AC924ULL,
+            0xC8932000E000C893ULL, 0xC8061F07E0F9C806ULL,
+        },
+    },
 };
 
-/* (sin c, cos c) of the slots' centres c = 29 + s deg in Q.14, packed
- * (vvp.h); written by a one-line round(16384 sin/cos) of each, checked by
- * tests/test_vvp.c. */
-const uint32_t vvp_centre14[VVP_NB + 2] = {
-    0x37FA1F07u, 0x376D2000u, 0x36DC20F6u, 0x364621EAu, 0x35AD22DBu, 0x350F23CAu,
-    0x346D24B5u, 0x33C7259Eu, 0x331D2684u, 0x326F2767u, 0x31BD2847u, 0x31072923u,
-    0x304D29FDu, 0x2F902AD3u, 0x2ECE2BA6u, 0x2E0A2C75u, 0x2D412D41u, 0x2C752E0Au,
-    0x2BA62ECEu, 0x2AD32F90u, 0x29FD304Du, 0x29233107u, 0x284731BDu, 0x2767326Fu,
-    0x2684331Du, 0x259E33C7u, 0x24B5346Du, 0x23CA350Fu, 0x22DB35ADu, 0x21EA3646u,
-    0x20F636DCu, 0x2000376Du, 0x1F0737FAu, 0x1E0C3882u, 0x1D0E3906u, 0x1C0E3986u,
-    0x1B0C3A01u, 0x1A083A78u, 0x19023AEAu, 0x17FA3B57u, 0x16F03BC0u, 0x15E43C24u,
-    0x14D63C83u, 0x13C73CDEu, 0x12B63D34u, 0x11A43D85u, 0x10903DD2u, 0x0F7C3E19u,
-    0x0E663E5Cu, 0x0D4E3E9Au, 0x0C363ED3u, 0x0B1D3F07u, 0x0A033F36u, 0x08E83F61u,
-    0x07CD3F86u, 0x06B13FA6u, 0x05943FC2u, 0x04773FD8u, 0x03593FEAu, 0x023C3FF6u,
-    0x011E3FFEu, 0x00004000u, 0xFEE23FFEu, 0xFDC43FF6u, 0xFCA73FEAu, 0xFB893FD8u,
-    0xFA6C3FC2u, 0xF94F3FA6u, 0xF8333F86u, 0xF7183F61u, 0xF5FD3F36u, 0xF4E33F07u,
-    0xF3CA3ED3u, 0xF2B23E9Au, 0xF19A3E5Cu, 0xF0843E19u, 0xEF703DD2u, 0xEE5C3D85u,
-    0xED4A3D34u, 0xEC393CDEu, 0xEB2A3C83u, 0xEA1C3C24u, 0xE9103BC0u, 0xE8063B57u,
-    0xE6FE3AEAu, 0xE5F83A78u, 0xE4F43A01u, 0xE3F23986u, 0xE2F23906u, 0xE1F43882u,
-    0xE0F937FAu, 0xE000376Du, 0xDF0A36DCu, 0xDE163646u, 0xDD2535ADu, 0xDC36350Fu,
-    0xDB4B346Du, 0xDA6233C7u, 0xD97C331Du, 0xD899326Fu, 0xD7B931BDu, 0xD6DD3107u,
-    0xD603304Du, 0xD52D2F90u, 0xD45A2ECEu, 0xD38B2E0Au, 0xD2BF2D41u, 0xD1F62C75u,
-    0xD1322BA6u, 0xD0702AD3u, 0xCFB329FDu, 0xCEF92923u, 0xCE432847u, 0xCD912767u,
-    0xCCE32684u, 0xCC39259Eu, 0xCB9324B5u, 0xCAF123CAu, 0xCA5322DBu, 0xC9BA21EAu,
-    0xC92420F6u, 0xC8932000u, 0xC8061F07u,
-};
+
 
 /* Even shift s of m2 = gx^2 + gr^2 before the square root, the largest that
  * keeps m2 2^s below 2^32 for the kernel and k in use (m2 <= 2 gmax^2, gmax
@@ -536,7 +587,7 @@ int vvp_frame_begin(vvp_t *v)
  * offset (-VVP_Q_MIN, -VVP_FQ_MIN); both rules have 906 cells. */
 #define B_COS14(bins) ((bins) ? vvp_fcos14 : vvp_bcos14)
 #define B_SIN14(bins) ((bins) ? vvp_fsin14 : vvp_bsin14)
-#define B_QBIN(bins) ((bins) ? vvp_fqbin : vvp_qbin)
+#define B_QBIN(bins) (vvp_rule_tab[bins].qbin)
 #define B_QOFF(bins) ((bins) ? -VVP_FQ_MIN : -VVP_Q_MIN)
 #define VVP_NCELL 906
 #if VVP_Q_MAX - VVP_Q_MIN + 1 != VVP_NCELL || VVP_FQ_MAX - VVP_FQ_MIN + 1 != VVP_NCELL
@@ -795,33 +846,7 @@ static inline uint32_t dsp_pkhtb(uint32_t hi, uint32_t lo)
     return d;
 }
 
-/* (c14, -s14) of each boundary, packed for __smuad: (gx, gr) . (c, -s) is
- * the Q.14 test of ge(); the same numbers as vvp_bcos14 and vvp_bsin14. */
-static const uint32_t vvp_cs14[VVP_NB + 1] = {
-    0xE07C37B4u, 0xDF843725u, 0xDE8F3692u, 0xDD9D35FAu, 0xDCAD355Eu, 0xDBC034BEu,
-    0xDAD6341Au, 0xD9EE3372u, 0xD90A32C6u, 0xD8293216u, 0xD74A3162u, 0xD66F30AAu,
-    0xD5982FEFu, 0xD4C32F30u, 0xD3F22E6Du, 0xD3242DA6u, 0xD25A2CDCu, 0xD1932C0Eu,
-    0xD0D02B3Du, 0xD0112A68u, 0xCF562991u, 0xCE9E28B6u, 0xCDEA27D7u, 0xCD3A26F6u,
-    0xCC8E2612u, 0xCBE6252Au, 0xCB422440u, 0xCAA22353u, 0xCA062263u, 0xC96E2171u,
-    0xC8DB207Cu, 0xC84C1F84u, 0xC7C11E8Au, 0xC73B1D8Du, 0xC6B91C8Fu, 0xC63C1B8Du,
-    0xC5C31A8Au, 0xC54F1985u, 0xC4DF187Eu, 0xC4741775u, 0xC40E166Au, 0xC3AC155Du,
-    0xC34F144Fu, 0xC2F6133Fu, 0xC2A3122Du, 0xC254111Au, 0xC20A1006u, 0xC1C50EF1u,
-    0xC1840DDAu, 0xC1490CC2u, 0xC1120BAAu, 0xC0E10A90u, 0xC0B40976u, 0xC08C085Bu,
-    0xC069073Fu, 0xC04B0622u, 0xC0330505u, 0xC01F03E8u, 0xC01002CBu, 0xC00601ADu,
-    0xC001008Fu, 0xC001FF71u, 0xC006FE53u, 0xC010FD35u, 0xC01FFC18u, 0xC033FAFBu,
-    0xC04BF9DEu, 0xC069F8C1u, 0xC08CF7A5u, 0xC0B4F68Au, 0xC0E1F570u, 0xC112F456u,
-    0xC149F33Eu, 0xC184F226u, 0xC1C5F10Fu, 0xC20AEFFAu, 0xC254EEE6u, 0xC2A3EDD3u,
-    0xC2F6ECC1u, 0xC34FEBB1u, 0xC3ACEAA3u, 0xC40EE996u, 0xC474E88Bu, 0xC4DFE782u,
-    0xC54FE67Bu, 0xC5C3E576u, 0xC63CE473u, 0xC6B9E371u, 0xC73BE273u, 0xC7C1E176u,
-    0xC84CE07Cu, 0xC8DBDF84u, 0xC96EDE8Fu, 0xCA06DD9Du, 0xCAA2DCADu, 0xCB42DBC0u,
-    0xCBE6DAD6u, 0xCC8ED9EEu, 0xCD3AD90Au, 0xCDEAD829u, 0xCE9ED74Au, 0xCF56D66Fu,
-    0xD011D598u, 0xD0D0D4C3u, 0xD193D3F2u, 0xD25AD324u, 0xD324D25Au, 0xD3F2D193u,
-    0xD4C3D0D0u, 0xD598D011u, 0xD66FCF56u, 0xD74ACE9Eu, 0xD829CDEAu, 0xD90ACD3Au,
-    0xD9EECC8Eu, 0xDAD6CBE6u, 0xDBC0CB42u, 0xDCADCAA2u, 0xDD9DCA06u, 0xDE8FC96Eu,
-    0xDF84C8DBu, 0xE07CC84Cu,
-};
 
-#define B_CS14(bins) ((bins) ? vvp_fcs14 : vvp_cs14)
 
 /* One folded gradient packed as (gx, gr) int16 lanes (gx >= 0; gx = 0
  * lies outside the cells either way, whatever the sign of gr); mn: the
@@ -849,6 +874,20 @@ static inline void dsp_hist_add(uint64_t *h, uint32_t m)
             : "cc");
 }
 
+/* *lo, *hi = the words of t->w14[j] in one LDRD (GCC loads them one by
+ * one), addressed from the rule's table base and 8 j with the member's
+ * offset as the immediate (912 < 1020, LDRD's limit); the tables
+ * are constant, so the asm has no memory operand */
+static inline void dsp_w14(const vvp_rule_tab_t *t, int j, uint32_t *lo, uint32_t *hi)
+{
+    uint32_t l, h;
+    __asm__("ldrd %0, %1, [%2, %3]"
+            : "=r"(l), "=r"(h)
+            : "r"((const char *)t + 8 * j), "i"(__builtin_offsetof(vvp_rule_tab_t, w14)));
+    *lo = l;
+    *hi = h;
+}
+
 #define DSP_QK(bins) ((int32_t)((256u << 16) | (uint32_t)B_QOFF(bins)))
 #define DSP_PIXEL(hist, g0, mn, sl, bins)                                          \
     do {                                                                           \
@@ -859,9 +898,11 @@ static inline void dsp_hist_add(uint64_t *h, uint32_t m)
         n_ = (uint32_t)__smuad(g_, DSP_QK(bins));                                  \
         if (n_ < (uint32_t)(VVP_NCELL * gx_)) { /* inside: cell_of() */          \
             int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];                             \
-            uint32_t m_ = vvp_isqrt_near(                                          \
-                vvp_near_estimate(__smuad(g_, (int32_t)vvp_centre14[j_ + 1]), sl), m2_ << (sl)); \
-            int32_t u_ = __smuad(g_, (int32_t)B_CS14(bins)[j_]) + 2 * gx_;         \
+            uint32_t blo_, bhi_, m_;                                               \
+            int32_t u_;                                                            \
+            dsp_w14(&vvp_rule_tab[bins], j_, &blo_, &bhi_);                        \
+            m_ = vvp_isqrt_near(vvp_near_estimate(__smuad(g_, (int32_t)bhi_), sl), m2_ << (sl)); \
+            u_ = __smuad(g_, (int32_t)blo_) + 2 * gx_;                             \
             uint32_t t_ = (uint32_t)(4 * gx_ - u_) >> 31; /* d > 2 gx */           \
             if (__builtin_expect((uint32_t)u_ <= 4u * (uint32_t)gx_, 0)) {         \
                 t_ = (uint32_t)GE_EXACT(bins, gx_, g_ >> 16, j_); /* (rarely) */   \
@@ -964,14 +1005,31 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
 /* grad_interior_dsp_t() for the defaults, Sobel and round bins, with the
  * square root's shift a constant at k = 1 and 2 (m_shift(): 10 and 6;
  * tests/qemu/vvp_fast_m4.c compares them with the per-pixel path) */
+VVP_NOINLINE void grad_interior_dsp_k1(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 10u);
+}
+
+VVP_NOINLINE void grad_interior_dsp_k2(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 6u);
+}
+
+VVP_NOINLINE void grad_interior_dsp_kn(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 0u);
+}
+
+/* (out of grad_row(), whose live values would otherwise take registers
+ * from the pixel loop) */
 static void grad_interior_dsp(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
 {
     if (v->c.k == 1) {
-        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 10u);
+        grad_interior_dsp_k1(v, a, m, b);
     } else if (v->c.k == 2) {
-        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 6u);
+        grad_interior_dsp_k2(v, a, m, b);
     } else {
-        grad_interior_dsp_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND, 0u);
+        grad_interior_dsp_kn(v, a, m, b);
     }
 }
 

@@ -183,21 +183,30 @@ int vvp_bin(int32_t gx, int32_t gr);
  * outside [30, 151) are -1. Exactly what vvp_row() bins. */
 int vvp_bin_rule(int32_t gx, int32_t gr, uint8_t bins);
 
-/* The bin centres c = 29 + s deg of the histogram's slots s = 0..VVP_NB + 1
- * (slot s holds bin s - 1: round bins' labels; slots 0 and VVP_NB + 1 are
- * the discarded neighbours of the range), packed as int16 lanes in Q.14:
- * sin c in the low lane, cos c in the high one (checked against libm by
- * tests/test_vvp.c). A folded gradient (gx, gr) of edge angle theta =
- * atan2(gx, gr) has gx sin c + gr cos c = |g| cos(theta - c): its
- * magnitude to within cos(1 deg) when theta is within 1 deg of c, as it is
- * in its own slot under either bin rule. */
-extern const uint32_t vvp_centre14[VVP_NB + 2];
+/* w14: per boundary b_j (j = 0..VVP_NB) of a bin rule (VVP_BINS_*), two words
+ * of Q.14 int16 lanes for the Cortex-M4 path of vvp.c, read together:
+ * low, (cos b_j, -sin b_j), so that __smuad with a (gx, gr) pair gives the
+ * boundary test gx cos b_j - gr sin b_j; high, (sin c, cos c) of the
+ * centre c = 30 + j deg (checked against libm by tests/test_vvp.c). A
+ * folded gradient (gx, gr) of edge angle theta = atan2(gx, gr) has gx sin c
+ * + gr cos c = |g| cos(theta - c), its magnitude to within cos(1 deg) when
+ * theta is within 1 deg of c: for the gradients of a cotangent cell that
+ * meets b_j, c = b_j + 0.5 deg (round) or b_j (floor), and a cell is
+ * narrower than 0.23 deg. */
+typedef struct {
+    uint8_t qbin[906];        /* cotangent cell -> candidate boundary (vvp.c) */
+    uint64_t w14[VVP_NB + 1]; /* per boundary, as above */
+} vvp_rule_tab_t;
+/* [VVP_BINS_ROUND], [VVP_BINS_FLOOR]; one structure per rule so that the
+ * Cortex-M4 path reaches both of its tables from one base register */
+extern const vvp_rule_tab_t vvp_rule_tab[2];
 
 /* The Cortex-M4's square root in the VVP (vvp.c; one division, which is
  * one instruction there): round(sqrt(x)) for x = (gx^2 + gr^2) 2^sl < 2^32
  * of an integer gradient g != 0 (sl even, 0..28), from an estimate E =
  * vvp_near_estimate(dot, sl) of sqrt(x), where dot = gx S + gr C and (S, C)
- * = vvp_centre14[s] is a centre c within 1 deg of g's angle theta.
+ * (the high word of vvp_rule_tab[].w14) is of a centre c within 1 deg of g's angle
+ * theta.
  * vvp_isqrt_near(E, x) equals fx_isqrt32(x) for every such input
  * (tests/test_vvp.c checks every gradient of Sobel at k = 1, 2 and Scharr
  * at k = 1 against it, with every centre within 1 deg, and samples the

@@ -443,13 +443,13 @@ static void test_options_refused(void)
 
 /* vvp_isqrt_near (model/vvp.h: the Cortex-M4's square root in the VVP, an
  * estimate from a bin centre and one Newton step) against fx_isqrt32:
- * for a gradient (gx >= 1 after folding) and every slot whose centre
- * 29 + s deg lies within 1 deg of its angle. Every gradient where the
- * Cortex-M4 path uses it at k = 1 (Sobel: |g| <= 1020, sl = 10) and k = 2
- * (|g| <= 4080, sl = 6; also Scharr at k = 1); at the other shifts of the
- * M4 path (Sobel k = 3, 4, 5 and Scharr k = 2: 9180 / 4, 16320 / 2, 25500 /
- * 0), every |gx|, |gr| <= 300, the edges of the square (the largest |g|)
- * and 3,000,000 random gradients each. Also the centre table against libm. */
+ * for a gradient (gx >= 1 after folding) and every centre 30 + j deg of
+ * vvp_rule_tab[].w14 within 1 deg of its angle. Every gradient where the Cortex-M4
+ * path uses it at k = 1 (Sobel: |g| <= 1020, sl = 10) and k = 2 (|g| <=
+ * 4080, sl = 6; also Scharr at k = 1); at the other shifts of the M4 path
+ * (Sobel k = 3, 4, 5 and Scharr k = 2: 9180 / 4, 16320 / 2, 25500 / 0),
+ * every |gx|, |gr| <= 300, the edges of the square (the largest |g|) and
+ * 3,000,000 random gradients each. Also the w14 words against libm. */
 static long near_n, near_bad;
 
 static void near_one(int32_t gx, int32_t gr, unsigned sl)
@@ -457,19 +457,20 @@ static void near_one(int32_t gx, int32_t gr, unsigned sl)
     double th = atan2((double)gx, (double)gr) * 180 / PI;
     uint64_t m2 = (uint64_t)((int64_t)gx * gx) + (uint64_t)((int64_t)gr * gr);
     uint32_t x = (uint32_t)(m2 << sl);
-    int s, s0 = (int)floor(th) - 30;
-    for (s = s0; s <= s0 + 3; s++) {
+    int j, j0 = (int)floor(th) - 31;
+    for (j = j0; j <= j0 + 3; j++) {
+        uint32_t hi, r;
         int32_t S, C;
-        uint32_t r;
-        if (s < 0 || s > VVP_NB + 1 || fabs(29.0 + s - th) > 1.0) {
+        if (j < 0 || j > VVP_NB || fabs(30.0 + j - th) > 1.0) {
             continue;
         }
-        S = (int16_t)(vvp_centre14[s] & 0xFFFFu);
-        C = (int16_t)(vvp_centre14[s] >> 16);
+        hi = (uint32_t)(vvp_rule_tab[0].w14[j] >> 32);
+        S = (int16_t)(hi & 0xFFFFu);
+        C = (int16_t)(hi >> 16);
         r = vvp_isqrt_near(vvp_near_estimate(gx * S + gr * C, sl), x);
         near_n++;
         if (r != fx_isqrt32(x) && near_bad++ < 5) {
-            printf("  isqrt_near(%d, %d) sl %u slot %d: %u, fx_isqrt32 %u\n", gx, gr, sl, s, r,
+            printf("  isqrt_near(%d, %d) sl %u centre %d: %u, fx_isqrt32 %u\n", gx, gr, sl, 30 + j, r,
                    (unsigned)fx_isqrt32(x));
         }
     }
@@ -481,12 +482,16 @@ static void test_isqrt_near(void)
     static const unsigned shift[5] = {10, 6, 4, 2, 0};
     uint32_t seed = 777u;
     int t, s, bad_tab = 0;
-    for (s = 0; s < VVP_NB + 2; s++) {
-        double c = (29.0 + s) * PI / 180;
-        int32_t S = (int16_t)(vvp_centre14[s] & 0xFFFFu), C = (int16_t)(vvp_centre14[s] >> 16);
-        bad_tab += fabs(S - 16384 * sin(c)) > 0.5 || fabs(C - 16384 * cos(c)) > 0.5;
+    for (s = 0; s < 2 * (VVP_NB + 1); s++) { /* rule s / 122, boundary s % 122 */
+        const int j = s % (VVP_NB + 1), rule = s / (VVP_NB + 1);
+        const double b = (rule ? 30.0 + j : 29.5 + j) * PI / 180, c = (30.0 + j) * PI / 180;
+        const uint32_t lo = (uint32_t)vvp_rule_tab[rule].w14[j], hi = (uint32_t)(vvp_rule_tab[rule].w14[j] >> 32);
+        bad_tab += fabs((int16_t)(lo & 0xFFFFu) - 16384 * cos(b)) > 0.5 ||
+                   fabs((int16_t)(lo >> 16) + 16384 * sin(b)) > 0.5 ||
+                   fabs((int16_t)(hi & 0xFFFFu) - 16384 * sin(c)) > 0.5 ||
+                   fabs((int16_t)(hi >> 16) - 16384 * cos(c)) > 0.5;
     }
-    CHECK(bad_tab == 0, "vvp_centre14: %d entries not round(16384 (sin, cos))", bad_tab);
+    CHECK(bad_tab == 0, "vvp_rule_tab w14: %d entries not round(16384 (cos b, -sin b, sin c, cos c))", bad_tab);
     for (t = 0; t < 5; t++) {
         const int32_t g = gmax[t];
         int32_t gx, gr;
@@ -521,7 +526,7 @@ static void test_isqrt_near(void)
         }
     }
     CHECK(near_bad == 0, "vvp_isqrt_near differs from fx_isqrt32 in %ld of %ld cases", near_bad, near_n);
-    printf("  vvp_isqrt_near = fx_isqrt32 in %ld cases (gradient, centre within 1 deg)\n", near_n);
+    printf("  vvp_isqrt_near = fx_isqrt32 in %ld cases (gradient, centre within 1 deg); w14 = libm\n", near_n);
 }
 
 int main(void)
