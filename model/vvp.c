@@ -830,6 +830,30 @@ typedef uint32_t __attribute__((__may_alias__)) vvp_w32;
 typedef uint32_t __attribute__((__may_alias__, __aligned__(1))) vvp_w32u;
 typedef uint64_t __attribute__((__may_alias__)) vvp_w64;
 
+/* UXTB16 / UXTAB16 of x rotated right by 8 bits (bytes 1 and 3), the
+ * rotation in the instruction (GCC makes it a separate one) */
+static inline uint32_t dsp_uxtb16_r8(uint32_t x)
+{
+    uint32_t d;
+    __asm__("uxtb16 %0, %1, ror #8" : "=r"(d) : "r"(x));
+    return d;
+}
+
+static inline uint32_t dsp_uxtab16_r8(uint32_t a, uint32_t x)
+{
+    uint32_t d;
+    __asm__("uxtab16 %0, %1, %2, ror #8" : "=r"(d) : "r"(a), "r"(x));
+    return d;
+}
+
+/* *p++ = lo, *p++ = hi in one STRD with post-increment (p 4-byte aligned,
+ * which STRD needs on the M4) */
+static inline vvp_w32 *dsp_str2_inc(vvp_w32 *p, uint32_t lo, uint32_t hi)
+{
+    __asm__ __volatile__("strd %1, %2, [%0], #8" : "+r"(p) : "r"(lo), "r"(hi) : "memory");
+    return p;
+}
+
 /* PKHBT / PKHTB: (lo's low half, hi's low half) and (lo's high half, hi's
  * high half) as 16-bit lanes (GCC does not form them from the C) */
 static inline uint32_t dsp_pkhbt(uint32_t lo, uint32_t hi)
@@ -893,10 +917,10 @@ static inline void dsp_w14(const vvp_rule_tab_t *t, int j, uint32_t *lo, uint32_
     do {                                                                           \
         int32_t g_ = (g0);                                                         \
         uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                              \
-        int32_t gx_ = g_ & 0xFFFF;                                                 \
         mn = m2_ < mn ? m2_ : mn;                                                  \
         n_ = (uint32_t)__smuad(g_, DSP_QK(bins));                                  \
-        if (n_ < (uint32_t)(VVP_NCELL * gx_)) { /* inside: cell_of() */          \
+        if (n_ < (uint32_t)__smlabb(g_, VVP_NCELL, 0)) { /* inside: cell_of() */ \
+            const int32_t gx_ = g_ & 0xFFFF;                                       \
             int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];                             \
             uint32_t blo_, bhi_, m_;                                               \
             int32_t u_;                                                            \
@@ -932,13 +956,12 @@ static inline void dsp_w14(const vvp_rule_tab_t *t, int j, uint32_t *lo, uint32_
 
 /* Interior columns 1..w-2, Sobel at k <= 5 or Scharr at k <= 2, in two
  * passes (one loop would need more registers than the M4 has). First the
- * gradients, folded and packed (gx, gr) into v->g: pair p holds columns
- * 2p, 2p+1; vs = a + 2m + b and vd = b - a per pair, then for the columns
- * 2p, 2p+1 gx = vs(c+1) - vs(c-1) from the pairs shifted by one column,
- * and gr = vd(c-1) + 2 vd(c) + vd(c+1); the fold negates both lanes of the
- * pixels with gx <= 0 (__ssub16 sets a GE flag per lane, __sel picks). Reads
- * the pair holding column w (inside the VVP_MAX_W row, VVP_MAX_W even) but
- * uses no column >= w. Then each pixel. */
+ * gradients, folded and packed (gx, gr) into v->g[c - 1]: per pair p of
+ * the rows (columns 2p, 2p+1), vs = a + 2m + b and vd = b - a, and from
+ * pairs p-1 and p the columns 2p-1 and 2p (below); the fold negates both
+ * lanes of the pixels with gx <= 0 (__ssub16 sets a GE flag per lane,
+ * __sel picks). The last pair may hold column w (inside the VVP_MAX_W row,
+ * VVP_MAX_W even), whose values are not used. Then each pixel. */
 VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_t *m16,
                                     const uint16_t *b16, int kernel, int bins, unsigned slc)
 {
@@ -1211,24 +1234,25 @@ static void decimate_row(uint16_t *dst, const uint16_t *acc, const uint8_t *row,
         vvp_w32 *out = (vvp_w32 *)dst;
         int n = w / 2; /* whole pairs of output columns */
         if (k == 1) { /* (acc = 0: a block is one row) */
-            for (c = 0; c + 1 < n; c += 2) { /* columns 2c .. 2c+3 */
-                uint32_t x = in[c / 2], e = __uxtb16(x), o = __uxtb16(x >> 8);
-                out[c] = (e & 0xFFFFu) | (o << 16);
-                out[c + 1] = (e >> 16) | (o & 0xFFFF0000u);
+            const vvp_w32u *ie = in + n / 2;
+            for (; in != ie; in++) { /* four columns: bytes 0 2, 1 3 */
+                uint32_t x = *in, e = __uxtb16(x), o = dsp_uxtb16_r8(x);
+                out = dsp_str2_inc(out, dsp_pkhbt(e, o), dsp_pkhtb(o, e));
             }
             for (c = 4 * (n / 2); c < w; c++) {
                 dst[c] = row[c];
             }
         } else {
+            const vvp_w32u *ie = in + n;
             if (!acc) {
-                for (c = 0; c < n; c++) { /* (b0 + b1, b2 + b3) */
-                    uint32_t x = in[c];
-                    out[c] = __uxtab16(__uxtb16(x), x >> 8);
+                for (; in != ie; in++, out++) { /* (b0 + b1, b2 + b3) */
+                    uint32_t x = *in;
+                    *out = dsp_uxtab16_r8(__uxtb16(x), x);
                 }
             } else {
-                for (c = 0; c < n; c++) {
-                    uint32_t x = in[c];
-                    out[c] = __uadd16(ac[c], __uxtab16(__uxtb16(x), x >> 8));
+                for (; in != ie; in++, out++, ac++) {
+                    uint32_t x = *in;
+                    *out = __uadd16(*ac, dsp_uxtab16_r8(__uxtb16(x), x));
                 }
             }
             if (w & 1) {

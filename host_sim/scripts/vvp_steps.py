@@ -47,15 +47,14 @@ STEPS_DSP = [
        "        vvp_steps_sink += (uint32_t)g_; if (1) break; uint32_t m2_ = 0, n_;")]),
     ("+ gx^2 + gr^2 and its minimum",
      [("        n_ = (uint32_t)__smuad(g_, DSP_QK(bins));",
-       "        vvp_steps_sink += m2_ ^ (uint32_t)gx_; if (1) break; \\\n"
+       "        vvp_steps_sink += m2_; if (1) break; \\\n"
        "        n_ = (uint32_t)__smuad(g_, DSP_QK(bins));")]),
     ("+ inside 30..150 (one multiply-compare)",
      [("            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];",
        "            vvp_steps_sink += n_; if (1) break; \\\n            int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];")]),
     ("+ bin: division, cell table, boundary test, count",
-     [("            uint32_t m_ = vvp_isqrt_near(                                          \\\n"
-       "                vvp_near_estimate(__smuad(g_, (int32_t)vvp_centre14[j_ + 1]), sl), m2_ << (sl));",
-       "            uint32_t m_ = 0;")]),
+     [("            m_ = vvp_isqrt_near(vvp_near_estimate(__smuad(g_, (int32_t)bhi_), sl), m2_ << (sl));",
+       "            m_ = bhi_ ^ m2_;")]),
     ("+ square root and its sum (the full pipeline)", []),
 ]
 
