@@ -551,6 +551,12 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
 #endif
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
+    {
+        int j;
+        for (j = 0; j < VVP_NB + 2; j++) {
+            v->hist[1][j] = 0; /* the Cortex-M4 path never adds to it */
+        }
+    }
     v->in_frame = 0;
     v->theta = (int32_t)90 << FX_DEG_FRAC;
     v->frames = 0;
@@ -562,7 +568,9 @@ int vvp_frame_begin(vvp_t *v)
     int j;
     for (j = 0; j < VVP_NB + 2; j++) {
         v->hist[0][j] = 0;
-        v->hist[1][j] = 0;
+#if !VVP_DSP
+        v->hist[1][j] = 0; /* (the Cortex-M4 path leaves it 0: vvp_init) */
+#endif
     }
     v->m2min = UINT64_MAX;
     v->in_rows = 0;
@@ -874,7 +882,8 @@ static inline uint32_t dsp_pkhtb(uint32_t hi, uint32_t lo)
 
 /* One folded gradient packed as (gx, gr) int16 lanes (gx >= 0; gx = 0
  * lies outside the cells either way, whatever the sign of gr); mn: the
- * row's m2 minimum; sl: v->m_sl (v->m_sr is 0 at k <= 5); hist: v->hist[0]; bins: the bin rule (a constant).
+ * row's m2 minimum; sl: v->m_sl (v->m_sr is 0 at k <= 5); hist1:
+ * v->hist[0] + 1 (bin j at hist1[j]); bins: the bin rule (a constant).
  * n = QOFF gx + 256 gr is one __smuad with the packed (QOFF, 256). The
  * boundary test is ge()'s with the tolerance 2 gx instead of gx + |gr|:
  * inside the cells |gr| < 1.81 gx (gr / gx = cot theta, theta in [29.4,
@@ -893,7 +902,7 @@ static inline void dsp_hist_add(uint64_t *h, uint32_t m)
 {
     uint32_t lo, hi;
     __asm__("ldrd %0, %1, %2\n\tadds %0, %0, %3\n\tadc %1, %1, #256\n\tstrd %0, %1, %2"
-            : "=&r"(lo), "=&r"(hi), "+Q"(*h)
+            : "=&r"(lo), "=&r"(hi), "+m"(*h)
             : "r"(m)
             : "cc");
 }
@@ -913,7 +922,7 @@ static inline void dsp_w14(const vvp_rule_tab_t *t, int j, uint32_t *lo, uint32_
 }
 
 #define DSP_QK(bins) ((int32_t)((256u << 16) | (uint32_t)B_QOFF(bins)))
-#define DSP_PIXEL(hist, g0, mn, sl, bins)                                          \
+#define DSP_PIXEL(hist1, g0, mn, sl, bins)                                         \
     do {                                                                           \
         int32_t g_ = (g0);                                                         \
         uint32_t m2_ = (uint32_t)__smuad(g_, g_), n_;                              \
@@ -923,15 +932,16 @@ static inline void dsp_w14(const vvp_rule_tab_t *t, int j, uint32_t *lo, uint32_
             const int32_t gx_ = g_ & 0xFFFF;                                       \
             int j_ = B_QBIN(bins)[n_ / (uint32_t)gx_];                             \
             uint32_t blo_, bhi_, m_;                                               \
-            int32_t u_;                                                            \
+            int32_t d_, u_;                                                        \
             dsp_w14(&vvp_rule_tab[bins], j_, &blo_, &bhi_);                        \
             m_ = vvp_isqrt_near(vvp_near_estimate(__smuad(g_, (int32_t)bhi_), sl), m2_ << (sl)); \
-            u_ = __smuad(g_, (int32_t)blo_) + 2 * gx_;                             \
-            uint32_t t_ = (uint32_t)(4 * gx_ - u_) >> 31; /* d > 2 gx */           \
+            d_ = __smuad(g_, (int32_t)blo_);                                       \
+            u_ = d_ + 2 * gx_;                                                     \
             if (__builtin_expect((uint32_t)u_ <= 4u * (uint32_t)gx_, 0)) {         \
-                t_ = (uint32_t)GE_EXACT(bins, gx_, g_ >> 16, j_); /* (rarely) */   \
+                dsp_hist_add(&(hist1)[j_ - 1 + GE_EXACT(bins, gx_, g_ >> 16, j_)], m_); \
+            } else { /* + (d > 2 gx) */                                            \
+                dsp_hist_add(&(hist1)[j_ + (u_ >> 31)], m_); /* u > 0: d > 2 gx */  \
             }                                                                      \
-            dsp_hist_add(&(hist)[j_ + t_], m_);                                    \
         }                                                                          \
     } while (0)
 
@@ -970,7 +980,7 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
     /* slc: v->m_sl as a constant (the board's k), or 0: read it */
     const unsigned sl = slc ? slc : v->m_sl;
     uint32_t *g = v->g, *gp;
-    uint64_t *hist = v->hist[0];
+    uint64_t *const hist1 = v->hist[0] + 1; /* bin j's slot: hist1[j] */
     uint32_t mn = UINT32_MAX;
     uint32_t P0, Q0, P1, Q1, A, M, B;
     int p;
@@ -1004,21 +1014,30 @@ VVP_INLINE void grad_interior_dsp_t(vvp_t *v, const uint16_t *a16, const uint16_
         *(vvp_w64 *)&g[2 * p - 2] = (uint64_t)dsp_pkhbt((uint32_t)GX, (uint32_t)GR) |      \
                                     (uint64_t)dsp_pkhtb((uint32_t)GR, (uint32_t)GX) << 32;  \
     } while (0)
-    /* two pairs an iteration, the roles of the variables swapped instead
-     * of copied; the last pair may hold column w - 1 (then column w too,
-     * inside the VVP_MAX_W row: VVP_MAX_W is even), whose gradient is not
-     * used */
-    for (p = 1; p + 1 <= pmax; p++) {
+    /* the roles of the variables swapped instead of copied; the last pair
+     * may hold column w - 1 (then column w too, inside the VVP_MAX_W row:
+     * VVP_MAX_W is even), whose gradient is not used */
+    for (p = 1; p + 3 <= pmax; p++) { /* four pairs a turn */
         DSP_PAIR(P0, Q0, P1, Q1);
         p++;
         DSP_PAIR(P1, Q1, P0, Q0);
+        p++;
+        DSP_PAIR(P0, Q0, P1, Q1);
+        p++;
+        DSP_PAIR(P1, Q1, P0, Q0);
+    }
+    if (p + 1 <= pmax) {
+        DSP_PAIR(P0, Q0, P1, Q1);
+        p++;
+        DSP_PAIR(P1, Q1, P0, Q0);
+        p++;
     }
     if (p <= pmax) {
         DSP_PAIR(P0, Q0, P1, Q1);
     }
 #undef DSP_PAIR
     for (gp = g; gp != g + w - 2; gp++) { /* columns 1..w-2 */
-        DSP_PIXEL(hist, (int32_t)*gp, mn, sl, bins);
+        DSP_PIXEL(hist1, (int32_t)*gp, mn, sl, bins);
     }
     if (mn < v->m2min) {
         v->m2min = mn;
@@ -1234,10 +1253,16 @@ static void decimate_row(uint16_t *dst, const uint16_t *acc, const uint8_t *row,
         vvp_w32 *out = (vvp_w32 *)dst;
         int n = w / 2; /* whole pairs of output columns */
         if (k == 1) { /* (acc = 0: a block is one row) */
-            const vvp_w32u *ie = in + n / 2;
-            for (; in != ie; in++) { /* four columns: bytes 0 2, 1 3 */
-                uint32_t x = *in, e = __uxtb16(x), o = dsp_uxtb16_r8(x);
+            const vvp_w32u *ie = in + n / 2, *ie2 = in + (n / 2 & ~1);
+            for (; in != ie2; in += 2) { /* eight columns a turn */
+                uint32_t x = in[0], e = __uxtb16(x), o = dsp_uxtb16_r8(x);
+                uint32_t y = in[1], f = __uxtb16(y), q = dsp_uxtb16_r8(y);
                 out = dsp_str2_inc(out, dsp_pkhbt(e, o), dsp_pkhtb(o, e));
+                out = dsp_str2_inc(out, dsp_pkhbt(f, q), dsp_pkhtb(q, f));
+            }
+            if (in != ie) { /* four columns: bytes 0 2, 1 3 */
+                uint32_t x = *in, e = __uxtb16(x), o = dsp_uxtb16_r8(x);
+                dsp_str2_inc(out, dsp_pkhbt(e, o), dsp_pkhtb(o, e));
             }
             for (c = 4 * (n / 2); c < w; c++) {
                 dst[c] = row[c];
@@ -1326,11 +1351,19 @@ static inline uint64_t top3_bins(const vvp_t *v, uint64_t top[3], int idx[3])
     int j, i;
     mmin = fx_isqrt32(m_arg64(v, v->m2min));
     for (j = 0; j < VVP_NB; j++) {
+#if VVP_DSP
+        uint64_t h = v->hist[0][j + 1]; /* (hist[1] stays 0 there) */
+#else
         uint64_t h = v->hist[0][j + 1] + v->hist[1][j + 1];
+#endif
         w = HIST_M(h) - HIST_N(h) * mmin;
         /* three heaviest; equal weights: the smaller angle first
          * (bins are scanned by increasing angle; an equal weight never
-         * displaces an earlier bin) */
+         * displaces an earlier bin); most bins are lighter than the
+         * third: one test */
+        if (idx[2] >= 0 && w <= top[2]) {
+            continue;
+        }
         for (i = 0; i < 3; i++) {
             if (idx[i] < 0 || w > top[i]) {
                 int t;
