@@ -68,7 +68,7 @@ if [ "${1:-}" = --figures ]; then
         awk -v t="$tick" -v fr="$frame" -v px="$px" -v k="$k" -v st="$stack" 'BEGIN {
             load = (t * 100 + fr * 30) / 168e6 * 100
             pxt = k == 1 ? 40 : 60  # issue 12: 40 at k = 1, 60 at k = 2; the load target is for k = 2
-            printf "  qemu -icount, 160x120 camera at 30 fps, k=%d: model tick %d instructions (target <= 5000: %s), VVP %d per frame = %.0f per decimated pixel (target <= %d: %s), CPU load at 168 MHz %.1f %% (of which VVP %.1f %%; target at k=2 <= 6 %%: %s), stack high-water %d bytes\n",
+            printf "  qemu -icount, 160x120 camera at 30 fps, k=%d: model tick %d instructions (target <= 5000: %s), VVP %d per frame = %.1f per decimated pixel (target <= %d: %s), CPU load at 168 MHz %.1f %% (of which VVP %.1f %%; target at k=2 <= 6 %%: %s), stack high-water %d bytes\n",
                 k, t, t <= 5000 ? "met" : "NOT met", fr, fr / px, pxt, fr / px <= pxt ? "met" : "NOT met", load, fr * 30 / 168e6 * 100, k != 2 ? "-" : (load <= 6 ? "met" : "NOT met"), st }'
     done
 fi
