@@ -889,20 +889,22 @@ static inline uint32_t dsp_pkhtb(uint32_t hi, uint32_t lo)
  * inside the cells |gr| < 1.81 gx (gr / gx = cot theta, theta in [29.4,
  * 151.1] deg), so the Q.14 rounding's effect, at most (gx + |gr|) / 2, is
  * below 2 gx too, and only -2 gx <= d <= 2 gx needs the exact test (u = d
- * + 2 gx, unsigned u <= 4 gx), else d > 2 gx decides. The magnitude comes
- * first, independent of the test: vvp_isqrt_near (fx_isqrt32's value) from
- * the centre of slot j + 1 (j = the cell's candidate), which lies within
- * 1 deg of every gradient of the cell: a cell is narrower than 0.23 deg
- * (1/256 in cot) and meets boundary b_j, and the centre is b_j + 0.5 deg
- * (round bins) or b_j (floor bins). */
+ * + 2 gx, unsigned u <= 4 gx), else d > 2 gx decides, as the sign of u
+ * (u < 0: below b_j, u > 4 gx: above). The magnitude comes first,
+ * independent of the test: vvp_isqrt_near (fx_isqrt32's value) from the
+ * centre c = 30 + j deg of the cell's candidate boundary j (w14's high
+ * word), which lies within 1 deg of every gradient of the cell: a cell is
+ * narrower than 0.23 deg (1/256 in cot) and meets b_j, and c is b_j + 0.5
+ * deg (round bins) or b_j (floor bins). */
 typedef char vvp_hist_one_is_2_40[(HIST_ONE >> 32) == 256 ? 1 : -1]; /* dsp_hist_add's #256 */
 /* *h += HIST_ONE + m as LDRD, ADDS, ADC, STRD (GCC splits the 64-bit add
- * into two loads and two stores); "Q": the address in one register. */
+ * into two loads and two stores); "Q": the address in one register, a
+ * form LDRD and STRD take. */
 static inline void dsp_hist_add(uint64_t *h, uint32_t m)
 {
     uint32_t lo, hi;
     __asm__("ldrd %0, %1, %2\n\tadds %0, %0, %3\n\tadc %1, %1, #256\n\tstrd %0, %1, %2"
-            : "=&r"(lo), "=&r"(hi), "+m"(*h)
+            : "=&r"(lo), "=&r"(hi), "+Q"(*h)
             : "r"(m)
             : "cc");
 }
