@@ -81,7 +81,9 @@ CFLAGS_fuzz  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O2 -g -fsanitize=fuzzer-no-lin
                -fno-sanitize-recover=all -fno-omit-frame-pointer
 LDFLAGS_fuzz = -fsanitize=fuzzer,address,undefined
 CC_nofp      = $(CC)
-CFLAGS_nofp  = $(CSTD) $(WARN) -O2 -mgeneral-regs-only
+# -DVVP_NO_SIMD: without model/vvp.c's AVX2 pass (whose target attribute
+# would bring the vector registers back), so the check covers all of model/
+CFLAGS_nofp  = $(CSTD) $(WARN) -O2 -mgeneral-regs-only -DVVP_NO_SIMD
 CC_arm-m4    = $(ARM_CC)
 CFLAGS_arm-m4 = $(CSTD) $(WARN) -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -g \
                 -ffunction-sections -fdata-sections $(ARM_VVP) $(FW_DEFS)

@@ -38,6 +38,9 @@
 #if VVP_DSP
 #include <arm_acle.h>
 #endif
+#if VVP_SIMD
+#include <immintrin.h>
+#endif
 
 /* cos and sin of the boundaries 29.5 + j deg, j = 0..121, in Q.44
  * (checked against libm by tests/test_vvp.c). */
@@ -430,6 +433,10 @@ void vvp_config_default(vvp_config_t *c, uint16_t width, uint16_t height)
     c->bins = VVP_BINS_ROUND;
 }
 
+#if VVP_SIMD
+static void simd_init(vvp_t *v);
+#endif
+
 int vvp_init(vvp_t *v, const vvp_config_t *c)
 {
     int s;
@@ -473,6 +480,9 @@ int vvp_init(vvp_t *v, const vvp_config_t *c)
 #endif
     v->wd = (uint16_t)(c->width / c->k);
     v->hd = (uint16_t)(c->height / c->k);
+#if VVP_SIMD
+    simd_init(v);
+#endif
     v->in_frame = 0;
     v->theta = (int32_t)90 << FX_DEG_FRAC;
     v->frames = 0;
@@ -486,6 +496,12 @@ int vvp_frame_begin(vvp_t *v)
         v->hist[0][j] = 0;
         v->hist[1][j] = 0;
     }
+#if VVP_SIMD
+    for (j = 0; v->simd && j < VVP_NB + 2; j++) {
+        v->hx[0][j] = 0;
+        v->hx[1][j] = 0;
+    }
+#endif
     v->m2min = UINT64_MAX;
     v->in_rows = 0;
     v->d_rows = 0;
@@ -933,6 +949,284 @@ VVP_NOINLINE void grad_interior_dsp_opt(vvp_t *v, const uint16_t *a, const uint1
     }
 }
 #else
+#if VVP_SIMD
+/* The AVX2 form of grad_interior32_t() (vvp_t.simd: use_recip, the CPU
+ * has AVX2, wd >= 18), the same bits by the same arithmetic, 8 or 16
+ * lanes at a time; compiled for AVX2 alone (the target attribute), the
+ * rest of the file stays baseline x86-64. At use_recip (gmax <= 4080)
+ * the block sums, the kernel's sums and gx, gr fit int16 lanes, and
+ * _mm256_madd_epi16 on (gx, gr) pairs gives gx^2 + gr^2, n = o gx + 256 gr,
+ * 906 gx and the Q.14 boundary test gx cos14 - gr sin14 in 32 bits, as the
+ * scalar code computes them. Three passes over a row:
+ * (A) 16 columns at a time: gradients, folding, m2 and its minimum, the
+ *     inside test 0 <= n < 906 gx; the inside lanes packed to the front
+ *     (a permutation per 8-bit mask, vvp_t.perm) and stored as (gx, gr)
+ *     pairs (v->gx) and square-root arguments (v->m2), 8 dummy entries
+ *     after them;
+ * (B) 8 listed pixels at a time: the cell q = floor(n R / 2^32) (R =
+ *     v->recip[gx], gathered; 32 x 32 -> 64 products) and its
+ *     multiply-compare correction as add_inside_recip(); the cell's
+ *     candidate j and its boundary (vvp_t.cell_j, cell_cs, gathered);
+ *     ge()'s Q.14 test with tolerance gx + |gr| (lanes inside it: the exact
+ *     Q.44 test in scalar, rare); fx_isqrt32() lane by lane (isqrt8);
+ *     slot j + ge and M stored as one word (v->gr);
+ * (C) the histogram adds, scalar, four histograms in turn (hist[0..1],
+ *     hx[0..1]). The order of the adds differs from the plain path's;
+ *     their sums do not. tests/test_vvp_fast.c compares both paths. */
+#define VVP_AVX2_FN static __attribute__((__noinline__, __target__("avx2,popcnt")))
+#define VVP_AVX2_INLINE static inline __attribute__((__always_inline__, __target__("avx2,popcnt")))
+
+/* fx_isqrt32() (the interpolated-table form) of 8 lanes x > 0 */
+VVP_AVX2_INLINE __m256i isqrt8(__m256i x)
+{
+    const __m256i z = _mm256_setzero_si256(), msb = _mm256_set1_epi32(INT32_MIN);
+    __m256i y = x, s, sh, i, t0, t1, f, e, r, rr;
+    /* the even shift of fx_even_shift32() in four halving steps */
+    s = _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(y, 16), z), _mm256_set1_epi32(16));
+    y = _mm256_sllv_epi32(y, s);
+    sh = _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(y, 24), z), _mm256_set1_epi32(8));
+    y = _mm256_sllv_epi32(y, sh);
+    s = _mm256_add_epi32(s, sh);
+    sh = _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(y, 28), z), _mm256_set1_epi32(4));
+    y = _mm256_sllv_epi32(y, sh);
+    s = _mm256_add_epi32(s, sh);
+    sh = _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(y, 30), z), _mm256_set1_epi32(2));
+    y = _mm256_sllv_epi32(y, sh);
+    s = _mm256_add_epi32(s, sh);
+    i = _mm256_sub_epi32(_mm256_srli_epi32(y, 24), _mm256_set1_epi32(64));
+    t0 = _mm256_i32gather_epi32((const int *)fx_sqrt_tab, i, 4);
+    t1 = _mm256_i32gather_epi32((const int *)fx_sqrt_tab + 1, i, 4);
+    f = _mm256_and_si256(_mm256_srli_epi32(y, 8), _mm256_set1_epi32(0xFFFF));
+    e = _mm256_add_epi32(_mm256_add_epi32(t0, _mm256_set1_epi32(69)),
+                         _mm256_srli_epi32(_mm256_mullo_epi32(_mm256_sub_epi32(t1, t0), f), 16));
+    r = _mm256_srlv_epi32(e, _mm256_add_epi32(_mm256_srli_epi32(s, 1), _mm256_set1_epi32(8)));
+    r = _mm256_min_epu32(r, _mm256_set1_epi32(65535));
+    /* r -= r * r > x (unsigned) */
+    rr = _mm256_mullo_epi32(r, r);
+    r = _mm256_add_epi32(r, _mm256_cmpgt_epi32(_mm256_xor_si256(rr, msb), _mm256_xor_si256(x, msb)));
+    /* r += (x - r * r > r) & (r < 65535); x - r * r <= 2 r < 2^17 */
+    rr = _mm256_sub_epi32(x, _mm256_mullo_epi32(r, r));
+    return _mm256_sub_epi32(r, _mm256_and_si256(_mm256_cmpgt_epi32(rr, r),
+                                                _mm256_cmpgt_epi32(_mm256_set1_epi32(65535), r)));
+}
+
+/* pass (A) for 8 (gx, gr) pairs p of the columns whose lanes `valid`
+ * marks: the running m2 minimum and the inside lanes appended at *cnt */
+VVP_AVX2_INLINE void avx2_list(const vvp_t *v, __m256i p, __m256i valid, __m256i *mn, __m128i sl,
+                               __m256i offs, uint32_t *pg, uint32_t *px, int *cnt)
+{
+    const __m256i z = _mm256_setzero_si256();
+    __m256i m2 = _mm256_madd_epi16(p, p);
+    __m256i n = _mm256_madd_epi16(p, offs);
+    __m256i lim = _mm256_madd_epi16(p, _mm256_set1_epi32(VVP_NCELL)); /* 906 gx */
+    __m256i in = _mm256_andnot_si256(_mm256_cmpgt_epi32(z, n), _mm256_cmpgt_epi32(lim, n));
+    __m256i perm;
+    int mk;
+    /* (the lanes not valid are columns already listed: they may enter the
+     * minimum again) */
+    *mn = _mm256_min_epu32(*mn, m2);
+    in = _mm256_and_si256(in, valid);
+    mk = _mm256_movemask_ps(_mm256_castsi256_ps(in));
+    perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)v->perm[mk]));
+    _mm256_storeu_si256((__m256i *)(pg + *cnt), _mm256_permutevar8x32_epi32(p, perm));
+    _mm256_storeu_si256((__m256i *)(px + *cnt),
+                        _mm256_permutevar8x32_epi32(_mm256_sll_epi32(m2, sl), perm));
+    *cnt += __builtin_popcount((unsigned)mk);
+}
+
+/* pass (A) for columns c0..c0+15 (c0 >= 1, c0 + 15 <= w - 2); the lanes of
+ * columns below c (c0 <= c) are not listed again */
+VVP_AVX2_INLINE void avx2_cols(const vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b,
+                               int c0, int c, __m256i *mn, __m128i sl, __m256i offs, uint32_t *pg,
+                               uint32_t *px, int *cnt, int kernel)
+{
+#define LD(r, o) _mm256_loadu_si256((const __m256i *)((r) + c0 + (o)))
+    const __m256i a0 = LD(a, -1), a1 = LD(a, 0), a2 = LD(a, 1), m0 = LD(m, -1), m2 = LD(m, 1),
+                  b0 = LD(b, -1), b1 = LD(b, 0), b2 = LD(b, 1);
+#undef LD
+    __m256i gx, gr, s, lo, hi, vlo, vhi;
+    if (kernel) { /* Scharr: 3 (a + b) + 10 m; 3 (l + r) + 10 c */
+        const __m256i k3 = _mm256_set1_epi16(3), k10 = _mm256_set1_epi16(10);
+        gx = _mm256_sub_epi16(
+            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_add_epi16(a2, b2), k3), _mm256_mullo_epi16(m2, k10)),
+            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_add_epi16(a0, b0), k3), _mm256_mullo_epi16(m0, k10)));
+        gr = _mm256_sub_epi16(
+            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_add_epi16(b0, b2), k3), _mm256_mullo_epi16(b1, k10)),
+            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_add_epi16(a0, a2), k3), _mm256_mullo_epi16(a1, k10)));
+    } else { /* Sobel: a + 2m + b; l + 2c + r */
+        gx = _mm256_sub_epi16(_mm256_add_epi16(_mm256_add_epi16(a2, b2), _mm256_add_epi16(m2, m2)),
+                              _mm256_add_epi16(_mm256_add_epi16(a0, b0), _mm256_add_epi16(m0, m0)));
+        gr = _mm256_sub_epi16(_mm256_add_epi16(_mm256_add_epi16(b0, b2), _mm256_add_epi16(b1, b1)),
+                              _mm256_add_epi16(_mm256_add_epi16(a0, a2), _mm256_add_epi16(a1, a1)));
+    }
+    /* fold: gx >= 0 (both negated where gx < 0) */
+    s = _mm256_srai_epi16(gx, 15);
+    gx = _mm256_sub_epi16(_mm256_xor_si256(gx, s), s);
+    gr = _mm256_sub_epi16(_mm256_xor_si256(gr, s), s);
+    /* (gx, gr) pairs of columns c0 + 0..3, 8..11 and c0 + 4..7, 12..15 */
+    lo = _mm256_unpacklo_epi16(gx, gr);
+    hi = _mm256_unpackhi_epi16(gx, gr);
+    if (c == c0) {
+        vlo = vhi = _mm256_set1_epi32(-1);
+    } else {
+        const __m256i d = _mm256_set1_epi32(c - c0 - 1);
+        vlo = _mm256_cmpgt_epi32(_mm256_setr_epi32(0, 1, 2, 3, 8, 9, 10, 11), d);
+        vhi = _mm256_cmpgt_epi32(_mm256_setr_epi32(4, 5, 6, 7, 12, 13, 14, 15), d);
+    }
+    avx2_list(v, lo, vlo, mn, sl, offs, pg, px, cnt);
+    avx2_list(v, hi, vhi, mn, sl, offs, pg, px, cnt);
+}
+
+/* passes (B) and (C) */
+VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
+{
+    const uint32_t *pg = (const uint32_t *)v->gx, *px = v->m2;
+    uint32_t *po = (uint32_t *)v->gr;
+    const __m256i one = _mm256_set1_epi32(1), z = _mm256_setzero_si256();
+    uint64_t *h0 = v->hist[0], *h1 = v->hist[1], *h2 = v->hx[0], *h3 = v->hx[1];
+    int i;
+    for (i = 0; i < cnt; i += 8) {
+        const __m256i g = _mm256_loadu_si256((const __m256i *)(pg + i));
+        const __m256i x = _mm256_loadu_si256((const __m256i *)(px + i));
+        const __m256i gx = _mm256_and_si256(g, _mm256_set1_epi32(0xFFFF));
+        const __m256i gr = _mm256_srai_epi32(g, 16);
+        const __m256i n = _mm256_madd_epi16(g, offs);
+        const __m256i rc = _mm256_i32gather_epi32((const int *)v->recip, gx, 4);
+        __m256i q, t, j, cs, d, tol, e, far, slot;
+        int ex;
+        /* q = floor(n R / 2^32), then + 1 where (q + 1) gx <= n */
+        q = _mm256_blend_epi32(_mm256_srli_epi64(_mm256_mul_epu32(n, rc), 32),
+                               _mm256_mul_epu32(_mm256_srli_epi64(n, 32), _mm256_srli_epi64(rc, 32)), 0xAA);
+        t = _mm256_madd_epi16(_mm256_add_epi32(q, one), gx); /* (q + 1 < 2^15, gx < 2^15) */
+        q = _mm256_sub_epi32(q, _mm256_cmpgt_epi32(_mm256_add_epi32(n, one), t));
+        j = _mm256_i32gather_epi32(v->cell_j, q, 4);
+        cs = _mm256_i32gather_epi32(v->cell_cs, q, 4);
+        d = _mm256_madd_epi16(g, cs);
+        tol = _mm256_add_epi32(gx, _mm256_abs_epi32(gr));
+        e = _mm256_add_epi32(d, tol);
+        far = _mm256_or_si256(_mm256_cmpgt_epi32(z, e), _mm256_cmpgt_epi32(e, _mm256_add_epi32(tol, tol)));
+        slot = _mm256_sub_epi32(j, _mm256_cmpgt_epi32(d, tol)); /* j - 1 + ge + 1 */
+        _mm256_storeu_si256((__m256i *)(po + i), _mm256_or_si256(_mm256_slli_epi32(slot, 16), isqrt8(x)));
+        ex = ~_mm256_movemask_ps(_mm256_castsi256_ps(far)) & 0xFF;
+        if (__builtin_expect(ex != 0, 0)) { /* -tol <= d <= tol: the exact test */
+            int32_t jj[8];
+            _mm256_storeu_si256((__m256i *)jj, j);
+            do {
+                int l = __builtin_ctz((unsigned)ex);
+                int32_t gxl = (int32_t)(pg[i + l] & 0xFFFFu), grl = (int32_t)pg[i + l] >> 16;
+                po[i + l] = ((uint32_t)(jj[l] + GE_EXACT(bins, gxl, grl, jj[l])) << 16) | (po[i + l] & 0xFFFFu);
+                ex &= ex - 1;
+            } while (ex);
+        }
+    }
+    for (i = 0; i + 3 < cnt; i += 4) {
+        uint32_t u0 = po[i], u1 = po[i + 1], u2 = po[i + 2], u3 = po[i + 3];
+        h0[u0 >> 16] += HIST_ONE + (u0 & 0xFFFFu);
+        h1[u1 >> 16] += HIST_ONE + (u1 & 0xFFFFu);
+        h2[u2 >> 16] += HIST_ONE + (u2 & 0xFFFFu);
+        h3[u3 >> 16] += HIST_ONE + (u3 & 0xFFFFu);
+    }
+    for (; i < cnt; i++) {
+        uint32_t u = po[i];
+        h0[u >> 16] += HIST_ONE + (u & 0xFFFFu);
+    }
+}
+
+/* The interior columns 1..w-2 of a row, kernel and bin rule constants */
+VVP_AVX2_INLINE void grad_avx2_t(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b,
+                                 int kernel, int bins)
+{
+    const int w = v->wd;
+    const __m128i sl = _mm_cvtsi32_si128(v->m_sl); /* (m_sr = 0 at use_recip) */
+    /* (o, 256) pairs: n = o gx + 256 gr */
+    const __m256i offs = _mm256_set1_epi32((int)(256u << 16 | (uint32_t)B_QOFF(bins)));
+    uint32_t *pg = (uint32_t *)v->gx, *px = v->m2;
+    __m256i mn = _mm256_set1_epi32(-1);
+    uint32_t mm[8], mnr;
+    int c, cnt = 0, l;
+    for (c = 1; c + 15 <= w - 2; c += 16) {
+        avx2_cols(v, a, m, b, c, c, &mn, sl, offs, pg, px, &cnt, kernel);
+    }
+    if (c <= w - 2) { /* the last columns: 16 ending at w - 2 (w >= 18) */
+        avx2_cols(v, a, m, b, w - 17, c, &mn, sl, offs, pg, px, &cnt, kernel);
+    }
+    /* 8 dummy entries, (gx, gr) = (1, 0), x = 1, after the list: pass (B)
+     * reads whole groups of 8, all inside the cells */
+    _mm256_storeu_si256((__m256i *)(pg + cnt), _mm256_set1_epi32(1));
+    _mm256_storeu_si256((__m256i *)(px + cnt), _mm256_set1_epi32(1));
+    _mm256_storeu_si256((__m256i *)mm, mn);
+    mnr = mm[0];
+    for (l = 1; l < 8; l++) {
+        mnr = mm[l] < mnr ? mm[l] : mnr;
+    }
+    if (mnr < v->m2min) {
+        v->m2min = mnr;
+    }
+    avx2_bin(v, cnt, offs, bins);
+}
+
+VVP_AVX2_FN void grad_avx2_sobel_round(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_avx2_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_ROUND);
+}
+VVP_AVX2_FN void grad_avx2_sobel_floor(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_avx2_t(v, a, m, b, VVP_KERNEL_SOBEL, VVP_BINS_FLOOR);
+}
+VVP_AVX2_FN void grad_avx2_scharr_round(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_avx2_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_ROUND);
+}
+VVP_AVX2_FN void grad_avx2_scharr_floor(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)
+{
+    grad_avx2_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR);
+}
+
+/* vvp_init's part: whether the AVX2 pass serves v's configuration on this
+ * CPU, and its tables for the bin rule */
+static void simd_init(vvp_t *v)
+{
+    int q, mk, l, n;
+    v->simd = v->use_recip && v->wd >= 18 && __builtin_cpu_supports("avx2") &&
+              __builtin_cpu_supports("popcnt");
+    if (!v->simd) {
+        return;
+    }
+    for (q = 0; q < VVP_NCELL; q++) {
+        const int bins = v->c.bins;
+        int j = B_QBIN(bins)[q];
+        v->cell_j[q] = j;
+        v->cell_cs[q] = (int32_t)((uint32_t)(uint16_t)B_COS14(bins)[j] |
+                                  ((uint32_t)(uint16_t)-B_SIN14(bins)[j] << 16));
+    }
+    for (mk = 0; mk < 256; mk++) {
+        for (l = n = 0; l < 8; l++) {
+            v->perm[mk][l] = 0;
+            if (mk >> l & 1) {
+                v->perm[mk][n++] = (uint8_t)l;
+            }
+        }
+    }
+}
+
+/* grad_avx2_t() for a kernel and bin rule (constants) */
+VVP_INLINE void grad_avx2(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b, int kernel,
+                          int bins)
+{
+    if (kernel) {
+        if (bins) {
+            grad_avx2_scharr_floor(v, a, m, b);
+        } else {
+            grad_avx2_scharr_round(v, a, m, b);
+        }
+    } else if (bins) {
+        grad_avx2_sobel_floor(v, a, m, b);
+    } else {
+        grad_avx2_sobel_round(v, a, m, b);
+    }
+}
+#endif
+
 /* The interior columns 1..w-2 at gmax <= VVP_G32 (vvp_t.fast) in two
  * passes: gradients, folding, m2 and its minimum in simple
  * loops over the row that a compiler vectorises; then the binning, pixel
@@ -946,6 +1240,12 @@ VVP_INLINE void grad_interior32_t(vvp_t *v, const uint16_t *a, const uint16_t *m
     uint32_t *m2 = v->m2;
     uint32_t mn = UINT32_MAX;
     int c;
+#if VVP_SIMD
+    if (v->simd) {
+        grad_avx2(v, a, m, b, kernel, bins);
+        return;
+    }
+#endif
     for (c = 1; c < w - 1; c++) {
         int32_t x = K_GX(kernel, a, m, b, c - 1, c + 1);
         int32_t y = K_GR(kernel, a, b, c - 1, c, c + 1);
@@ -1264,6 +1564,12 @@ int vvp_frame_end(vvp_t *v, vvp_result_t *out)
         int r = v->hd - 1;
         grad_row(v, RING(v, r - 1), RING(v, r), RING(v, r - 1));
     }
+#if VVP_SIMD
+    for (i = 0; v->simd && i < VVP_NB + 2; i++) { /* the AVX2 pass's two more */
+        v->hist[0][i] += v->hx[0][i];
+        v->hist[1][i] += v->hx[1][i];
+    }
+#endif
     out->frame = v->frames;
     if (v->frames != UINT32_MAX) {
         v->frames++;

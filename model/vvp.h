@@ -45,6 +45,18 @@
 #define VVP_DSP 0
 #endif
 
+/* 1: the plain path on x86-64 (GCC or clang) also has an AVX2 form of
+ * its row passes, chosen at run time (vvp_t.simd) when the CPU has AVX2;
+ * -DVVP_NO_SIMD leaves it out (the nofp flavour, -mgeneral-regs-only).
+ * The struct below depends on it: one setting per program. */
+#if !VVP_DSP && defined(__x86_64__) && defined(__GNUC__) && !defined(VVP_NO_SIMD)
+#define VVP_SIMD 1
+#define VVP_SIMD_PAD 8 /* row buffers' slack for 8-lane stores */
+#else
+#define VVP_SIMD 0
+#define VVP_SIMD_PAD 0
+#endif
+
 /* Up to k = VVP_RECIP_K (Sobel; Scharr at k = 1), |gx| <= VVP_RECIP_MAX
  * and vvp.c bins with a table of reciprocals instead of a division. */
 #define VVP_RECIP_K 2
@@ -121,10 +133,21 @@ typedef struct {
 #else
     /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
      * gx^2 + gr^2, between the passes of vvp.c's grad_interior32 */
-    int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
-    uint32_t m2[VVP_MAX_W];
+    int32_t gx[VVP_MAX_W + VVP_SIMD_PAD], gr[VVP_MAX_W + VVP_SIMD_PAD];
+    uint32_t m2[VVP_MAX_W + VVP_SIMD_PAD];
     uint16_t idx[VVP_MAX_W];     /* columns of that row inside bins 30..150 */
     uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
+#if VVP_SIMD
+    /* the AVX2 row pass (vvp.c grad_avx2_t), filled by vvp_init where
+     * it serves (vvp_t.simd): per cotangent cell of the bin rule its
+     * candidate bin and that bin's Q.14 boundary as an int16 pair
+     * (cos14, -sin14); the lane permutations that pack the lanes of an
+     * 8-bit mask to the front; two more histograms, added into hist[0]
+     * and hist[1] at vvp_frame_end */
+    int32_t cell_j[906], cell_cs[906];
+    uint8_t perm[256][8];
+    uint64_t hx[2][VVP_NB + 2];
+#endif
 #endif
     vvp_config_t c;
     uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
@@ -139,6 +162,11 @@ typedef struct {
                                     for this kernel and k (recip[] filled) */
     uint8_t wide;                /* 1: |gx|, |gr| may reach 2^16 (Scharr,
                                     k >= 5): bin tests in 64 bits only */
+#if VVP_SIMD
+    uint8_t simd;                /* 1: the AVX2 row pass (the CPU has AVX2
+                                    and use_recip; vvp_init sets it; tests
+                                    clear it to compare with the plain C) */
+#endif
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */
     uint8_t in_frame;

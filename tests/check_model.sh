@@ -27,14 +27,22 @@ if [ -z "$forbidden" ]; then ok; else bad "forbidden symbols referenced by model
 # the x86 objects must not reference libm or allocation either
 xundef=$(nm -u build/nofp/obj/model/*.o | awk 'NF==2 {print $2}' | sort -u)
 if ! printf '%s\n' $xundef | grep -qE '^(malloc|calloc|realloc|free|sqrt|atan2?|sin|cos|pow|printf|fopen)$'; then ok; else bad "x86 model objects reference libc/libm: $(echo $xundef)"; fi
-# includes: only stdint.h and model headers, and arm_acle.h (the compiler's
-# DSP intrinsics) only in vvp.c inside its #if VVP_DSP; no float/double in
-# the code
-incs=$(grep -hE '^\s*#\s*include' model/*.c model/*.h | grep -vE '#\s*include\s*(<stdint\.h>|<arm_acle\.h>|"(fx|svc|orient|vvp|msdv)\.h")' || true)
+# includes: only stdint.h and model headers, arm_acle.h (the compiler's
+# DSP intrinsics) only in vvp.c inside its #if VVP_DSP, and immintrin.h
+# (the x86 intrinsics of vvp.c's AVX2 row pass, integer operations only)
+# only in vvp.c inside its #if VVP_SIMD; no float/double in the code
+incs=$(grep -hE '^\s*#\s*include' model/*.c model/*.h | grep -vE '#\s*include\s*(<stdint\.h>|<arm_acle\.h>|<immintrin\.h>|"(fx|svc|orient|vvp|msdv)\.h")' || true)
 acle=$(grep -lE '^\s*#\s*include\s*<arm_acle\.h>' model/*.c model/*.h | tr '\n' ' ')
 if [ -z "$acle" ] || [ "$acle" = "model/vvp.c " ]; then ok; else bad "arm_acle.h included outside model/vvp.c: $acle"; fi
 if [ -z "$acle" ] || grep -B1 -E '^\s*#\s*include\s*<arm_acle\.h>' model/vvp.c | head -n 1 | grep -qE '^#if VVP_DSP$'; then ok
 else bad "model/vvp.c: arm_acle.h not under #if VVP_DSP"; fi
+imm=$(grep -lE '^\s*#\s*include\s*<immintrin\.h>' model/*.c model/*.h | tr '\n' ' ')
+if [ -z "$imm" ] || [ "$imm" = "model/vvp.c " ]; then ok; else bad "immintrin.h included outside model/vvp.c: $imm"; fi
+if [ -z "$imm" ] || grep -B1 -E '^\s*#\s*include\s*<immintrin\.h>' model/vvp.c | head -n 1 | grep -qE '^#if VVP_SIMD$'; then ok
+else bad "model/vvp.c: immintrin.h not under #if VVP_SIMD"; fi
+# the nofp objects have no AVX2 pass (-DVVP_NO_SIMD): -mgeneral-regs-only
+# then covers every function of model/
+if ! nm build/nofp/obj/model/vvp.o | grep -q avx2; then ok; else bad "build/nofp: model/vvp.o has the AVX2 pass"; fi
 if [ -z "$incs" ]; then ok; else bad "model/ includes something else: $incs"; fi
 fp=""
 for f in model/*.c model/*.h; do   # comments stripped by the preprocessor

@@ -11,6 +11,8 @@
  * The kernel and bin options (which vvp_prev.h does not have): the row
  * passes (vvp_t.fast) against the per-pixel path of the same build (fast
  * cleared), bit for bit, on the same kinds of frames, every combination.
+ * The AVX2 row pass (vvp_t.simd, x86-64) against the plain C pass of the
+ * same build (simd cleared), bit for bit, every combination it serves.
  */
 #include <math.h>
 #include <stdio.h>
@@ -324,11 +326,93 @@ static void test_options(void)
     CHECK(fastframes > frames / 3, "options: only %d frames through the row passes", fastframes);
 }
 
+#if VVP_SIMD
+/* The AVX2 row pass (vvp_t.simd) against the plain C pass of the same
+ * build (simd cleared), bit for bit: every histogram slot (the discarded
+ * ones too), the m2 minimum and every output field, frame after frame, for
+ * every kernel and bin rule at k = 1, 2 (where it serves; k = 3 and widths
+ * below 18 where it does not), both borders, every frame kind, widths
+ * around the 16-column groups and the 8-lane stores (odd ones, the
+ * smallest it takes, 1000 and VVP_MAX_W). */
+static vvp_t vs, vn; /* simd as vvp_init set it; simd = 0 */
+static int same_simd(void)
+{
+    vvp_result_t a, b;
+    int j, i;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    if (vvp_frame(&vs, &img[0][0], FW, &a) != VVP_OK || vvp_frame(&vn, &img[0][0], FW, &b) != VVP_OK) return 0;
+    if (vs.m2min != vn.m2min) return 0;
+    for (j = 0; j < VVP_NB + 2; j++)
+        if (vs.hist[0][j] + vs.hist[1][j] != vn.hist[0][j] + vn.hist[1][j]) return 0;
+    for (i = 0; i < 3; i++)
+        if (a.bin[i] != b.bin[i] || a.weight[i] != b.weight[i]) return 0;
+    return a.theta == b.theta && a.theta_raw == b.theta_raw && a.flags == b.flags && a.frame == b.frame;
+}
+
+static void test_simd(void)
+{
+    static const int widths[] = {17, 18, 19, 20, 23, 24, 25, 31, 32, 33, 34, 35, 40, 47, 49, 63, 65, 100, 127, 255, 1000};
+    int kernel, bins, k, border, wi, f, frames = 0, good = 0, simd_frames = 0;
+    for (kernel = 0; kernel <= 1; kernel++) {
+        for (bins = 0; bins <= 1; bins++) {
+            for (k = 1; k <= 3; k++) {
+                for (border = 0; border <= 1; border++) {
+                    for (wi = 0; wi < (int)(sizeof widths / sizeof widths[0]) + 2; wi++) {
+                        vvp_config_t c;
+                        int nw = (int)(sizeof widths / sizeof widths[0]);
+                        /* decimated widths from the list, then a random one and the largest */
+                        int wd = wi < nw ? widths[wi] : wi == nw ? 3 + (int)(rnd() % 400) : FW / k;
+                        int w = wd * k + (int)(rnd() % (unsigned)k), h = 3 * k + (int)(rnd() % 60);
+                        if (w > FW) w = FW;
+                        vvp_config_default(&c, (uint16_t)w, (uint16_t)h);
+                        c.k = (uint8_t)k;
+                        c.border = (uint8_t)border;
+                        c.kernel = (uint8_t)kernel;
+                        c.bins = (uint8_t)bins;
+                        if (vvp_init(&vs, &c) != VVP_OK || vvp_init(&vn, &c) != VVP_OK) {
+                            CHECK(0, "simd: init %dx%d k=%d kernel %d bins %d", w, h, k, kernel, bins);
+                            continue;
+                        }
+                        vn.simd = 0;
+                        for (f = 0; f < F_KINDS + 2; f++) {
+                            int kind = f < F_KINDS ? f : (int)(rnd() % F_KINDS), ok;
+                            if (kind == F_SCENE && wi < nw) {
+                                kind = F_RANDOM; /* (rendering is slow: the last two widths) */
+                            }
+                            make_frame(kind, w, h);
+                            ok = same_simd();
+                            frames++;
+                            good += ok;
+                            simd_frames += vs.simd != 0;
+                            if (!ok && good + 5 > frames)
+                                printf("  simd differs: %s %dx%d k=%d border %d kernel %d bins %d\n", kind_name[kind],
+                                       w, h, k, border, kernel, bins);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    printf("test_vvp_fast: AVX2 pass: %d of %d frames identical to the plain C pass (%d through the AVX2 pass)\n",
+           good, frames, simd_frames);
+    CHECK(good == frames, "AVX2 pass differs from the plain C pass");
+    if (__builtin_cpu_supports("avx2")) {
+        CHECK(simd_frames > frames / 3, "AVX2 pass: only %d frames through it", simd_frames);
+    } else {
+        printf("test_vvp_fast: this CPU has no AVX2: the AVX2 pass was not run\n");
+    }
+}
+#endif
+
 int main(void)
 {
     test_bin();
     test_extremes();
     test_frames();
-    test_options(); /* last: the random frames above stay those they were */
+    test_options(); /* the random frames above stay those they were */
+#if VVP_SIMD
+    test_simd();
+#endif
     return th_done("test_vvp_fast");
 }
