@@ -994,8 +994,17 @@ VVP_AVX2_INLINE __m256i isqrt8(__m256i x)
     y = _mm256_sllv_epi32(y, sh);
     s = _mm256_add_epi32(s, sh);
     i = _mm256_sub_epi32(_mm256_srli_epi32(y, 24), _mm256_set1_epi32(64));
-    t0 = _mm256_i32gather_epi32((const int *)fx_sqrt_tab, i, 4);
-    t1 = _mm256_i32gather_epi32((const int *)fx_sqrt_tab + 1, i, 4);
+    /* the nodes i and i + 1 of each lane as one 64-bit gather element,
+     * four lanes a gather, then split into t0 (nodes i) and t1 (i + 1) */
+    {
+        const __m256i ev = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+        __m256i p0 = _mm256_i32gather_epi64((const long long *)fx_sqrt_tab, _mm256_castsi256_si128(i), 4);
+        __m256i p1 = _mm256_i32gather_epi64((const long long *)fx_sqrt_tab, _mm256_extracti128_si256(i, 1), 4);
+        p0 = _mm256_permutevar8x32_epi32(p0, ev);
+        p1 = _mm256_permutevar8x32_epi32(p1, ev);
+        t0 = _mm256_permute2x128_si256(p0, p1, 0x20);
+        t1 = _mm256_permute2x128_si256(p0, p1, 0x31);
+    }
     f = _mm256_and_si256(_mm256_srli_epi32(y, 8), _mm256_set1_epi32(0xFFFF));
     e = _mm256_add_epi32(_mm256_add_epi32(t0, _mm256_set1_epi32(69)),
                          _mm256_srli_epi32(_mm256_mullo_epi32(_mm256_sub_epi32(t1, t0), f), 16));
@@ -1084,6 +1093,7 @@ VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
     uint32_t *po = (uint32_t *)v->gr;
     const __m256i one = _mm256_set1_epi32(1), z = _mm256_setzero_si256();
     uint64_t *h0 = v->hist[0], *h1 = v->hist[1], *h2 = v->hx[0], *h3 = v->hx[1];
+    const uint8_t *qbin = B_QBIN(bins);
     int i;
     for (i = 0; i < cnt; i += 8) {
         const __m256i g = _mm256_loadu_si256((const __m256i *)(pg + i));
@@ -1092,44 +1102,48 @@ VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
         const __m256i gr = _mm256_srai_epi32(g, 16);
         const __m256i n = _mm256_madd_epi16(g, offs);
         const __m256i rc = _mm256_i32gather_epi32((const int *)v->recip, gx, 4);
-        __m256i q, t, j, cs, d, tol, e, far, slot;
+        __m256i q, t, cs, d, tol, e, far, u;
         int ex;
         /* q = floor(n R / 2^32), then + 1 where (q + 1) gx <= n */
         q = _mm256_blend_epi32(_mm256_srli_epi64(_mm256_mul_epu32(n, rc), 32),
                                _mm256_mul_epu32(_mm256_srli_epi64(n, 32), _mm256_srli_epi64(rc, 32)), 0xAA);
         t = _mm256_madd_epi16(_mm256_add_epi32(q, one), gx); /* (q + 1 < 2^15, gx < 2^15) */
         q = _mm256_sub_epi32(q, _mm256_cmpgt_epi32(_mm256_add_epi32(n, one), t));
-        j = _mm256_i32gather_epi32(v->cell_j, q, 4);
         cs = _mm256_i32gather_epi32(v->cell_cs, q, 4);
         d = _mm256_madd_epi16(g, cs);
         tol = _mm256_add_epi32(gx, _mm256_abs_epi32(gr));
         e = _mm256_add_epi32(d, tol);
         far = _mm256_or_si256(_mm256_cmpgt_epi32(z, e), _mm256_cmpgt_epi32(e, _mm256_add_epi32(tol, tol)));
-        slot = _mm256_sub_epi32(j, _mm256_cmpgt_epi32(d, tol)); /* j - 1 + ge + 1 */
-        _mm256_storeu_si256((__m256i *)(po + i), _mm256_or_si256(_mm256_slli_epi32(slot, 16), isqrt8(x)));
+        /* q << 17 | ge << 16 | M */
+        u = _mm256_or_si256(_mm256_slli_epi32(q, 17),
+                            _mm256_or_si256(_mm256_and_si256(_mm256_cmpgt_epi32(d, tol), _mm256_set1_epi32(0x10000)),
+                                            isqrt8(x)));
+        _mm256_storeu_si256((__m256i *)(po + i), u);
         ex = ~_mm256_movemask_ps(_mm256_castsi256_ps(far)) & 0xFF;
         if (__builtin_expect(ex != 0, 0)) { /* -tol <= d <= tol: the exact test */
-            int32_t jj[8];
-            _mm256_storeu_si256((__m256i *)jj, j);
             do {
                 int l = __builtin_ctz((unsigned)ex);
                 int32_t gxl = (int32_t)(pg[i + l] & 0xFFFFu), grl = (int32_t)pg[i + l] >> 16;
-                po[i + l] = ((uint32_t)(jj[l] + GE_EXACT(bins, gxl, grl, jj[l])) << 16) | (po[i + l] & 0xFFFFu);
+                uint32_t ul = po[i + l];
+                po[i + l] = (ul & ~0x10000u) | (uint32_t)GE_EXACT(bins, gxl, grl, qbin[ul >> 17]) << 16;
                 ex &= ex - 1;
             } while (ex);
         }
     }
+    /* slot j - 1 + ge + 1 of bin_in_cell(), j the cell's candidate */
+#define SLOT(u) (qbin[(u) >> 17] + ((u) >> 16 & 1u))
     for (i = 0; i + 3 < cnt; i += 4) {
         uint32_t u0 = po[i], u1 = po[i + 1], u2 = po[i + 2], u3 = po[i + 3];
-        h0[u0 >> 16] += HIST_ONE + (u0 & 0xFFFFu);
-        h1[u1 >> 16] += HIST_ONE + (u1 & 0xFFFFu);
-        h2[u2 >> 16] += HIST_ONE + (u2 & 0xFFFFu);
-        h3[u3 >> 16] += HIST_ONE + (u3 & 0xFFFFu);
+        h0[SLOT(u0)] += HIST_ONE + (u0 & 0xFFFFu);
+        h1[SLOT(u1)] += HIST_ONE + (u1 & 0xFFFFu);
+        h2[SLOT(u2)] += HIST_ONE + (u2 & 0xFFFFu);
+        h3[SLOT(u3)] += HIST_ONE + (u3 & 0xFFFFu);
     }
     for (; i < cnt; i++) {
         uint32_t u = po[i];
-        h0[u >> 16] += HIST_ONE + (u & 0xFFFFu);
+        h0[SLOT(u)] += HIST_ONE + (u & 0xFFFFu);
     }
+#undef SLOT
 }
 
 /* The interior columns 1..w-2 of a row, kernel and bin rule constants */
@@ -1195,7 +1209,6 @@ static void simd_init(vvp_t *v)
     for (q = 0; q < VVP_NCELL; q++) {
         const int bins = v->c.bins;
         int j = B_QBIN(bins)[q];
-        v->cell_j[q] = j;
         v->cell_cs[q] = (int32_t)((uint32_t)(uint16_t)B_COS14(bins)[j] |
                                   ((uint32_t)(uint16_t)-B_SIN14(bins)[j] << 16));
     }
