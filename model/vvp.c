@@ -1093,7 +1093,7 @@ VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
     uint32_t *po = (uint32_t *)v->gr;
     const __m256i one = _mm256_set1_epi32(1), z = _mm256_setzero_si256();
     uint64_t *h0 = v->hist[0], *h1 = v->hist[1], *h2 = v->hx[0], *h3 = v->hx[1];
-    const uint8_t *qbin = B_QBIN(bins);
+    const uint8_t *qbin = B_QBIN(bins), *qslot = &v->qslot[0][0];
     int i;
     for (i = 0; i < cnt; i += 8) {
         const __m256i g = _mm256_loadu_si256((const __m256i *)(pg + i));
@@ -1131,7 +1131,7 @@ VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
         }
     }
     /* slot j - 1 + ge + 1 of bin_in_cell(), j the cell's candidate */
-#define SLOT(u) (qbin[(u) >> 17] + ((u) >> 16 & 1u))
+#define SLOT(u) (qslot[(u) >> 16])
     for (i = 0; i + 3 < cnt; i += 4) {
         uint32_t u0 = po[i], u1 = po[i + 1], u2 = po[i + 2], u3 = po[i + 3];
         h0[SLOT(u0)] += HIST_ONE + (u0 & 0xFFFFu);
@@ -1209,6 +1209,8 @@ static void simd_init(vvp_t *v)
     for (q = 0; q < VVP_NCELL; q++) {
         const int bins = v->c.bins;
         int j = B_QBIN(bins)[q];
+        v->qslot[q][0] = (uint8_t)j;
+        v->qslot[q][1] = (uint8_t)(j + 1);
         v->cell_cs[q] = (int32_t)((uint32_t)(uint16_t)B_COS14(bins)[j] |
                                   ((uint32_t)(uint16_t)-B_SIN14(bins)[j] << 16));
     }

@@ -145,6 +145,7 @@ typedef struct {
      * 8-bit mask to the front; two more histograms, added into hist[0]
      * and hist[1] at vvp_frame_end */
     int32_t cell_cs[906];
+    uint8_t qslot[906][2];
     uint8_t perm[256][8];
     uint64_t hx[2][VVP_NB + 2];
 #endif
