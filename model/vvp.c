@@ -1020,40 +1020,33 @@ VVP_AVX2_INLINE __m256i isqrt8(__m256i x)
 }
 
 /* pass (A) for 8 (gx, gr) pairs p of the columns whose lanes `valid`
- * marks: the running m2 minimum and the inside lanes appended at *cnt */
-VVP_AVX2_INLINE void avx2_list(const vvp_t *v, __m256i p, __m256i valid, __m256i *mn, __m128i sl,
-                               __m256i offs, uint32_t *pg, uint32_t *px, int *cnt)
+ * marks: the inside lanes appended at *cnt; returns their m2 */
+VVP_AVX2_INLINE __m256i avx2_list(const vvp_t *v, __m256i p, __m256i valid, __m256i offs, __m256i offs2,
+                                  uint32_t *pg, int *cnt)
 {
-    const __m256i z = _mm256_setzero_si256();
-    __m256i m2 = _mm256_madd_epi16(p, p);
-    __m256i n = _mm256_madd_epi16(p, offs);
-    __m256i lim = _mm256_madd_epi16(p, _mm256_set1_epi32(VVP_NCELL)); /* 906 gx */
-    __m256i in = _mm256_andnot_si256(_mm256_cmpgt_epi32(z, n), _mm256_cmpgt_epi32(lim, n));
-    __m256i perm;
-    int mk;
-    /* (the lanes not valid are columns already listed: they may enter the
-     * minimum again) */
-    *mn = _mm256_min_epu32(*mn, m2);
-    in = _mm256_and_si256(in, valid);
-    mk = _mm256_movemask_ps(_mm256_castsi256_ps(in));
-    perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)v->perm[mk]));
+    /* 0 <= n < 906 gx: n >= 0 and n - 906 gx < 0, the sign bits that
+     * movemask takes */
+    const __m256i in = _mm256_andnot_si256(_mm256_madd_epi16(p, offs), _mm256_madd_epi16(p, offs2));
+    const int mk = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(in, valid)));
+    const __m256i perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)v->perm[mk]));
     _mm256_storeu_si256((__m256i *)(pg + *cnt), _mm256_permutevar8x32_epi32(p, perm));
-    _mm256_storeu_si256((__m256i *)(px + *cnt),
-                        _mm256_permutevar8x32_epi32(_mm256_sll_epi32(m2, sl), perm));
     *cnt += __builtin_popcount((unsigned)mk);
+    return _mm256_madd_epi16(p, p);
 }
 
 /* pass (A) for columns c0..c0+15 (c0 >= 1, c0 + 15 <= w - 2); the lanes of
- * columns below c (c0 <= c) are not listed again */
-VVP_AVX2_INLINE void avx2_cols(const vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b,
-                               int c0, int c, __m256i *mn, __m128i sl, __m256i offs, uint32_t *pg,
-                               uint32_t *px, int *cnt, int kernel)
+ * columns below c (c0 <= c) are not listed again; returns the minimum of
+ * their m2 (the lanes not listed again are columns already seen: they may
+ * enter the minimum again) */
+VVP_AVX2_INLINE __m256i avx2_cols(const vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b,
+                                  int c0, int c, __m256i offs, __m256i offs2, uint32_t *pg, int *cnt,
+                                  int kernel)
 {
 #define LD(r, o) _mm256_loadu_si256((const __m256i *)((r) + c0 + (o)))
     const __m256i a0 = LD(a, -1), a1 = LD(a, 0), a2 = LD(a, 1), m0 = LD(m, -1), m2 = LD(m, 1),
                   b0 = LD(b, -1), b1 = LD(b, 0), b2 = LD(b, 1);
 #undef LD
-    __m256i gx, gr, s, lo, hi, vlo, vhi;
+    __m256i gx, gr, lo, hi, vlo, vhi;
     if (kernel) { /* Scharr: 3 (a + b) + 10 m; 3 (l + r) + 10 c */
         const __m256i k3 = _mm256_set1_epi16(3), k10 = _mm256_set1_epi16(10);
         gx = _mm256_sub_epi16(
@@ -1068,10 +1061,10 @@ VVP_AVX2_INLINE void avx2_cols(const vvp_t *v, const uint16_t *a, const uint16_t
         gr = _mm256_sub_epi16(_mm256_add_epi16(_mm256_add_epi16(b0, b2), _mm256_add_epi16(b1, b1)),
                               _mm256_add_epi16(_mm256_add_epi16(a0, a2), _mm256_add_epi16(a1, a1)));
     }
-    /* fold: gx >= 0 (both negated where gx < 0) */
-    s = _mm256_srai_epi16(gx, 15);
-    gx = _mm256_sub_epi16(_mm256_xor_si256(gx, s), s);
-    gr = _mm256_sub_epi16(_mm256_xor_si256(gr, s), s);
+    /* fold: gx >= 0, both negated where gx < 0 (gr's sign from gx | 1,
+     * so gx = 0 keeps gr) */
+    gr = _mm256_sign_epi16(gr, _mm256_or_si256(gx, _mm256_set1_epi16(1)));
+    gx = _mm256_abs_epi16(gx);
     /* (gx, gr) pairs of columns c0 + 0..3, 8..11 and c0 + 4..7, 12..15 */
     lo = _mm256_unpacklo_epi16(gx, gr);
     hi = _mm256_unpackhi_epi16(gx, gr);
@@ -1082,14 +1075,15 @@ VVP_AVX2_INLINE void avx2_cols(const vvp_t *v, const uint16_t *a, const uint16_t
         vlo = _mm256_cmpgt_epi32(_mm256_setr_epi32(0, 1, 2, 3, 8, 9, 10, 11), d);
         vhi = _mm256_cmpgt_epi32(_mm256_setr_epi32(4, 5, 6, 7, 12, 13, 14, 15), d);
     }
-    avx2_list(v, lo, vlo, mn, sl, offs, pg, px, cnt);
-    avx2_list(v, hi, vhi, mn, sl, offs, pg, px, cnt);
+    lo = avx2_list(v, lo, vlo, offs, offs2, pg, cnt);
+    hi = avx2_list(v, hi, vhi, offs, offs2, pg, cnt);
+    return _mm256_min_epu32(lo, hi);
 }
 
 /* passes (B) and (C) */
-VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
+VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, __m128i sl, int bins)
 {
-    const uint32_t *pg = (const uint32_t *)v->gx, *px = v->m2;
+    const uint32_t *pg = (const uint32_t *)v->gx;
     uint32_t *po = (uint32_t *)v->gr;
     const __m256i one = _mm256_set1_epi32(1), z = _mm256_setzero_si256();
     uint64_t *h0 = v->hist[0], *h1 = v->hist[1], *h2 = v->hx[0], *h3 = v->hx[1];
@@ -1097,7 +1091,7 @@ VVP_AVX2_INLINE void avx2_bin(vvp_t *v, int cnt, __m256i offs, int bins)
     int i;
     for (i = 0; i < cnt; i += 8) {
         const __m256i g = _mm256_loadu_si256((const __m256i *)(pg + i));
-        const __m256i x = _mm256_loadu_si256((const __m256i *)(px + i));
+        const __m256i x = _mm256_sll_epi32(_mm256_madd_epi16(g, g), sl); /* m2 2^s */
         const __m256i gx = _mm256_and_si256(g, _mm256_set1_epi32(0xFFFF));
         const __m256i gr = _mm256_srai_epi32(g, 16);
         const __m256i n = _mm256_madd_epi16(g, offs);
@@ -1152,22 +1146,22 @@ VVP_AVX2_INLINE void grad_avx2_t(vvp_t *v, const uint16_t *a, const uint16_t *m,
 {
     const int w = v->wd;
     const __m128i sl = _mm_cvtsi32_si128(v->m_sl); /* (m_sr = 0 at use_recip) */
-    /* (o, 256) pairs: n = o gx + 256 gr */
+    /* (o, 256) pairs: n = o gx + 256 gr; (o - 906, 256): n - 906 gx */
     const __m256i offs = _mm256_set1_epi32((int)(256u << 16 | (uint32_t)B_QOFF(bins)));
-    uint32_t *pg = (uint32_t *)v->gx, *px = v->m2;
+    const __m256i offs2 = _mm256_set1_epi32((int)(256u << 16 | (uint16_t)(B_QOFF(bins) - VVP_NCELL)));
+    uint32_t *pg = (uint32_t *)v->gx;
     __m256i mn = _mm256_set1_epi32(-1);
     uint32_t mm[8], mnr;
     int c, cnt = 0, l;
     for (c = 1; c + 15 <= w - 2; c += 16) {
-        avx2_cols(v, a, m, b, c, c, &mn, sl, offs, pg, px, &cnt, kernel);
+        mn = _mm256_min_epu32(mn, avx2_cols(v, a, m, b, c, c, offs, offs2, pg, &cnt, kernel));
     }
     if (c <= w - 2) { /* the last columns: 16 ending at w - 2 (w >= 18) */
-        avx2_cols(v, a, m, b, w - 17, c, &mn, sl, offs, pg, px, &cnt, kernel);
+        mn = _mm256_min_epu32(mn, avx2_cols(v, a, m, b, w - 17, c, offs, offs2, pg, &cnt, kernel));
     }
-    /* 8 dummy entries, (gx, gr) = (1, 0), x = 1, after the list: pass (B)
-     * reads whole groups of 8, all inside the cells */
+    /* 8 dummy entries, (gx, gr) = (1, 0), after the list: pass (B) reads
+     * whole groups of 8, all inside the cells */
     _mm256_storeu_si256((__m256i *)(pg + cnt), _mm256_set1_epi32(1));
-    _mm256_storeu_si256((__m256i *)(px + cnt), _mm256_set1_epi32(1));
     _mm256_storeu_si256((__m256i *)mm, mn);
     mnr = mm[0];
     for (l = 1; l < 8; l++) {
@@ -1176,7 +1170,7 @@ VVP_AVX2_INLINE void grad_avx2_t(vvp_t *v, const uint16_t *a, const uint16_t *m,
     if (mnr < v->m2min) {
         v->m2min = mnr;
     }
-    avx2_bin(v, cnt, offs, bins);
+    avx2_bin(v, cnt, offs, sl, bins);
 }
 
 VVP_AVX2_FN void grad_avx2_sobel_round(vvp_t *v, const uint16_t *a, const uint16_t *m, const uint16_t *b)

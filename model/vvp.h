@@ -134,7 +134,7 @@ typedef struct {
     /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
      * gx^2 + gr^2, between the passes of vvp.c's grad_interior32 */
     int32_t gx[VVP_MAX_W + VVP_SIMD_PAD], gr[VVP_MAX_W + VVP_SIMD_PAD];
-    uint32_t m2[VVP_MAX_W + VVP_SIMD_PAD];
+    uint32_t m2[VVP_MAX_W];
     uint16_t idx[VVP_MAX_W];     /* columns of that row inside bins 30..150 */
     uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
 #if VVP_SIMD
