@@ -497,7 +497,7 @@ int vvp_frame_begin(vvp_t *v)
         v->hist[1][j] = 0;
     }
 #if VVP_SIMD
-    for (j = 0; v->simd && j < VVP_NB + 2; j++) {
+    for (j = 0; (v->simd & VVP_SIMD_ROW) && j < VVP_NB + 2; j++) {
         v->hx[0][j] = 0;
         v->hx[1][j] = 0;
     }
@@ -1190,14 +1190,57 @@ VVP_AVX2_FN void grad_avx2_scharr_floor(vvp_t *v, const uint16_t *a, const uint1
     grad_avx2_t(v, a, m, b, VVP_KERNEL_SCHARR, VVP_BINS_FLOOR);
 }
 
+/* decimate_row() with AVX2 for k = 1, 2, 4, 8 (vvp_t.simd & VVP_SIMD_DEC):
+ * 16 output columns at a time (the byte sums by maddubs with ones, madd
+ * with ones, or sad against zero, all exact), the last w % 16 as the C
+ * loop; reads bytes below w k only */
+VVP_AVX2_FN void decimate_avx2(uint16_t *dst, const uint16_t *acc, const uint8_t *row, int w, int k)
+{
+    const __m256i one8 = _mm256_set1_epi8(1), one16 = _mm256_set1_epi16(1), z = _mm256_setzero_si256();
+    int c, i;
+#define LDB(o) _mm256_loadu_si256((const __m256i *)(p + (o)))
+    for (c = 0; c + 16 <= w; c += 16) {
+        const uint8_t *p = row + c * k;
+        __m256i s;
+        if (k == 1) {
+            s = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)p));
+        } else if (k == 2) { /* byte pairs */
+            s = _mm256_maddubs_epi16(LDB(0), one8);
+        } else if (k == 4) { /* pairs of pairs in 32-bit lanes, packed (in-lane) and reordered */
+            s = _mm256_packus_epi32(_mm256_madd_epi16(_mm256_maddubs_epi16(LDB(0), one8), one16),
+                                    _mm256_madd_epi16(_mm256_maddubs_epi16(LDB(32), one8), one16));
+            s = _mm256_permute4x64_epi64(s, 0xD8);
+        } else { /* k == 8: sums of 8 bytes in 64-bit lanes, packed twice and reordered */
+            s = _mm256_packus_epi32(_mm256_packus_epi32(_mm256_sad_epu8(LDB(0), z), _mm256_sad_epu8(LDB(32), z)),
+                                    _mm256_packus_epi32(_mm256_sad_epu8(LDB(64), z), _mm256_sad_epu8(LDB(96), z)));
+            s = _mm256_permutevar8x32_epi32(s, _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+        }
+        if (acc) {
+            s = _mm256_add_epi16(s, _mm256_loadu_si256((const __m256i *)(acc + c)));
+        }
+        _mm256_storeu_si256((__m256i *)(dst + c), s);
+    }
+#undef LDB
+    for (; c < w; c++) {
+        const uint8_t *p = row + c * k;
+        uint16_t s = acc ? acc[c] : 0;
+        for (i = 0; i < k; i++) {
+            s = (uint16_t)(s + p[i]);
+        }
+        dst[c] = s;
+    }
+}
+
 /* vvp_init's part: whether the AVX2 pass serves v's configuration on this
  * CPU, and its tables for the bin rule */
 static void simd_init(vvp_t *v)
 {
     int q, mk, l, n;
-    v->simd = v->use_recip && v->wd >= 18 && __builtin_cpu_supports("avx2") &&
-              __builtin_cpu_supports("popcnt");
-    if (!v->simd) {
+    const int avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+    const int k = v->c.k;
+    v->simd = (uint8_t)((avx2 && v->use_recip && v->wd >= 18 ? VVP_SIMD_ROW : 0) |
+                        (avx2 && (k == 1 || k == 2 || k == 4 || k == 8) ? VVP_SIMD_DEC : 0));
+    if (!(v->simd & VVP_SIMD_ROW)) {
         return;
     }
     for (q = 0; q < VVP_NCELL; q++) {
@@ -1250,7 +1293,7 @@ VVP_INLINE void grad_interior32_t(vvp_t *v, const uint16_t *a, const uint16_t *m
     uint32_t mn = UINT32_MAX;
     int c;
 #if VVP_SIMD
-    if (v->simd) {
+    if (v->simd & VVP_SIMD_ROW) {
         grad_avx2(v, a, m, b, kernel, bins);
         return;
     }
@@ -1471,6 +1514,11 @@ int vvp_row(vvp_t *v, const uint8_t *row)
         const int first = v->in_rows % k == 0, last = v->in_rows % k == k - 1;
         /* a block row builds up in acc and its last input row lands in
          * the ring (k = 1: straight there) */
+#if VVP_SIMD
+        if (v->simd & VVP_SIMD_DEC) {
+            decimate_avx2(last ? RING(v, v->d_rows) : v->acc, first ? 0 : v->acc, row, w, k);
+        } else
+#endif
         decimate_row(last ? RING(v, v->d_rows) : v->acc, first ? 0 : v->acc, row, w, k);
         if (last) { /* block row complete */
             v->d_rows++;
@@ -1574,7 +1622,7 @@ int vvp_frame_end(vvp_t *v, vvp_result_t *out)
         grad_row(v, RING(v, r - 1), RING(v, r), RING(v, r - 1));
     }
 #if VVP_SIMD
-    for (i = 0; v->simd && i < VVP_NB + 2; i++) { /* the AVX2 pass's two more */
+    for (i = 0; (v->simd & VVP_SIMD_ROW) && i < VVP_NB + 2; i++) { /* the AVX2 pass's two more */
         v->hist[0][i] += v->hx[0][i];
         v->hist[1][i] += v->hx[1][i];
     }

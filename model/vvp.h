@@ -52,6 +52,8 @@
 #if !VVP_DSP && defined(__x86_64__) && defined(__GNUC__) && !defined(VVP_NO_SIMD)
 #define VVP_SIMD 1
 #define VVP_SIMD_PAD 8 /* row buffers' slack for 8-lane stores */
+#define VVP_SIMD_ROW 1 /* vvp_t.simd: the row pass (at use_recip) */
+#define VVP_SIMD_DEC 2 /* vvp_t.simd: the decimation (k = 1, 2, 4, 8) */
 #else
 #define VVP_SIMD 0
 #define VVP_SIMD_PAD 0
@@ -164,9 +166,10 @@ typedef struct {
     uint8_t wide;                /* 1: |gx|, |gr| may reach 2^16 (Scharr,
                                     k >= 5): bin tests in 64 bits only */
 #if VVP_SIMD
-    uint8_t simd;                /* 1: the AVX2 row pass (the CPU has AVX2
-                                    and use_recip; vvp_init sets it; tests
-                                    clear it to compare with the plain C) */
+    uint8_t simd;                /* VVP_SIMD_* flags: the AVX2 forms in use
+                                    (the CPU has AVX2; vvp_init sets them;
+                                    tests clear them to compare with the
+                                    plain C) */
 #endif
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */

@@ -11,8 +11,8 @@
  * The kernel and bin options (which vvp_prev.h does not have): the row
  * passes (vvp_t.fast) against the per-pixel path of the same build (fast
  * cleared), bit for bit, on the same kinds of frames, every combination.
- * The AVX2 row pass (vvp_t.simd, x86-64) against the plain C pass of the
- * same build (simd cleared), bit for bit, every combination it serves.
+ * The AVX2 forms (vvp_t.simd, x86-64: the row pass, the decimation)
+ * against the plain C of the same build (simd cleared), bit for bit.
  */
 #include <math.h>
 #include <stdio.h>
@@ -327,13 +327,15 @@ static void test_options(void)
 }
 
 #if VVP_SIMD
-/* The AVX2 row pass (vvp_t.simd) against the plain C pass of the same
- * build (simd cleared), bit for bit: every histogram slot (the discarded
- * ones too), the m2 minimum and every output field, frame after frame, for
- * every kernel and bin rule at k = 1, 2 (where it serves; k = 3 and widths
- * below 18 where it does not), both borders, every frame kind, widths
+/* The AVX2 forms (vvp_t.simd: the row pass, the decimation) against the
+ * plain C of the same build (simd cleared), bit for bit: every histogram
+ * slot (the discarded ones too), the m2 minimum and every output field,
+ * frame after frame, for every kernel and bin rule at k = 1, 2 (the row
+ * pass serves them; k = 3 and widths below 18 where it does not), 4 and 8
+ * (the decimation alone), both borders, every frame kind, decimated widths
  * around the 16-column groups and the 8-lane stores (odd ones, the
- * smallest it takes, 1000 and VVP_MAX_W). */
+ * smallest the row pass takes, a random one, the largest of the frame),
+ * input widths with 0..k-1 columns past the last block. */
 static vvp_t vs, vn; /* simd as vvp_init set it; simd = 0 */
 static int same_simd(void)
 {
@@ -353,10 +355,10 @@ static int same_simd(void)
 static void test_simd(void)
 {
     static const int widths[] = {17, 18, 19, 20, 23, 24, 25, 31, 32, 33, 34, 35, 40, 47, 49, 63, 65, 100, 127, 255, 1000};
-    int kernel, bins, k, border, wi, f, frames = 0, good = 0, simd_frames = 0;
+    int kernel, bins, k, border, wi, f, frames = 0, good = 0, simd_frames = 0, dec_frames = 0;
     for (kernel = 0; kernel <= 1; kernel++) {
         for (bins = 0; bins <= 1; bins++) {
-            for (k = 1; k <= 3; k++) {
+            for (k = 1; k <= 8; k += k < 4 ? 1 : 4) { /* 1, 2, 3, 4, 8 */
                 for (border = 0; border <= 1; border++) {
                     for (wi = 0; wi < (int)(sizeof widths / sizeof widths[0]) + 2; wi++) {
                         vvp_config_t c;
@@ -384,7 +386,8 @@ static void test_simd(void)
                             ok = same_simd();
                             frames++;
                             good += ok;
-                            simd_frames += vs.simd != 0;
+                            simd_frames += (vs.simd & VVP_SIMD_ROW) != 0;
+                            dec_frames += (vs.simd & VVP_SIMD_DEC) != 0;
                             if (!ok && good + 5 > frames)
                                 printf("  simd differs: %s %dx%d k=%d border %d kernel %d bins %d\n", kind_name[kind],
                                        w, h, k, border, kernel, bins);
@@ -394,11 +397,12 @@ static void test_simd(void)
             }
         }
     }
-    printf("test_vvp_fast: AVX2 pass: %d of %d frames identical to the plain C pass (%d through the AVX2 pass)\n",
-           good, frames, simd_frames);
+    printf("test_vvp_fast: AVX2: %d of %d frames identical to the plain C (%d through the AVX2 row pass, %d "
+           "the AVX2 decimation)\n", good, frames, simd_frames, dec_frames);
     CHECK(good == frames, "AVX2 pass differs from the plain C pass");
     if (__builtin_cpu_supports("avx2")) {
-        CHECK(simd_frames > frames / 3, "AVX2 pass: only %d frames through it", simd_frames);
+        CHECK(simd_frames > frames / 4, "AVX2 row pass: only %d frames through it", simd_frames);
+        CHECK(dec_frames > frames / 2, "AVX2 decimation: only %d frames through it", dec_frames);
     } else {
         printf("test_vvp_fast: this CPU has no AVX2: the AVX2 pass was not run\n");
     }
