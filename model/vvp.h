@@ -219,15 +219,26 @@ int vvp_bin_rule(int32_t gx, int32_t gr, uint8_t bins);
  * arrays are sized for VVP_MAX_W): per decimated column 8 bytes of block
  * sums and the gradients of a row, 4 bytes on the Cortex-M4 path, 14 on the
  * plain path; the plain path's reciprocals for k <= VVP_RECIP_K (Sobel)
- * or k = 1 (Scharr, whose |gx| is 4 times Sobel's). */
+ * or k = 1 (Scharr, whose |gx| is 4 times Sobel's); with VVP_SIMD, where
+ * the AVX2 row pass may serve (the reciprocals', at least 18 decimated
+ * columns), its tables and two more histograms, 9,452 bytes, and the 8
+ * entries of slack after each of the two row buffers it writes (counted
+ * whether or not the CPU has AVX2: vvp_init decides that at run time). */
 static inline uint32_t vvp_row_memory(const vvp_config_t *c)
 {
 #if VVP_DSP
     return 12u * (uint32_t)(c->width / c->k);
 #else
     uint32_t gmax = (c->kernel == VVP_KERNEL_SCHARR ? 4080u : 1020u) * c->k * c->k;
+    uint32_t simd = 0;
+#if VVP_SIMD
+    if (gmax <= VVP_RECIP_MAX && c->width / c->k >= 18) {
+        simd = (uint32_t)(sizeof(((vvp_t *)0)->cell_cs) + sizeof(((vvp_t *)0)->qslot) +
+                          sizeof(((vvp_t *)0)->perm) + sizeof(((vvp_t *)0)->hx) + 2 * 4 * VVP_SIMD_PAD);
+    }
+#endif
     return 22u * (uint32_t)(c->width / c->k) +
-           (gmax <= VVP_RECIP_MAX ? 4u * (VVP_RECIP_MAX + 1) : 0u);
+           (gmax <= VVP_RECIP_MAX ? 4u * (VVP_RECIP_MAX + 1) : 0u) + simd;
 #endif
 }
 
