@@ -950,29 +950,36 @@ VVP_NOINLINE void grad_interior_dsp_opt(vvp_t *v, const uint16_t *a, const uint1
 }
 #else
 #if VVP_SIMD
-/* The AVX2 form of grad_interior32_t() (vvp_t.simd: use_recip, the CPU
- * has AVX2, wd >= 18), the same bits by the same arithmetic, 8 or 16
- * lanes at a time; compiled for AVX2 alone (the target attribute), the
- * rest of the file stays baseline x86-64. At use_recip (gmax <= 4080)
- * the block sums, the kernel's sums and gx, gr fit int16 lanes, and
- * _mm256_madd_epi16 on (gx, gr) pairs gives gx^2 + gr^2, n = o gx + 256 gr,
- * 906 gx and the Q.14 boundary test gx cos14 - gr sin14 in 32 bits, as the
- * scalar code computes them. Three passes over a row:
+/* The AVX2 form of grad_interior32_t() (vvp_t.simd & VVP_SIMD_ROW:
+ * use_recip, the CPU has AVX2, wd >= 18), the same bits by the same
+ * arithmetic, 8 or 16 lanes at a time; compiled for AVX2 alone (the target
+ * attribute), the rest of the file stays baseline x86-64. At use_recip
+ * (gmax <= 4080) the block sums, the kernel's sums and gx, gr fit int16
+ * lanes, and _mm256_madd_epi16 on (gx, gr) pairs gives gx^2 + gr^2,
+ * n = o gx + 256 gr, n - 906 gx and the Q.14 boundary test
+ * gx cos14 - gr sin14 in 32 bits, as the scalar code computes them. Three
+ * passes over a row:
  * (A) 16 columns at a time: gradients, folding, m2 and its minimum, the
- *     inside test 0 <= n < 906 gx; the inside lanes packed to the front
- *     (a permutation per 8-bit mask, vvp_t.perm) and stored as (gx, gr)
- *     pairs (v->gx) and square-root arguments (v->m2), 8 dummy entries
+ *     inside test 0 <= n < 906 gx (the sign bits of n and n - 906 gx); the
+ *     inside lanes packed to the front (a permutation per 8-bit mask,
+ *     vvp_t.perm) and stored as (gx, gr) pairs (v->gx), 8 dummy entries
  *     after them;
- * (B) 8 listed pixels at a time: the cell q = floor(n R / 2^32) (R =
- *     v->recip[gx], gathered; 32 x 32 -> 64 products) and its
- *     multiply-compare correction as add_inside_recip(); the cell's
- *     candidate j and its boundary (vvp_t.cell_j, cell_cs, gathered);
- *     ge()'s Q.14 test with tolerance gx + |gr| (lanes inside it: the exact
- *     Q.44 test in scalar, rare); fx_isqrt32() lane by lane (isqrt8);
- *     slot j + ge and M stored as one word (v->gr);
- * (C) the histogram adds, scalar, four histograms in turn (hist[0..1],
- *     hx[0..1]). The order of the adds differs from the plain path's;
- *     their sums do not. tests/test_vvp_fast.c compares both paths. */
+ * (B) 8 listed pixels at a time: m2 again (one madd) and its square-root
+ *     argument; the cell q = floor(n R / 2^32) (R = v->recip[gx],
+ *     gathered; 32 x 32 -> 64 products) and its multiply-compare
+ *     correction as add_inside_recip(); the boundary of the cell's
+ *     candidate j (vvp_t.cell_cs, gathered); ge()'s Q.14 test with
+ *     tolerance gx + |gr| (lanes inside it: the exact Q.44 test in scalar,
+ *     rare); fx_isqrt32() lane by lane (isqrt8); q << 17 | ge << 16 | M
+ *     stored as one word (v->gr);
+ * (C) the histogram adds, scalar: the slot j + ge from a byte per cell and
+ *     answer (vvp_t.qslot), four histograms in turn (hist[0..1], hx[0..1]).
+ *     The order of the adds differs from the plain path's; their sums do
+ *     not. tests/test_vvp_fast.c compares both paths.
+ * (Measured and not kept, docs/performance.md: the candidate bin gathered
+ * in (B); the histogram adds inside the loop of (B); two groups an
+ * iteration; the reciprocal gathered a group ahead or loaded in scalar;
+ * 32-bit products for q; the square root in a loop of its own.) */
 #define VVP_AVX2_FN static __attribute__((__noinline__, __target__("avx2,popcnt")))
 #define VVP_AVX2_INLINE static inline __attribute__((__always_inline__, __target__("avx2,popcnt")))
 

@@ -141,9 +141,10 @@ typedef struct {
     uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
 #if VVP_SIMD
     /* the AVX2 row pass (vvp.c grad_avx2_t), filled by vvp_init where
-     * it serves (vvp_t.simd): per cotangent cell of the bin rule its
-     * candidate bin and that bin's Q.14 boundary as an int16 pair
-     * (cos14, -sin14); the lane permutations that pack the lanes of an
+     * it serves (vvp_t.simd & VVP_SIMD_ROW), 9,452 bytes: per cotangent
+     * cell of the bin rule the Q.14 boundary of its candidate bin as an
+     * int16 pair (cos14, -sin14), and the histogram slot for either
+     * answer of its test; the lane permutations that pack the lanes of an
      * 8-bit mask to the front; two more histograms, added into hist[0]
      * and hist[1] at vvp_frame_end */
     int32_t cell_cs[906];
