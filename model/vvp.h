@@ -45,6 +45,20 @@
 #define VVP_DSP 0
 #endif
 
+/* 1: the plain path on x86-64 (GCC or clang) also has an AVX2 form of
+ * its row passes, chosen at run time (vvp_t.simd) when the CPU has AVX2;
+ * -DVVP_NO_SIMD leaves it out (the nofp flavour, -mgeneral-regs-only).
+ * The struct below depends on it: one setting per program. */
+#if !VVP_DSP && defined(__x86_64__) && defined(__GNUC__) && !defined(VVP_NO_SIMD)
+#define VVP_SIMD 1
+#define VVP_SIMD_PAD 8 /* row buffers' slack for 8-lane stores */
+#define VVP_SIMD_ROW 1 /* vvp_t.simd: the row pass (at use_recip) */
+#define VVP_SIMD_DEC 2 /* vvp_t.simd: the decimation (k = 1, 2, 4, 8) */
+#else
+#define VVP_SIMD 0
+#define VVP_SIMD_PAD 0
+#endif
+
 /* Up to k = VVP_RECIP_K (Sobel; Scharr at k = 1), |gx| <= VVP_RECIP_MAX
  * and vvp.c bins with a table of reciprocals instead of a division. */
 #define VVP_RECIP_K 2
@@ -121,10 +135,23 @@ typedef struct {
 #else
     /* one row of folded Sobel gradients (gx >= 0, block-sum units) and
      * gx^2 + gr^2, between the passes of vvp.c's grad_interior32 */
-    int32_t gx[VVP_MAX_W], gr[VVP_MAX_W];
+    int32_t gx[VVP_MAX_W + VVP_SIMD_PAD], gr[VVP_MAX_W + VVP_SIMD_PAD];
     uint32_t m2[VVP_MAX_W];
     uint16_t idx[VVP_MAX_W];     /* columns of that row inside bins 30..150 */
     uint32_t recip[VVP_RECIP_MAX + 1]; /* floor((2^32 - 1) / g), k <= VVP_RECIP_K */
+#if VVP_SIMD
+    /* the AVX2 row pass (vvp.c grad_avx2_t), filled by vvp_init where
+     * it serves (vvp_t.simd & VVP_SIMD_ROW), 9,452 bytes: per cotangent
+     * cell of the bin rule the Q.14 boundary of its candidate bin as an
+     * int16 pair (cos14, -sin14), and the histogram slot for either
+     * answer of its test; the lane permutations that pack the lanes of an
+     * 8-bit mask to the front; two more histograms, added into hist[0]
+     * and hist[1] at vvp_frame_end */
+    int32_t cell_cs[906];
+    uint8_t qslot[906][2];
+    uint8_t perm[256][8];
+    uint64_t hx[2][VVP_NB + 2];
+#endif
 #endif
     vvp_config_t c;
     uint16_t wd, hd;             /* decimated size: floor(W/k), floor(H/k) */
@@ -139,6 +166,12 @@ typedef struct {
                                     for this kernel and k (recip[] filled) */
     uint8_t wide;                /* 1: |gx|, |gr| may reach 2^16 (Scharr,
                                     k >= 5): bin tests in 64 bits only */
+#if VVP_SIMD
+    uint8_t simd;                /* VVP_SIMD_* flags: the AVX2 forms in use
+                                    (the CPU has AVX2; vvp_init sets them;
+                                    tests clear them to compare with the
+                                    plain C) */
+#endif
     uint16_t in_rows;            /* input rows received in this frame */
     uint16_t d_rows;             /* decimated rows completed */
     uint8_t in_frame;
@@ -243,15 +276,26 @@ static inline uint32_t vvp_isqrt_near(uint32_t e, uint32_t x)
  * arrays are sized for VVP_MAX_W): per decimated column 8 bytes of block
  * sums and the gradients of a row, 4 bytes on the Cortex-M4 path, 14 on the
  * plain path; the plain path's reciprocals for k <= VVP_RECIP_K (Sobel)
- * or k = 1 (Scharr, whose |gx| is 4 times Sobel's). */
+ * or k = 1 (Scharr, whose |gx| is 4 times Sobel's); with VVP_SIMD, where
+ * the AVX2 row pass may serve (the reciprocals', at least 18 decimated
+ * columns), its tables and two more histograms, 9,452 bytes, and the 8
+ * entries of slack after each of the two row buffers it writes (counted
+ * whether or not the CPU has AVX2: vvp_init decides that at run time). */
 static inline uint32_t vvp_row_memory(const vvp_config_t *c)
 {
 #if VVP_DSP
     return 12u * (uint32_t)(c->width / c->k);
 #else
     uint32_t gmax = (c->kernel == VVP_KERNEL_SCHARR ? 4080u : 1020u) * c->k * c->k;
+    uint32_t simd = 0;
+#if VVP_SIMD
+    if (gmax <= VVP_RECIP_MAX && c->width / c->k >= 18) {
+        simd = (uint32_t)(sizeof(((vvp_t *)0)->cell_cs) + sizeof(((vvp_t *)0)->qslot) +
+                          sizeof(((vvp_t *)0)->perm) + sizeof(((vvp_t *)0)->hx) + 2 * 4 * VVP_SIMD_PAD);
+    }
+#endif
     return 22u * (uint32_t)(c->width / c->k) +
-           (gmax <= VVP_RECIP_MAX ? 4u * (VVP_RECIP_MAX + 1) : 0u);
+           (gmax <= VVP_RECIP_MAX ? 4u * (VVP_RECIP_MAX + 1) : 0u) + simd;
 #endif
 }
 
