@@ -1,11 +1,15 @@
 /* YUV4MPEG2 reader; see y4m.h for the format and the messages. */
+#define _GNU_SOURCE /* F_SETPIPE_SZ (Linux) */
 #include "y4m.h"
 #include "errmsg.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define Y4M_MAGIC "YUV4MPEG2"
 #define Y4M_SKIP_CHUNK 4096
@@ -299,6 +303,26 @@ int y4m_open(y4m_t *r, const char *path, const y4m_opts_t *o, char *err,
                             strerror(errno));
         }
         r->own_fp = 1;
+        /* A frame is read row by row (y4m_read_row): a 1 MiB stdio buffer
+         * makes that one read(2) per MiB instead of one per 4 KiB (100 a
+         * 1000 x 400 frame). Before any read, as setvbuf needs; without the
+         * memory the default buffer stays. (glibc ignores the size when
+         * the buffer is NULL, hence our own.) */
+        r->iobuf = malloc(Y4M_IOBUF);
+        if (r->iobuf != NULL) {
+            (void)setvbuf(r->fp, r->iobuf, _IOFBF, Y4M_IOBUF);
+        }
+#ifdef F_SETPIPE_SZ
+        {
+            /* a FIFO's own buffer to 1 MiB too (a hint; refused above
+             * the system's limit), so that writer and reader wake each
+             * other a few times a frame instead of every 64 KiB */
+            struct stat st;
+            if (fstat(fileno(r->fp), &st) == 0 && S_ISFIFO(st.st_mode)) {
+                (void)fcntl(fileno(r->fp), F_SETPIPE_SZ, (int)Y4M_IOBUF);
+            }
+        }
+#endif
     }
     if (read_header(r, o, err, errlen) != 0) {
         y4m_close(r);
@@ -494,6 +518,8 @@ void y4m_close(y4m_t *r)
     if (r->fp != NULL && r->own_fp) {
         fclose(r->fp);
     }
+    free(r->iobuf); /* (after fclose: the stream used it) */
+    r->iobuf = NULL;
     r->fp = NULL;
     r->own_fp = 0;
 }

@@ -80,6 +80,9 @@ typedef struct {
     int max_h;
 } y4m_opts_t;
 
+/* The stdio buffer of a file the reader opens (y4m.c y4m_open). */
+#define Y4M_IOBUF ((size_t)1 << 20)
+
 /* Reader state, owned by the caller. The fields in the first group are
  * filled by y4m_open() and may be read by the caller; do not write any. */
 typedef struct y4m {
@@ -101,6 +104,7 @@ typedef struct y4m {
     /* private */
     FILE *fp;             /* NULL when closed */
     int own_fp;           /* 1: fp came from fopen and is closed by us */
+    char *iobuf;          /* fp's stdio buffer (Y4M_IOBUF bytes, ours) or NULL */
     int state;            /* 0 between frames, 1 in a frame, 2 end, 3 failed */
     int row;              /* next luma row of the current frame */
     int chroma_done;      /* 1 once the current frame's chroma is skipped */
