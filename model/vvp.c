@@ -1423,8 +1423,7 @@ static void simd_init(vvp_t *v)
         int j = B_QBIN(bins)[q];
         v->qslot[q][0] = (uint8_t)j;
         v->qslot[q][1] = (uint8_t)(j + 1);
-        v->cell_cs[q] = (int32_t)((uint32_t)(uint16_t)B_COS14(bins)[j] |
-                                  ((uint32_t)(uint16_t)-B_SIN14(bins)[j] << 16));
+        v->cell_cs[q] = (int32_t)(uint32_t)vvp_rule_tab[bins].w14[j]; /* (cos14, -sin14) */
     }
     for (mk = 0; mk < 256; mk++) {
         for (l = n = 0; l < 8; l++) {
