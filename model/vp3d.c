@@ -1,9 +1,11 @@
 /*
  * vp3d: see vp3d.h and docs/vvp.md, section "vp3d".
  *
- * Q formats: a, b, s, t, normalised image coordinates in Q.14 (int32);
- * votes int16 counts; least-squares sums int64 (Q.14 sums and Q.28 sums
- * of products); angles Q9.22 deg; unit vectors and confidences Q2.30.
+ * Q formats: a, b, s, t, normalised image coordinates in Q.14 (int32; s
+ * stored times VP3D_W_ONE with the edge's weight in the low bits, es[]);
+ * votes int16 counts; least-squares sums int64 (weighted Q.14 sums and
+ * Q.28 sums of products; the normal equations' two products in 128 bits,
+ * wide_t); angles Q9.22 deg; unit vectors and confidences Q2.30.
  * Rounding: divisions by fx_divr64 (half away from zero), shifts by
  * fx_rshr* (half up) unless said otherwise.
  */
@@ -12,8 +14,8 @@
 /* |gx| of a sharp step of 1 grey level: (2 P0 + 2 P1 + P2) (D0 + D1) */
 #define KSTEP ((2 * P0 + 2 * P1 + P2) * (D0 + D1))
 #define GATE1 768   /* Q.14 residual gates of the three least-squares passes */
-#define GATE2 256
-#define GATE3 128
+#define GATE2 512
+#define GATE3 256
 #define GATE_CONF 384 /* inlier gate counted for the confidence (~1.3 deg) */
 #define VAR_T_MIN 671089 /* Q.28: var(t) >= 0.05^2, else the pitch is not fixed */
 #define RATIO_MIN 10  /* % of the kept edges that must be inliers */
@@ -72,6 +74,7 @@ int vp3d_init(vp3d_t *v, const vp3d_config_t *c)
     v->sa = 0;
     v->sb = 0;
     v->sconf = 0;
+    v->va = v->vb = 0;
     v->cn = 0;
     v->ca = v->cb = 0;
     v->frames = 0;
@@ -96,9 +99,10 @@ int vp3d_frame_begin(vp3d_t *v)
     return VP3D_OK;
 }
 
-/* Keep one edge (s, t), thinning the list when it is full; vote: it
- * votes in the Hough grid (every other pixel of a chain, candidate()). */
-static void edge_add(vp3d_t *v, int32_t s, int32_t t, unsigned vote)
+/* Keep one edge (s, t) of least-squares weight w (1 .. VP3D_W_MAX),
+ * thinning the list when it is full; vote: it votes in the Hough grid
+ * (every other pixel of a chain, candidate()). */
+static void edge_add(vp3d_t *v, int32_t s, int32_t t, unsigned vote, unsigned w)
 {
     uint32_t c = v->n_cand++;
     if ((c & (uint32_t)(v->stride - 1u)) != 0) {
@@ -125,7 +129,7 @@ static void edge_add(vp3d_t *v, int32_t s, int32_t t, unsigned vote)
             return;
         }
     }
-    v->es[v->n_edges] = s;
+    v->es[v->n_edges] = s * VP3D_W_ONE + (int32_t)w; /* |s| <= 2.5: < 2^23 */
     v->et[v->n_edges] = t;
     if ((v->n_edges & 31u) == 0) {
         v->evote[v->n_edges >> 5] = 0;
@@ -206,8 +210,10 @@ VP3D_NOINLINE void vp3d_candidate(vp3d_t *v, vp3d_rowctx_t *c, unsigned i, int32
         return; /* beyond a 143 deg field of view: keeps the vote in 32 bits */
     }
     /* the 5th, 7th, ... pixel of a chain votes (coarse_vote; every pixel
-     * from the 255th on): every kept edge counts in the least squares */
-    edge_add(v, s, t, ((cl->run - VP3D_RUN_MIN) & 1u) == 0);
+     * from the 255th on): every kept edge counts in the least squares,
+     * weighted by its chain's length so far (at most VP3D_W_MAX: step 6) */
+    edge_add(v, s, t, ((cl->run - VP3D_RUN_MIN) & 1u) == 0,
+             cl->run > VP3D_W_MAX ? VP3D_W_MAX : cl->run);
 }
 
 /* Decimated row j (0-based) is the centre of the five rows in the ring:
@@ -349,66 +355,119 @@ int vp3d_row(vp3d_t *v, const uint8_t *row)
     return VP3D_OK;
 }
 
-/* floor(x / 2^n) for both of a pair until both are below 2^47 in size. */
-static void shrink(int64_t *p, int64_t *q)
+/* A signed 128-bit integer (hi: the upper 64 bits, two's complement) for
+ * the weighted normal equations' products: n stt and st^2 reach 2^67
+ * (n = sum of weights <= 2^18, stt <= 2^49). */
+typedef struct {
+    uint64_t lo;
+    int64_t hi;
+} wide_t;
+
+/* x y exactly, from 32-bit limbs. */
+static wide_t wide_mul(int64_t x, int64_t y)
 {
-    while (*p >= ((int64_t)1 << 47) || *p <= -((int64_t)1 << 47) || *q >= ((int64_t)1 << 47) ||
-           *q <= -((int64_t)1 << 47)) {
-        *p = fx_asr64(*p, 1);
-        *q = fx_asr64(*q, 1);
+    uint64_t ux = x < 0 ? 0u - (uint64_t)x : (uint64_t)x, uy = y < 0 ? 0u - (uint64_t)y : (uint64_t)y;
+    uint64_t x0 = ux & 0xFFFFFFFFu, x1 = ux >> 32, y0 = uy & 0xFFFFFFFFu, y1 = uy >> 32;
+    uint64_t p00 = x0 * y0, p01 = x0 * y1, p10 = x1 * y0, p11 = x1 * y1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
+    wide_t r;
+    r.lo = (p00 & 0xFFFFFFFFu) | (mid << 32);
+    r.hi = (int64_t)(p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32));
+    if ((x < 0) != (y < 0)) { /* negate: ~r + 1 */
+        r.lo = ~r.lo + 1u;
+        r.hi = (int64_t)(~(uint64_t)r.hi + (r.lo == 0));
     }
+    return r;
 }
 
-/* Least squares on the inliers of (a, b) within gate: min sum (a - s - t b)^2.
+static wide_t wide_sub(wide_t x, wide_t y)
+{
+    wide_t r;
+    r.lo = x.lo - y.lo;
+    r.hi = (int64_t)((uint64_t)x.hi - (uint64_t)y.hi - (x.lo < y.lo));
+    return r;
+}
+
+/* |x| < 2^47 */
+static int wide_fits47(wide_t x)
+{
+    return (x.hi == 0 && x.lo < ((uint64_t)1 << 47)) ||
+           (x.hi == -1 && x.lo > (uint64_t)0 - ((uint64_t)1 << 47));
+}
+
+/* floor(x / 2^n) for both of a pair until both are below 2^47 in size;
+ * returned in *p64, *q64. */
+static void shrink(wide_t p, wide_t q, int64_t *p64, int64_t *q64)
+{
+    while (!wide_fits47(p) || !wide_fits47(q)) {
+        p.lo = (p.lo >> 1) | ((uint64_t)p.hi << 63);
+        p.hi = fx_asr64(p.hi, 1);
+        q.lo = (q.lo >> 1) | ((uint64_t)q.hi << 63);
+        q.hi = fx_asr64(q.hi, 1);
+    }
+    *p64 = (int64_t)p.lo;
+    *q64 = (int64_t)q.lo;
+}
+
+/* Weighted least squares on the inliers of (a, b) within gate:
+ * min sum w (a - s - t b)^2, w the edge's weight (its chain's length so
+ * far, at most VP3D_W_MAX: docs/vvp.md "vp3d" step 6).
  * b_fix: the b used when the inliers do not fix it (*no_pitch set).
  * Returns the number of inliers (the estimate is updated only if >= 2). */
 static uint32_t refine(const vp3d_t *v, int32_t *a, int32_t *b, int32_t gate, int32_t b_fix,
                        int *no_pitch)
 {
     int64_t n = 0, st = 0, stt = 0, ss = 0, sts = 0;
+    uint32_t cnt = 0;
     unsigned e;
     const int32_t a0 = *a, b0 = *b;
     if (b0 < 32768 && b0 > -32768) {
         /* |t b| < 3 2^14 2^15: the product and its rounding in 32 bits
          * (the same values as the 64-bit form below) */
         for (e = 0; e < v->n_edges; e++) {
-            int32_t s = v->es[e], t = v->et[e], tb = t * b0;
+            int32_t es = v->es[e], s = fx_asr32(es, VP3D_W_SH), t = v->et[e], tb = t * b0;
             int32_t r = a0 - s - (fx_asr32(tb, 14) + (int32_t)(((uint32_t)tb >> 13) & 1u));
             if ((uint32_t)(r + gate) <= (uint32_t)(2 * gate)) { /* |r| <= gate */
-                n++;
-                st += t;
-                ss += s;
-                stt += (int64_t)t * t;
-                sts += (int64_t)t * s;
+                int32_t w = es & (VP3D_W_ONE - 1), wt = w * t; /* |w t| < 2^22 */
+                cnt++;
+                n += w;
+                st += wt;
+                ss += w * s;
+                stt += (int64_t)wt * t;
+                sts += (int64_t)wt * s;
             }
         }
     } else {
         for (e = 0; e < v->n_edges; e++) {
-            int32_t s = v->es[e], t = v->et[e];
+            int32_t es = v->es[e], s = fx_asr32(es, VP3D_W_SH), t = v->et[e];
             int32_t r = a0 - s - (int32_t)fx_rshr64((int64_t)t * b0, 14);
             if (r <= gate && r >= -gate) {
-                n++;
-                st += t;
-                ss += s;
-                stt += (int64_t)t * t;
-                sts += (int64_t)t * s;
+                int32_t w = es & (VP3D_W_ONE - 1), wt = w * t;
+                cnt++;
+                n += w;
+                st += wt;
+                ss += w * s;
+                stt += (int64_t)wt * t;
+                sts += (int64_t)wt * s;
             }
         }
     }
-    if (n < 2) {
-        return (uint32_t)n;
+    if (cnt < 2) {
+        return cnt;
     }
     {
-        int64_t den = n * stt - st * st; /* >= 0: n^2 var(t), Q.28 */
+        /* n^2 var(t) (weighted), Q.28: >= 0 */
+        wide_t den = wide_sub(wide_mul(n, stt), wide_mul(st, st));
+        wide_t lim = wide_mul(n * n, VAR_T_MIN); /* n^2 < 2^37 */
         int64_t bb;
-        if (den < n * n * VAR_T_MIN) {
+        if (den.hi < lim.hi || (den.hi == lim.hi && den.lo < lim.lo)) {
             *no_pitch = 1;
             bb = b_fix;
         } else {
-            int64_t num = st * ss - n * sts;
+            int64_t num64, den64;
             *no_pitch = 0;
-            shrink(&num, &den);
-            bb = den > 0 ? fx_divr64(num * ONE14, den) : b_fix;
+            shrink(wide_sub(wide_mul(st, ss), wide_mul(n, sts)), den, &num64, &den64);
+            bb = den64 > 0 ? fx_divr64(num64 * ONE14, den64) : b_fix;
         }
         if (bb > 4 * VP3D_AB_MAX) {
             bb = 4 * VP3D_AB_MAX;
@@ -417,9 +476,10 @@ static uint32_t refine(const vp3d_t *v, int32_t *a, int32_t *b, int32_t gate, in
             bb = -4 * VP3D_AB_MAX;
         }
         *b = (int32_t)bb;
+        /* ss 2^14 < 2^48, st bb < 2^51 */
         *a = (int32_t)fx_divr64(ss * ONE14 + st * bb, n * ONE14);
     }
-    return (uint32_t)n;
+    return cnt;
 }
 
 static uint32_t count_inliers(const vp3d_t *v, int32_t a, int32_t b, int32_t gate)
@@ -429,13 +489,14 @@ static uint32_t count_inliers(const vp3d_t *v, int32_t a, int32_t b, int32_t gat
     if (b < 32768 && b > -32768) { /* as refine() */
         for (e = 0; e < v->n_edges; e++) {
             int32_t tb = v->et[e] * b;
-            int32_t r = a - v->es[e] - (fx_asr32(tb, 14) + (int32_t)(((uint32_t)tb >> 13) & 1u));
+            int32_t r = a - fx_asr32(v->es[e], VP3D_W_SH) -
+                        (fx_asr32(tb, 14) + (int32_t)(((uint32_t)tb >> 13) & 1u));
             n += (uint32_t)(r + gate) <= (uint32_t)(2 * gate);
         }
         return n;
     }
     for (e = 0; e < v->n_edges; e++) {
-        int32_t r = a - v->es[e] - (int32_t)fx_rshr64((int64_t)v->et[e] * b, 14);
+        int32_t r = a - fx_asr32(v->es[e], VP3D_W_SH) - (int32_t)fx_rshr64((int64_t)v->et[e] * b, 14);
         n += (r <= gate && r >= -gate);
     }
     return n;
@@ -578,15 +639,25 @@ int vp3d_frame_end(vp3d_t *v, vp3d_result_t *out)
             v->sa = a;
             v->sb = b;
             v->sconf = conf;
+            v->va = v->vb = 0;
             v->valid = 1;
             v->cn = 0;
         } else {
             ab_angles(v->sa, v->sb, 0, &sth, &spi);
             if (near_deg(th, sth) && (no_pitch || near_deg(pi, spi))) {
-                /* smoothed += conf / 2 (new - smoothed) */
-                int32_t w = conf >> 1;
-                v->sa = fx_add(v->sa, fx_mul(a - v->sa, w, 30, &sat), &sat);
-                v->sb = fx_add(v->sb, fx_mul(b - v->sb, w, 30, &sat), &sat);
+                /* alpha-beta (constant rate) filter: predicted = smoothed
+                 * + rate, smoothed = predicted + alpha (new - predicted),
+                 * rate += beta (new - predicted), alpha = 3/4 conf, beta =
+                 * alpha^2 / (2 - alpha) (step 8) */
+                int32_t w = (int32_t)fx_rshr64((int64_t)conf * 3, 2); /* alpha, Q2.30 */
+                int32_t w2 = (int32_t)fx_rshr64((int64_t)w * w, 30);
+                int32_t bw = (int32_t)fx_divr64((int64_t)w2 << 30, ((int64_t)2 << 30) - w);
+                int32_t pa = fx_add(v->sa, v->va, &sat), pb = fx_add(v->sb, v->vb, &sat);
+                int32_t ra = fx_sub(a, pa, &sat), rb = fx_sub(b, pb, &sat);
+                v->sa = fx_add(pa, fx_mul(ra, w, 30, &sat), &sat);
+                v->sb = fx_add(pb, fx_mul(rb, w, 30, &sat), &sat);
+                v->va = fx_add(v->va, fx_mul(ra, bw, 30, &sat), &sat);
+                v->vb = fx_add(v->vb, fx_mul(rb, bw, 30, &sat), &sat);
                 v->sconf = v->sconf + (int32_t)fx_asr32(conf - v->sconf, 1);
                 v->cn = 0;
             } else {
@@ -604,6 +675,7 @@ int vp3d_frame_end(vp3d_t *v, vp3d_result_t *out)
                     v->sa = a;
                     v->sb = b;
                     v->sconf = conf;
+                    v->va = v->vb = 0;
                     v->cn = 0;
                     flags |= VP3D_FLAG_JUMP;
                 }

@@ -114,6 +114,11 @@
                               VP3D_COH of the one above */
 #define VP3D_COH_N 1       /* orientation agreement of a chain's neighbours: */
 #define VP3D_COH_D 8       /* |gy1/gx1 - gy2/gx2| <= N / D (0.125, about 7 deg) */
+#define VP3D_W_MAX 64      /* an edge's least-squares weight: its chain's
+                              length so far, at most this (docs/vvp.md
+                              "vp3d" step 6) */
+#define VP3D_W_SH 7        /* the weight's bits in es[] (VP3D_W_MAX < 2^7) */
+#define VP3D_W_ONE (1 << VP3D_W_SH)
 #define VP3D_REACQ_N 3     /* frames a new direction must repeat */
 #define VP3D_GATE_DEG 8    /* smoothed vs new beyond this: not smoothed in */
 
@@ -170,7 +175,9 @@ typedef struct {
                                         < 2^15; vp3d.c, coarse_vote) */
     int16_t hw[VP3D_WIN][VP3D_WIN];  /* the fine grid's votes in the
                                         peak's window (fine_peak) */
-    int32_t es[VP3D_MAX_EDGES];      /* edge s, Q.14 */
+    int32_t es[VP3D_MAX_EDGES];      /* edge s in Q.14 times VP3D_W_ONE, plus
+                                        its least-squares weight 1..VP3D_W_MAX
+                                        (the low VP3D_W_SH bits: vp3d.c) */
     int32_t et[VP3D_MAX_EDGES];      /* edge t, Q.14 */
     uint32_t evote[VP3D_MAX_EDGES / 32]; /* bit e: edge e votes (vp3d.c, candidate) */
     uint16_t acc[VP3D_MAX_WD];       /* block sums of the row in progress */
@@ -194,8 +201,11 @@ typedef struct {
     uint16_t n_edges;
     uint16_t stride, phase;          /* edge subsampling */
     uint32_t n_cand;                 /* candidates seen this frame */
-    /* smoothed state, (a, b) in Q.14 */
+    /* smoothed state, (a, b) in Q.14, and its rate (va, vb: Q.14 per
+     * frame with an estimate; the alpha-beta filter of docs/vvp.md "vp3d"
+     * step 8) */
     int32_t sa, sb, sconf;
+    int32_t va, vb;
     uint8_t valid;
     int32_t ca, cb;                  /* re-acquisition candidate */
     uint8_t cn;

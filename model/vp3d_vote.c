@@ -41,7 +41,7 @@ static void coarse_vote(vp3d_t *v)
          * row, so the sum, s 2^14 + t b + 1.25 2^28, stays within
          * -1.41e9 .. 2.08e9. One unsigned compare for 0 <= a28 < 2.5 2^28. */
         const int32_t t = et[e], step = t * (VP3D_CB * VP3D_BBIN);
-        int32_t a28 = es[e] * ONE14 + t * CBC0 + AOFF28;
+        int32_t a28 = (es[e] & -VP3D_W_ONE) * (ONE14 / VP3D_W_ONE) + t * CBC0 + AOFF28; /* s 2^14 */
         int16_t *row = h, *const end = h + VP3D_NCB * VP3D_NCA;
         /* four rows a step (VP3D_NCB is a multiple of 4) */
 #define VOTE1(o)                                                                   \
@@ -131,7 +131,7 @@ static int32_t fine_peak(vp3d_t *v, int ci, int cj, int xi, int xj, int32_t *a, 
          * (< 6.8e8): within -2.0e9 .. 2.0e9 (coarse_vote's bounds, |b| <=
          * 20160) */
         const int32_t t = et[e], step = t * VP3D_BBIN;
-        int32_t q = es[e] * ONE14 + t * bc0 + AOFF28 - lo28;
+        int32_t q = (es[e] & -VP3D_W_ONE) * (ONE14 / VP3D_W_ONE) + t * bc0 + AOFF28 - lo28;
         int32_t qe = q + step * (nr - 1); /* at the last row: a line is monotonic in b */
         int16_t *row = h;
         int r;

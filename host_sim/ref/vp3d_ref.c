@@ -37,24 +37,28 @@ static void angles(double a, double b, double *th, double *pi)
     *pi = atan2(-b, sqrt(1 + a * a)) * 180 / PI;
 }
 
-/* least squares on the inliers within gate; returns the inlier count */
+static unsigned char ew[VP3D_MAX_EDGES]; /* least-squares weights (model/vp3d.c candidate) */
+
+/* weighted least squares on the inliers within gate (each edge weighted by
+ * its chain's length so far, at most VP3D_W_MAX); returns the inlier count */
 static int refine(const double *s, const double *t, int n, double *a, double *b, double gate,
                   double bfix)
 {
     double N = 0, St = 0, Ss = 0, Stt = 0, Sts = 0, den;
-    int e;
+    int e, cnt = 0;
     for (e = 0; e < n; e++) {
-        double res = *a - s[e] - t[e] * *b;
+        double res = *a - s[e] - t[e] * *b, w = ew[e];
         if (fabs(res) <= gate) {
-            N++;
-            St += t[e];
-            Ss += s[e];
-            Stt += t[e] * t[e];
-            Sts += t[e] * s[e];
+            cnt++;
+            N += w;
+            St += w * t[e];
+            Ss += w * s[e];
+            Stt += w * t[e] * t[e];
+            Sts += w * t[e] * s[e];
         }
     }
-    if (N < 2) {
-        return (int)N;
+    if (cnt < 2) {
+        return cnt;
     }
     den = N * Stt - St * St;
     if (den < N * N * 0.0025) {
@@ -65,7 +69,7 @@ static int refine(const double *s, const double *t, int n, double *a, double *b,
     if (*b > 5) *b = 5;
     if (*b < -5) *b = -5;
     *a = (Ss + St * *b) / N;
-    return (int)N;
+    return cnt;
 }
 
 static int hough[NB][NA];
@@ -133,8 +137,8 @@ static int solve(const double *s, const double *t, int n, double *a, double *b, 
 {
     int e;
     *nin = 0;
-    if (refine(s, t, n, a, b, 768 / 16384.0, bfix) < 2 || refine(s, t, n, a, b, 256 / 16384.0, bfix) < 2 ||
-        refine(s, t, n, a, b, 128 / 16384.0, bfix) < 2) {
+    if (refine(s, t, n, a, b, 768 / 16384.0, bfix) < 2 || refine(s, t, n, a, b, 512 / 16384.0, bfix) < 2 ||
+        refine(s, t, n, a, b, 256 / 16384.0, bfix) < 2) {
         return 0;
     }
     for (e = 0; e < n; e++) {
@@ -152,7 +156,7 @@ int vp3d_ref_frame(vp3d_ref_t *r, const uint8_t *img, long stride, vp3d_ref_out_
     double *d = malloc(sizeof *d * (size_t)wd * (size_t)hd);
     double *es = malloc(sizeof *es * VP3D_MAX_EDGES), *et = malloc(sizeof *et * VP3D_MAX_EDGES);
     static unsigned char ev[VP3D_MAX_EDGES]; /* votes (model/vp3d.c candidate) */
-    int vote = 0;
+    int vote = 0, run = 0;
     double *px = 0, *py = 0, *cx = 0, *cy = 0;
     int *pr = 0, *cr = 0;
     double a = 0, b = 0, conf = 0, th = 90, pi = 0, tmin = 560.0 * VP3D_STEP_MIN * k * k;
@@ -249,6 +253,7 @@ int vp3d_ref_frame(vp3d_ref_t *r, const uint8_t *img, long stride, vp3d_ref_out_
                     continue;
                 }
                 vote = (cr[i] - VP3D_RUN_MIN) % 2 == 0; /* every other pixel of a chain */
+                run = cr[i];
             }
             s = gy / gx[1] * (c->fy / c->fx);
             t = ((i + 0.5) * k - c->cx) / c->fx + yn * s;
@@ -264,6 +269,7 @@ int vp3d_ref_frame(vp3d_ref_t *r, const uint8_t *img, long stride, vp3d_ref_out_
                     es[e] = es[2 * e];
                     et[e] = et[2 * e];
                     ev[e] = ev[2 * e];
+                    ew[e] = ew[2 * e];
                 }
                 n = VP3D_MAX_EDGES / 2;
                 stride_e *= 2;
@@ -274,6 +280,7 @@ int vp3d_ref_frame(vp3d_ref_t *r, const uint8_t *img, long stride, vp3d_ref_out_
             es[n] = s;
             et[n] = t;
             ev[n] = (unsigned char)vote;
+            ew[n] = (unsigned char)(run > VP3D_W_MAX ? VP3D_W_MAX : run);
             n++;
         }
         sw = px;
@@ -378,13 +385,19 @@ int vp3d_ref_frame(vp3d_ref_t *r, const uint8_t *img, long stride, vp3d_ref_out_
             r->sa = a;
             r->sb = b;
             r->sconf = conf;
+            r->va = r->vb = 0;
             r->valid = 1;
             r->cn = 0;
         } else {
             angles(r->sa, r->sb, &sth, &spi);
             if (fabs(th - sth) <= VP3D_GATE_DEG && fabs(pi - spi) <= VP3D_GATE_DEG) {
-                r->sa += conf / 2 * (a - r->sa);
-                r->sb += conf / 2 * (b - r->sb);
+                /* alpha-beta filter (model/vp3d.c) */
+                double al = 0.75 * conf, be = al * al / (2 - al);
+                double pa = r->sa + r->va, pb = r->sb + r->vb;
+                r->sa = pa + al * (a - pa);
+                r->sb = pb + al * (b - pb);
+                r->va += be * (a - pa);
+                r->vb += be * (b - pb);
                 r->sconf += (conf - r->sconf) / 2;
                 r->cn = 0;
             } else {
@@ -399,6 +412,7 @@ int vp3d_ref_frame(vp3d_ref_t *r, const uint8_t *img, long stride, vp3d_ref_out_
                     r->sa = a;
                     r->sb = b;
                     r->sconf = conf;
+                    r->va = r->vb = 0;
                     r->cn = 0;
                     flags |= VP3D_FLAG_JUMP;
                 }

@@ -25,6 +25,7 @@ typedef struct {
 typedef struct {
     vp3d_ref_cfg_t c;
     double sa, sb, sconf, ca, cb;
+    double va, vb; /* the smoothed value's rate per frame (alpha-beta) */
     int valid, cn;
 } vp3d_ref_t;
 
