@@ -409,6 +409,12 @@ static void shrink(wide_t p, wide_t q, int64_t *p64, int64_t *q64)
     *q64 = (int64_t)q.lo;
 }
 
+#define NC_SH 19
+#define NC_ONE ((uint32_t)1 << NC_SH)
+#if VP3D_MAX_EDGES > 4096 || VP3D_W_MAX * VP3D_MAX_EDGES >= (1 << NC_SH)
+#error "refine: the weights' sum and the inlier count must fit nc"
+#endif
+
 /* Weighted least squares on the inliers of (a, b) within gate:
  * min sum w (a - s - t b)^2, w the edge's weight (its chain's length so
  * far, at most VP3D_W_MAX: docs/vvp.md "vp3d" step 6).
@@ -417,41 +423,53 @@ static void shrink(wide_t p, wide_t q, int64_t *p64, int64_t *q64)
 static uint32_t refine(const vp3d_t *v, int32_t *a, int32_t *b, int32_t gate, int32_t b_fix,
                        int *no_pitch)
 {
-    int64_t n = 0, st = 0, stt = 0, ss = 0, sts = 0;
-    uint32_t cnt = 0;
-    unsigned e;
+    /* nc: the inliers' weights plus 2^19 per inlier (the weights' sum <
+     * 2^19: at most 4096 edges of weight <= 64; their count < 2^13): one
+     * register for both in the loop */
+    uint32_t nc = 0, cnt;
+    int64_t n, st = 0, stt = 0, ss = 0, sts = 0;
+    unsigned e, e0, e1;
     const int32_t a0 = *a, b0 = *b;
-    if (b0 < 32768 && b0 > -32768) {
-        /* |t b| < 3 2^14 2^15: the product and its rounding in 32 bits
-         * (the same values as the 64-bit form below) */
-        for (e = 0; e < v->n_edges; e++) {
-            int32_t es = v->es[e], s = fx_asr32(es, VP3D_W_SH), t = v->et[e], tb = t * b0;
-            int32_t r = a0 - s - (fx_asr32(tb, 14) + (int32_t)(((uint32_t)tb >> 13) & 1u));
-            if ((uint32_t)(r + gate) <= (uint32_t)(2 * gate)) { /* |r| <= gate */
-                int32_t w = es & (VP3D_W_ONE - 1), wt = w * t; /* |w t| < 2^22 */
-                cnt++;
-                n += w;
-                st += wt;
-                ss += w * s;
-                stt += (int64_t)wt * t;
-                sts += (int64_t)wt * s;
+    /* st and ss in 32 bits over blocks of at most 256 edges (|w t| <
+     * 2^21.6, |w s| < 2^21.4: a block's sums < 2^30), then into the 64-bit
+     * sums: fewer registers in the loop (the Cortex-M4's 13) */
+    for (e0 = 0; e0 < v->n_edges; e0 = e1) {
+        int32_t st32 = 0, ss32 = 0;
+        e1 = v->n_edges - e0 > 256u ? e0 + 256u : v->n_edges;
+        if (b0 < 32768 && b0 > -32768) {
+            /* |t b| < 3 2^14 2^15: the product and its rounding in 32 bits
+             * (the same values as the 64-bit form below) */
+            for (e = e0; e < e1; e++) {
+                int32_t es = v->es[e], s = fx_asr32(es, VP3D_W_SH), t = v->et[e], tb = t * b0;
+                int32_t r = a0 - s - (fx_asr32(tb, 14) + (int32_t)(((uint32_t)tb >> 13) & 1u));
+                if ((uint32_t)(r + gate) <= (uint32_t)(2 * gate)) { /* |r| <= gate */
+                    int32_t w = es & (VP3D_W_ONE - 1), wt = w * t;
+                    nc += (uint32_t)w + NC_ONE;
+                    st32 += wt;
+                    ss32 += w * s;
+                    stt += (int64_t)wt * t;
+                    sts += (int64_t)wt * s;
+                }
+            }
+        } else {
+            for (e = e0; e < e1; e++) {
+                int32_t es = v->es[e], s = fx_asr32(es, VP3D_W_SH), t = v->et[e];
+                int32_t r = a0 - s - (int32_t)fx_rshr64((int64_t)t * b0, 14);
+                if (r <= gate && r >= -gate) {
+                    int32_t w = es & (VP3D_W_ONE - 1), wt = w * t;
+                    nc += (uint32_t)w + NC_ONE;
+                    st32 += wt;
+                    ss32 += w * s;
+                    stt += (int64_t)wt * t;
+                    sts += (int64_t)wt * s;
+                }
             }
         }
-    } else {
-        for (e = 0; e < v->n_edges; e++) {
-            int32_t es = v->es[e], s = fx_asr32(es, VP3D_W_SH), t = v->et[e];
-            int32_t r = a0 - s - (int32_t)fx_rshr64((int64_t)t * b0, 14);
-            if (r <= gate && r >= -gate) {
-                int32_t w = es & (VP3D_W_ONE - 1), wt = w * t;
-                cnt++;
-                n += w;
-                st += wt;
-                ss += w * s;
-                stt += (int64_t)wt * t;
-                sts += (int64_t)wt * s;
-            }
-        }
+        st += st32;
+        ss += ss32;
     }
+    cnt = nc >> NC_SH;
+    n = (int64_t)(nc & (NC_ONE - 1u));
     if (cnt < 2) {
         return cnt;
     }
