@@ -15,8 +15,13 @@
 # <= 3 deg (measured 1.1 deg; 9.3 deg without the lens model), and, on the
 # walk's real frames, item 5's robustness: +-1 grey level of noise and an
 # MJPEG re-encode move the held roll by <= 1 deg median, <= 3 deg p99
-# (measured 0.19 / 1.11 and 0.24 / 1.12 deg). r >= 0.9 is not asserted
-# (not shown: the walk's picture is stabilised and hardly rolls).
+# (measured 0.23 / 1.04 and 0.27 / 1.24 deg). r >= 0.9 is not asserted
+# (not shown: the walk's picture is stabilised and hardly rolls). On the
+# semi-synthetic unstabilised walk (eval_vvp.py --unstab, needs numpy;
+# skipped without it) vp3d's r(theta_vv, theta_g) is at least 0.75
+# (measured 0.79 with the weighted least squares and the alpha-beta filter
+# of docs/vvp.md "vp3d" steps 6 and 8; 0.64 before them), its roll median
+# <= 1 deg (measured 0.5).
 # In front of a display rolled 20 deg (a synthetic fallback made from the
 # walk) vp3d answers the display's vertical, within 3 deg.
 set -u
@@ -24,7 +29,7 @@ cd "$(dirname "$0")/.."
 . tests/lib.sh
 M=build/host/msisim
 D=tests/data/gopro
-python3 host_sim/scripts/eval_vvp.py --display --robust --tmp "$tmp" --csv "$tmp/eval.csv" >"$tmp/table" 2>"$tmp/err" \
+python3 host_sim/scripts/eval_vvp.py --display --robust --unstab --tmp "$tmp" --csv "$tmp/eval.csv" >"$tmp/table" 2>"$tmp/err" \
     && ok || bad "eval_vvp.py: $(head -c 300 "$tmp/err")"
 # field: rec method column -> value
 field() { awk -F, -v r="$1" -v m="$2" -v c="$3" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
@@ -55,9 +60,19 @@ for pert in "+-1 grey level" "MJPEG -q:v 5"; do
         && ok || bad "vp3d's roll on the walk's real frames, $pert: want median <= 1, p99 <= 3 deg: $line"
 done
 # the synthetic display (the walk rotated 20 deg clockwise, a still upright
-# head): vp3d reports the picture's vertical, about 70 deg (measured 70.2)
+# head): vp3d reports the picture's vertical, about 70 deg (measured 70.6)
 awk -v v="$(field synthetic_display_roll20 vp3d mean_vv)" 'BEGIN { exit !(v >= 67 && v <= 73) }' \
     && ok || bad "vp3d in front of the rolled display: mean theta_vv $(field synthetic_display_roll20 vp3d mean_vv), want 70 +- 3"
+# the unstabilised walk (semi-synthetic): r and the roll median of vp3d
+uline=$(grep -F '| gopro_max_walk_unstab | vp3d |' "$tmp/table")
+if [ -n "$uline" ]; then
+    echo "$uline" | awk -F'|' '{ r = $6 + 0; m = $8 + 0; exit !($6 ~ /[0-9]/ && r >= 0.75 && m <= 1.0) }' \
+        && ok || bad "vp3d on the unstabilised walk: want r >= 0.75, roll median <= 1 deg: $uline"
+elif grep -q 'unstab skipped' "$tmp/err"; then
+    skip 1 "the unstabilised walk: no python3 with numpy"
+else
+    bad "no unstabilised walk row in eval_vvp.py's output: $(head -c 300 "$tmp/err")"
+fi
 # no estimate is no answer: theta_vv held at its start value, SVC-VV n/a
 $M --acc $D/karma_flight/acc.csv --gyro $D/karma_flight/gyro.csv --resample auto --video $D/karma_flight.mp4 \
     --video-t0 0 --axis-remap x=-z,y=x,z=-y --vvp-method vp3d --out "$tmp/k.csv" >"$tmp/k.sum" 2>&1 \
