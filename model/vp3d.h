@@ -24,7 +24,8 @@
  * a = s + t b in the (a, b) chart. The lines of the scene's verticals meet
  * at one point: a Hough vote over a 160 x 64 grid of (a, b) (a, b in
  * [-1.25, 1.25); coarse to fine: a 16 x 40 grid, then the fine cells
- * around its peak), then least squares on the inliers of the peak, three
+ * around its peak), then least squares on the inliers of the peak, each
+ * edge weighted by its chain's length so far (at most VP3D_W_MAX), three
  * times with a narrowing gate; a distinct second candidate of similar
  * support lowers the confidence.
  *
@@ -33,8 +34,8 @@
  * 90 upright, above 90 for a head rolled to its right), pitch (deg,
  * positive when the camera looks down: asin of up's component along the
  * camera's -z), a confidence 0..1 and flags; smoothed over frames by a
- * gated filter (an outlier frame never moves it; a new direction must
- * repeat VP3D_REACQ_N frames before it is taken).
+ * gated alpha-beta (constant-rate) filter (an outlier frame never moves
+ * it; a new direction must repeat VP3D_REACQ_N frames before it is taken).
  *
  * Caller owns the vp3d_t. No allocation, no I/O, no floating point.
  */

@@ -64,4 +64,13 @@ void vp3d_row_dsp(vp3d_t *v, vp3d_rowctx_t *c, int32_t tmin);
  * (xi, xj). Its sum (-1: none), centre (*a, *b, Q.14) and cell (*bi, *bj). */
 int32_t vp3d_peak(vp3d_t *v, int xi, int xj, int32_t *a, int32_t *b, int *bi, int *bj);
 
+/* Weighted least squares on the inliers of (*a, *b) within gate
+ * (model/vp3d_lsq.c): min sum w (a - s - t b)^2; b_fix the b used when the
+ * inliers do not fix it (*no_pitch set). Returns the number of inliers
+ * (the estimate is updated only if >= 2). */
+uint32_t vp3d_refine(const vp3d_t *v, int32_t *a, int32_t *b, int32_t gate, int32_t b_fix,
+                     int *no_pitch);
+/* The edges within gate of (a, b). */
+uint32_t vp3d_count_inliers(const vp3d_t *v, int32_t a, int32_t b, int32_t gate);
+
 #endif
