@@ -9,6 +9,11 @@ MSISIM=${TOOLS:-build/host}/msisim
 expect 2 "condition" -- "$RG" --imu "$tmp/x.csv"
 expect 2 "LAD or WAD" -- "$RG" --condition XYZ --imu "$tmp/x.csv"
 expect 2 "imu" -- "$RG" --condition LAD
+# aspect ratio past 8:1 either way (the tablet's page layout grows with its
+# square: 4000 x 8 took minutes a frame); 8:1 itself renders
+expect 2 "aspect ratio" -- "$RG" --condition WAD --width 4000 --height 8 --imu "$tmp/x.csv" --video "$tmp/x.y4m"
+expect 2 "aspect ratio" -- "$RG" --condition LAD --width 9 --height 80 --imu "$tmp/x.csv" --video "$tmp/x.y4m"
+"$RG" --condition WAD --minutes 0.01 --width 128 --height 16 --imu "$tmp/a8.csv" --video "$tmp/a8.y4m" 2>/dev/null && ok || bad "8:1 (128 x 16) failed"
 
 # frames: count the FRAME markers (each followed by W*H bytes)
 frames() { LC_ALL=C grep -a -o 'FRAME' "$1" | wc -l; }

@@ -412,7 +412,8 @@ static int usage(const char *msg)
             "                       (default 1)\n"
             "  --participant P      draw participant P (head response, IMU mounting\n"
             "                       error: sim/participant.h); default: the default rider\n"
-            "  --width W, --height H  video size in pixels (default 320 x 128)\n"
+            "  --width W, --height H  video size in pixels, 1..16384, aspect at most 8:1\n"
+            "                       (default 320 x 128)\n"
             "  --fps F              video frame rate, 1..1000 (default 30)\n"
             "  --realism none|paper the realism preset (default none: the rides as before\n"
             "                       the option, bit for bit); paper = --head-motion paper\n"
@@ -766,6 +767,9 @@ static int parse_args(int argc, char **argv, opts_t *o)
     }
     if (o->cam.codec != CAMFX_CODEC_NONE && (o->width % 2 || o->height % 2)) {
         return usage("--codec needs an even --width and --height");
+    }
+    if (o->width > SCENE_MAX_ASPECT * o->height || o->height > SCENE_MAX_ASPECT * o->width) {
+        return usage("--width / --height: aspect ratio at most 8:1");
     }
     if (o->cond < 0) {
         return usage("--condition is required");
