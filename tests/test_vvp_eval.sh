@@ -58,6 +58,27 @@ done
 # head): vp3d reports the picture's vertical, about 70 deg (measured 70.2)
 awk -v v="$(field synthetic_display_roll20 vp3d mean_vv)" 'BEGIN { exit !(v >= 67 && v <= 73) }' \
     && ok || bad "vp3d in front of the rolled display: mean theta_vv $(field synthetic_display_roll20 vp3d mean_vv), want 70 +- 3"
+# the still, pitched camera (tests/data/azure_kinect: an Azure Kinect on a
+# desk looking 15.7 deg up, its one real frame held 3 s, theta_g from its
+# one accelerometer sample and factory calibration): issue 22's "a still
+# pitched camera within 2 deg", roll and pitch (measured 0.6 and 0.2 deg;
+# paper k = 1, 2, 4: 2.1, 4.2, 1.2 deg of roll)
+A=tests/data/azure_kinect
+for meth in "paper k=1" "paper k=2" "paper k=4" vp3d; do
+    [ "$(field azure_kinect_still "$meth" frames)" = 15 ] && [ "$(field azure_kinect_still "$meth" grid)" = 301 ] \
+        && ok || bad "azure_kinect_still $meth: $(field azure_kinect_still "$meth" frames) frames, $(field azure_kinect_still "$meth" grid) grid rows, want 15 and 301"
+done
+awk -v n="$(field azure_kinect_still vp3d noest)" -v m="$(field azure_kinect_still vp3d med)" \
+    -v p="$(field azure_kinect_still vp3d pitch)" 'BEGIN { exit !(n == 0 && m <= 2.0 && p != "" && p <= 2.0) }' \
+    && ok || bad "vp3d on the still pitched Kinect: want an estimate in every frame, roll and pitch within 2 deg: $(grep 'azure_kinect_still | vp3d' "$tmp/table")"
+$M --imu $A/imu.csv --video-frames $A/data.csv --video-t0 0 --camera $A/camera.yaml --vvp-method vp3d \
+    --out "$tmp/a.csv" >"$tmp/a.sum" 2>&1 && ok || bad "msisim vp3d on the Kinect: $(head -c 300 "$tmp/a.sum")"
+# the reference is a pitched camera (theta_g's pitch about -15.7 deg, up) and
+# vp3d's own pitch says so too (not an upright default)
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    { n++; if ($h["theta_g_pitch"] > -14 || $h["theta_g_pitch"] < -17.5 || $h["theta_vv_pitch"] > -13.5) bad++ }
+    END { exit !(n > 0 && bad == 0) }' "$tmp/a.csv" \
+    && ok || bad "the Kinect's theta_g / theta_vv pitch not the camera's 15.7 deg up: $(tail -n 1 "$tmp/a.csv")"
 # no estimate is no answer: theta_vv held at its start value, SVC-VV n/a
 $M --acc $D/karma_flight/acc.csv --gyro $D/karma_flight/gyro.csv --resample auto --video $D/karma_flight.mp4 \
     --video-t0 0 --axis-remap x=-z,y=x,z=-y --vvp-method vp3d --out "$tmp/k.csv" >"$tmp/k.sum" 2>&1 \

@@ -8,7 +8,8 @@
 
 Runs msisim with --vvp-method paper at --decimate 1, 2, 4 and with
 --vvp-method vp3d on each recording (the committed GoPro slices in
-tests/data/gopro/; with --euroc also a local EuRoC-format sequence, e.g. the
+tests/data/gopro/ and the still Azure Kinect frame in
+tests/data/azure_kinect/; with --euroc also a local EuRoC-format sequence, e.g. the
 MicroEurocDataset of MIT-SPARK/Kimera-VIO, which is not committed: its
 licence is the ASL/ETHZ dataset's own) and prints one row per recording and
 method. vp3d gets each recording's lens model where it has one (the walk's
@@ -16,7 +17,8 @@ camera.yaml, EuRoC's cam0/sensor.yaml, both through --camera: rectified
 frames); the rows "vp3d, 60 deg FOV" (walk) and "vp3d, pinhole only"
 (EuRoC: --camera-intrinsics, no distortion) are vp3d without it:
 
-  r        Pearson r(theta_vv, theta_g) over the evaluated rows
+  r        Pearson r(theta_vv, theta_g) over the evaluated rows (n/a where
+           theta_g's SD is below 0.01 deg: the still camera)
   SD       standard deviations of theta_vv and theta_g there (r means
            little where either hardly moves)
   med, p90 median and 90th percentile of |theta_vv - theta_g| (deg, wrapped)
@@ -76,6 +78,10 @@ PERTURB = [('+-1 grey level', ['-vf', "format=gray,geq=lum='clip(lum(X\\,Y)"
 # (tests/data/gopro/max_walk/camera.yaml); its "vp3d, 60 deg FOV" row is
 # vp3d without it (the lens uncorrected, the field of view assumed).
 WALK_CAM = ['--camera', 'max_walk/camera.yaml']
+# the Kinect's camera.yaml: its factory intrinsics, a radial-tangential fit of
+# its lens and T_cam_imu from its calibration (host_sim/scripts/k4a_slice.py)
+AK = os.path.join(ROOT, 'tests', 'data', 'azure_kinect')
+AK_CAM = ['--camera', 'camera.yaml']
 WALK_REMAP = ['--axis-remap', 'x=-x,y=-y,z=z']
 RECS = [
     ('gopro_max_walk', 'GoPro MAX (hero mode) handheld, walking outdoors '
@@ -90,6 +96,11 @@ RECS = [
       '--resample', 'auto', '--video', 'karma_flight.mp4', '--video-t0', '0'],
      DATA, {'paper': ['--axis-remap', 'x=-z,y=x,z=-y'],
             'vp3d': ['--axis-remap', 'x=-z,y=x,z=-y']}),
+    ('azure_kinect_still', 'Azure Kinect DK standing still on a desk, '
+     'looking 15.7 deg up at a wall and window; its one frame held 3 s, '
+     '1280x720',
+     ['--imu', 'imu.csv', '--video-frames', 'data.csv', '--video-t0', '0'],
+     AK, {'paper': AK_CAM, 'vp3d': AK_CAM}),
 ]
 # the walk's own image-frame gravity (GRAV, IORI: gpmf_imu.py --orient)
 ORIENT = {'gopro_max_walk': os.path.join(DATA, 'max_walk', 'orient.csv')}
@@ -107,6 +118,10 @@ METHODS = [('paper k=1', ['--decimate', '1']),
            ('vp3d', ['--vvp-method', 'vp3d']),
            ('vp3d, 60 deg FOV', ['--vvp-method', 'vp3d']),
            ('vp3d, pinhole only', ['--vvp-method', 'vp3d'])]
+
+
+# theta_g's SD below which r(theta_vv, theta_g) is reported n/a (deg)
+STILL_SD = 0.01
 
 
 def quat_rot(q, v):
@@ -228,8 +243,11 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
         idd = [abs(wrap(a - b)) for a, b in zip(ivv, ig)]
         mvv = sum(vv) / len(vv) if vv else float('nan')
         vp = meth.startswith('vp3d')
+        # r is undefined where theta_g stands still (the still camera: only
+        # rounding noise would correlate)
+        rg = pearson(vv, g) if sd(g) >= STILL_SD else float('nan')
         rows.append({'rec': name, 'method': meth, 'frames': nfr,
-                     'grid': ngrid, 'rows': len(vv), 'r': pearson(vv, g),
+                     'grid': ngrid, 'rows': len(vv), 'r': rg,
                      'sd_vv': sd(vv), 'sd_g': sd(g), 'mean_vv': mvv,
                      'med': pct(d, 0.5), 'p90': pct(d, 0.9),
                      'pitch': pct(pe, 0.5) if vp else None,
