@@ -79,6 +79,32 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
     { n++; if ($h["theta_g_pitch"] > -14 || $h["theta_g_pitch"] < -17.5 || $h["theta_vv_pitch"] > -13.5) bad++ }
     END { exit !(n > 0 && bad == 0) }' "$tmp/a.csv" \
     && ok || bad "the Kinect's theta_g / theta_vv pitch not the camera's 15.7 deg up: $(tail -n 1 "$tmp/a.csv")"
+# handheld indoors (tests/data/tum_fr1_rpy: TUM RGB-D fr1_rpy, a Kinect
+# turned by hand in an office, first 10 s of frames). theta_g comes from the
+# Kinect's accelerometer and a gyro derived from the motion capture; it must
+# follow the motion capture's own gravity (mocap.csv), which checks the
+# mounting and the derived gyro: measured median 0.47, p90 1.24 deg of roll.
+# vp3d's figures there (docs/results.md: median 5.0 deg, r -0.61, pitch
+# 60 deg off over the slice; issue 22's r >= 0.9 and 2 deg are NOT met) are
+# not asserted; where theta_g stays within 45 deg of upright in roll and
+# pitch (vp3d's chart reaches about 51) its median is (measured 0.7 deg).
+T=tests/data/tum_fr1_rpy
+for meth in "paper k=1" "paper k=2" "paper k=4" vp3d; do
+    [ "$(field tum_fr1_rpy "$meth" frames)" = 300 ] && [ "$(field tum_fr1_rpy "$meth" grid)" = 1116 ] \
+        && ok || bad "tum_fr1_rpy $meth: $(field tum_fr1_rpy "$meth" frames) frames, $(field tum_fr1_rpy "$meth" grid) grid rows, want 300 and 1116"
+done
+awk -v m="$(field tum_fr1_rpy "vp3d (θg within 45 deg)" med)" 'BEGIN { exit !(m != "" && m <= 2.0) }' \
+    && ok || bad "vp3d on fr1_rpy where theta_g is within 45 deg: median $(field tum_fr1_rpy "vp3d (θg within 45 deg)" med), want <= 2 deg"
+$M --acc $T/acc.csv --gyro $T/gyro.csv --resample auto --video $T/video.mkv --video-t0 1 \
+    --cam-imu 0.011905,0.023826,-0.027634,-0.999263 --camera $T/camera.yaml --vvp-method vp3d \
+    --out "$tmp/t.csv" >"$tmp/t.sum" 2>&1 && ok || bad "msisim vp3d on fr1_rpy: $(head -c 300 "$tmp/t.sum")"
+awk -F, 'FNR == 1 { f++; if (f == 2) for (i = 1; i <= NF; i++) h[$i] = i; next }
+    f == 1 { mt[n] = $1; mr[n] = $2; n++; next }
+    { while (j + 1 < n && mt[j + 1] <= $1) j++
+      if ($1 < 0.5) next
+      d = $h["theta_g"] - mr[j]; d = (d + 540) % 360 - 180; if (d < 0) d = -d; print d }' \
+    $T/mocap.csv "$tmp/t.csv" | sort -n | awk '{ a[NR] = $1 } END { exit !(NR > 1000 && a[int(NR / 2)] <= 1.0 && a[int(NR * 0.9)] <= 2.0) }' \
+    && ok || bad "theta_g on fr1_rpy does not follow the motion capture's roll (median <= 1, p90 <= 2 deg)"
 # no estimate is no answer: theta_vv held at its start value, SVC-VV n/a
 $M --acc $D/karma_flight/acc.csv --gyro $D/karma_flight/gyro.csv --resample auto --video $D/karma_flight.mp4 \
     --video-t0 0 --axis-remap x=-z,y=x,z=-y --vvp-method vp3d --out "$tmp/k.csv" >"$tmp/k.sum" 2>&1 \

@@ -8,8 +8,9 @@
 
 Runs msisim with --vvp-method paper at --decimate 1, 2, 4 and with
 --vvp-method vp3d on each recording (the committed GoPro slices in
-tests/data/gopro/ and the still Azure Kinect frame in
-tests/data/azure_kinect/; with --euroc also a local EuRoC-format sequence, e.g. the
+tests/data/gopro/, the still Azure Kinect frame in tests/data/azure_kinect/
+and the handheld TUM RGB-D fr1_rpy slice in tests/data/tum_fr1_rpy/, with
+an extra row per method over its rows within vp3d's range; with --euroc also a local EuRoC-format sequence, e.g. the
 MicroEurocDataset of MIT-SPARK/Kimera-VIO, which is not committed: its
 licence is the ASL/ETHZ dataset's own) and prints one row per recording and
 method. vp3d gets each recording's lens model where it has one (the walk's
@@ -82,6 +83,16 @@ WALK_CAM = ['--camera', 'max_walk/camera.yaml']
 # its lens and T_cam_imu from its calibration (host_sim/scripts/k4a_slice.py)
 AK = os.path.join(ROOT, 'tests', 'data', 'azure_kinect')
 AK_CAM = ['--camera', 'camera.yaml']
+# TUM RGB-D fr1_rpy (host_sim/scripts/tum_slice.py): the Kinect's
+# accelerometer in its own axes, the gyro derived from the motion capture in
+# the same axes, the camera <- accelerometer rotation fitted to the motion
+# capture's up (tum_slice.py prints it); the lens model in camera.yaml
+TUM = os.path.join(ROOT, 'tests', 'data', 'tum_fr1_rpy')
+TUM_MOUNT = ['--cam-imu', '0.011905,0.023826,-0.027634,-0.999263']
+# recordings whose theta_g leaves vp3d's chart (docs/vvp.md "vp3d" step 5:
+# roll and pitch within about 51 deg): an extra row per method over the rows
+# where |theta_g - 90| and |theta_g_pitch| are both <= this (deg)
+IN_RANGE = {'tum_fr1_rpy': 45.0}
 WALK_REMAP = ['--axis-remap', 'x=-x,y=-y,z=z']
 RECS = [
     ('gopro_max_walk', 'GoPro MAX (hero mode) handheld, walking outdoors '
@@ -101,6 +112,11 @@ RECS = [
      '1280x720',
      ['--imu', 'imu.csv', '--video-frames', 'data.csv', '--video-t0', '0'],
      AK, {'paper': AK_CAM, 'vp3d': AK_CAM}),
+    ('tum_fr1_rpy', 'TUM RGB-D fr1_rpy: a Kinect turned by hand in an '
+     'office (roll, pitch, yaw), first 10 s of its frames, 640x480 30 fps',
+     ['--acc', 'acc.csv', '--gyro', 'gyro.csv', '--resample', 'auto',
+      '--video', 'video.mkv', '--video-t0', '1'] + TUM_MOUNT,
+     TUM, {'paper': [], 'vp3d': ['--camera', 'camera.yaml']}),
 ]
 # the walk's own image-frame gravity (GRAV, IORI: gpmf_imu.py --orient)
 ORIENT = {'gopro_max_walk': os.path.join(DATA, 'max_walk', 'orient.csv')}
@@ -153,6 +169,14 @@ def image_gravity(path):
             out.append((float(r['t']), math.degrees(math.atan2(gi[1], -gi[0])),
                         math.degrees(math.asin(gi[2] / n))))
     return out
+
+
+def g_pitch(r):
+    """theta_g's pitch of an output row from its gravity columns (head
+    frame: gz / |g|, + looking down; theta_g_pitch where vp3d writes it)"""
+    gx, gy, gz = float(r['gx']), float(r['gy']), float(r['gz'])
+    n = math.sqrt(gx * gx + gy * gy + gz * gz)
+    return math.degrees(math.asin(max(-1.0, min(1.0, gz / n)))) if n else 0.0
 
 
 def wrap(d):
@@ -217,6 +241,7 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
         if m:
             nfr, nno = int(m.group(2)), int(m.group(2)) - int(m.group(1))
         vv, g, pe, ivv, ig, ipe = [], [], [], [], [], []
+        inr = []      # (theta_vv, theta_g, pitch error) where theta_g is in range
         ngrid = 0
         j = 0
         with open(out) as f:
@@ -227,6 +252,11 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
                     continue
                 vv.append(float(r['theta_vv']))
                 g.append(float(r['theta_g']))
+                if name in IN_RANGE and abs(g[-1] - 90) <= IN_RANGE[name] \
+                        and abs(g_pitch(r)) <= IN_RANGE[name]:
+                    inr.append((vv[-1], g[-1], abs(float(r['theta_vv_pitch'])
+                                               - float(r['theta_g_pitch']))
+                                if 'theta_vv_pitch' in r else None))
                 if 'theta_vv_pitch' in r:
                     pe.append(abs(float(r['theta_vv_pitch'])
                                   - float(r['theta_g_pitch'])))
@@ -257,6 +287,17 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
                      'img_sd': sd(ig), 'img_med': pct(idd, 0.5),
                      'img_p90': pct(idd, 0.9),
                      'img_pitch': pct(ipe, 0.5) if vp else None})
+        if name in IN_RANGE:
+            a = [x[0] for x in inr]
+            b = [x[1] for x in inr]
+            dd = [abs(wrap(x - y)) for x, y in zip(a, b)]
+            rr = dict(rows[-1])
+            rr.update({'method': '%s (θg within %g deg)' % (meth, IN_RANGE[name]),
+                       'rows': len(inr), 'r': pearson(a, b), 'sd_vv': sd(a),
+                       'sd_g': sd(b), 'med': pct(dd, 0.5), 'p90': pct(dd, 0.9),
+                       'pitch': pct([x[2] for x in inr], 0.5) if vp else None,
+                       'mean_vv': sum(a) / len(a) if a else float('nan')})
+            rows.append(rr)
     return rows
 
 
