@@ -8,7 +8,9 @@
 
 Runs msisim with --vvp-method paper at --decimate 1, 2, 4 and with
 --vvp-method vp3d on each recording (the committed GoPro slices in
-tests/data/gopro/; with --euroc also a local EuRoC-format sequence, e.g. the
+tests/data/gopro/, the still Azure Kinect frame in tests/data/azure_kinect/
+and the handheld TUM RGB-D fr1_rpy slice in tests/data/tum_fr1_rpy/, with
+an extra row per method over its rows within vp3d's range; with --euroc also a local EuRoC-format sequence, e.g. the
 MicroEurocDataset of MIT-SPARK/Kimera-VIO, which is not committed: its
 licence is the ASL/ETHZ dataset's own) and prints one row per recording and
 method. vp3d gets each recording's lens model where it has one (the walk's
@@ -16,7 +18,8 @@ camera.yaml, EuRoC's cam0/sensor.yaml, both through --camera: rectified
 frames); the rows "vp3d, 60 deg FOV" (walk) and "vp3d, pinhole only"
 (EuRoC: --camera-intrinsics, no distortion) are vp3d without it:
 
-  r        Pearson r(theta_vv, theta_g) over the evaluated rows
+  r        Pearson r(theta_vv, theta_g) over the evaluated rows (n/a where
+           theta_g's SD is below 0.01 deg: the still camera)
   SD       standard deviations of theta_vv and theta_g there (r means
            little where either hardly moves)
   med, p90 median and 90th percentile of |theta_vv - theta_g| (deg, wrapped)
@@ -76,6 +79,20 @@ PERTURB = [('+-1 grey level', ['-vf', "format=gray,geq=lum='clip(lum(X\\,Y)"
 # (tests/data/gopro/max_walk/camera.yaml); its "vp3d, 60 deg FOV" row is
 # vp3d without it (the lens uncorrected, the field of view assumed).
 WALK_CAM = ['--camera', 'max_walk/camera.yaml']
+# the Kinect's camera.yaml: its factory intrinsics, a radial-tangential fit of
+# its lens and T_cam_imu from its calibration (host_sim/scripts/k4a_slice.py)
+AK = os.path.join(ROOT, 'tests', 'data', 'azure_kinect')
+AK_CAM = ['--camera', 'camera.yaml']
+# TUM RGB-D fr1_rpy (host_sim/scripts/tum_slice.py): the Kinect's
+# accelerometer in its own axes, the gyro derived from the motion capture in
+# the same axes, the camera <- accelerometer rotation fitted to the motion
+# capture's up (tum_slice.py prints it); the lens model in camera.yaml
+TUM = os.path.join(ROOT, 'tests', 'data', 'tum_fr1_rpy')
+TUM_MOUNT = ['--cam-imu', '0.011905,0.023826,-0.027634,-0.999263']
+# recordings whose theta_g leaves vp3d's chart (docs/vvp.md "vp3d" step 5:
+# roll and pitch within about 51 deg): an extra row per method over the rows
+# where |theta_g - 90| and |theta_g_pitch| are both <= this (deg)
+IN_RANGE = {'tum_fr1_rpy': 45.0}
 WALK_REMAP = ['--axis-remap', 'x=-x,y=-y,z=z']
 RECS = [
     ('gopro_max_walk', 'GoPro MAX (hero mode) handheld, walking outdoors '
@@ -90,6 +107,16 @@ RECS = [
       '--resample', 'auto', '--video', 'karma_flight.mp4', '--video-t0', '0'],
      DATA, {'paper': ['--axis-remap', 'x=-z,y=x,z=-y'],
             'vp3d': ['--axis-remap', 'x=-z,y=x,z=-y']}),
+    ('azure_kinect_still', 'Azure Kinect DK standing still on a desk, '
+     'looking 15.7 deg up at a wall and window; its one frame held 3 s, '
+     '1280x720',
+     ['--imu', 'imu.csv', '--video-frames', 'data.csv', '--video-t0', '0'],
+     AK, {'paper': AK_CAM, 'vp3d': AK_CAM}),
+    ('tum_fr1_rpy', 'TUM RGB-D fr1_rpy: a Kinect turned by hand in an '
+     'office (roll, pitch, yaw), first 10 s of its frames, 640x480 30 fps',
+     ['--acc', 'acc.csv', '--gyro', 'gyro.csv', '--resample', 'auto',
+      '--video', 'video.mkv', '--video-t0', '1'] + TUM_MOUNT,
+     TUM, {'paper': [], 'vp3d': ['--camera', 'camera.yaml']}),
 ]
 # the walk's own image-frame gravity (GRAV, IORI: gpmf_imu.py --orient)
 ORIENT = {'gopro_max_walk': os.path.join(DATA, 'max_walk', 'orient.csv')}
@@ -107,6 +134,10 @@ METHODS = [('paper k=1', ['--decimate', '1']),
            ('vp3d', ['--vvp-method', 'vp3d']),
            ('vp3d, 60 deg FOV', ['--vvp-method', 'vp3d']),
            ('vp3d, pinhole only', ['--vvp-method', 'vp3d'])]
+
+
+# theta_g's SD below which r(theta_vv, theta_g) is reported n/a (deg)
+STILL_SD = 0.01
 
 
 def quat_rot(q, v):
@@ -138,6 +169,14 @@ def image_gravity(path):
             out.append((float(r['t']), math.degrees(math.atan2(gi[1], -gi[0])),
                         math.degrees(math.asin(gi[2] / n))))
     return out
+
+
+def g_pitch(r):
+    """theta_g's pitch of an output row from its gravity columns (head
+    frame: gz / |g|, + looking down; theta_g_pitch where vp3d writes it)"""
+    gx, gy, gz = float(r['gx']), float(r['gy']), float(r['gz'])
+    n = math.sqrt(gx * gx + gy * gy + gz * gz)
+    return math.degrees(math.asin(max(-1.0, min(1.0, gz / n)))) if n else 0.0
 
 
 def wrap(d):
@@ -202,6 +241,7 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
         if m:
             nfr, nno = int(m.group(2)), int(m.group(2)) - int(m.group(1))
         vv, g, pe, ivv, ig, ipe = [], [], [], [], [], []
+        inr = []      # (theta_vv, theta_g, pitch error) where theta_g is in range
         ngrid = 0
         j = 0
         with open(out) as f:
@@ -212,6 +252,11 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
                     continue
                 vv.append(float(r['theta_vv']))
                 g.append(float(r['theta_g']))
+                if name in IN_RANGE and abs(g[-1] - 90) <= IN_RANGE[name] \
+                        and abs(g_pitch(r)) <= IN_RANGE[name]:
+                    inr.append((vv[-1], g[-1], abs(float(r['theta_vv_pitch'])
+                                               - float(r['theta_g_pitch']))
+                                if 'theta_vv_pitch' in r else None))
                 if 'theta_vv_pitch' in r:
                     pe.append(abs(float(r['theta_vv_pitch'])
                                   - float(r['theta_g_pitch'])))
@@ -228,8 +273,11 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
         idd = [abs(wrap(a - b)) for a, b in zip(ivv, ig)]
         mvv = sum(vv) / len(vv) if vv else float('nan')
         vp = meth.startswith('vp3d')
+        # r is undefined where theta_g stands still (the still camera: only
+        # rounding noise would correlate)
+        rg = pearson(vv, g) if sd(g) >= STILL_SD else float('nan')
         rows.append({'rec': name, 'method': meth, 'frames': nfr,
-                     'grid': ngrid, 'rows': len(vv), 'r': pearson(vv, g),
+                     'grid': ngrid, 'rows': len(vv), 'r': rg,
                      'sd_vv': sd(vv), 'sd_g': sd(g), 'mean_vv': mvv,
                      'med': pct(d, 0.5), 'p90': pct(d, 0.9),
                      'pitch': pct(pe, 0.5) if vp else None,
@@ -239,6 +287,17 @@ def evaluate(msisim, name, cwd, args, mounts, tmp):
                      'img_sd': sd(ig), 'img_med': pct(idd, 0.5),
                      'img_p90': pct(idd, 0.9),
                      'img_pitch': pct(ipe, 0.5) if vp else None})
+        if name in IN_RANGE:
+            a = [x[0] for x in inr]
+            b = [x[1] for x in inr]
+            dd = [abs(wrap(x - y)) for x, y in zip(a, b)]
+            rr = dict(rows[-1])
+            rr.update({'method': '%s (θg within %g deg)' % (meth, IN_RANGE[name]),
+                       'rows': len(inr), 'r': pearson(a, b), 'sd_vv': sd(a),
+                       'sd_g': sd(b), 'med': pct(dd, 0.5), 'p90': pct(dd, 0.9),
+                       'pitch': pct([x[2] for x in inr], 0.5) if vp else None,
+                       'mean_vv': sum(a) / len(a) if a else float('nan')})
+            rows.append(rr)
     return rows
 
 
