@@ -65,10 +65,11 @@ enum { SCENE_ROOM = 0, SCENE_TABLET = 1 };
 /* Largest accepted width and height (pixels). */
 #define SCENE_MAX_DIM 16384
 
-/* Largest accepted aspect ratio, either way (width / height or height /
- * width). Real cameras stay under 3:1; past this the tablet's page layout,
- * sized by the image diagonal in units of its height, grows with the square
- * of the ratio (4000 x 8 took minutes a frame). */
+/* ridegen's largest aspect ratio, either way (width / height or height /
+ * width). Real cameras stay under 3:1. The renderer itself takes any (the
+ * VVP tests render odd shapes such as 1000 x 3), but the tablet's page
+ * layout, sized by the image diagonal in units of its height, grows with the
+ * square of the ratio: 4000 x 8 took over a minute for 18 frames. */
 #define SCENE_MAX_ASPECT 8
 
 /* Largest vertex count of an overlay polygon. */
@@ -96,7 +97,7 @@ typedef struct {
 } scene_poly_t;
 
 typedef struct {
-    int width, height;     /* pixels, 1 .. SCENE_MAX_DIM, aspect <= SCENE_MAX_ASPECT */
+    int width, height;     /* pixels, 1 .. SCENE_MAX_DIM */
     double theta_g;        /* deg, direction of world up in the image (x right, y up) */
     int kind;              /* SCENE_ROOM or SCENE_TABLET */
     double clutter;        /* 0..1 amount of horizontal/diagonal clutter, default 0.3 */

@@ -676,8 +676,7 @@ double sw_tablet_texture(const sw_tablet_t *tb, uint64_t tseed, double x, double
 int sw_geom_ok(const scene_opts_t *o)
 {
     return o && o->width >= 1 && o->height >= 1 && o->width <= SCENE_MAX_DIM &&
-           o->height <= SCENE_MAX_DIM && o->width <= SCENE_MAX_ASPECT * o->height &&
-           o->height <= SCENE_MAX_ASPECT * o->width &&
+           o->height <= SCENE_MAX_DIM &&
            (o->kind == SCENE_ROOM || o->kind == SCENE_TABLET) &&
            isfinite(o->theta_g) && isfinite(o->shift) && fabs(o->shift) <= 1e6 &&
            isfinite(o->shift_y) && fabs(o->shift_y) <= 1e6;
