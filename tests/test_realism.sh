@@ -32,6 +32,25 @@ v=(--condition LAD --minutes 0.05 --seed 4 --width 48 --height 24)
     "$RG" "${v[@]}" --realism none --imu "$tmp/v2.csv" --video "$tmp/v2.y4m" 2>/dev/null && ok || bad "video rides"
 cmp -s "$tmp/v1.y4m" "$tmp/v2.y4m" && cmp -s "$tmp/v1.csv" "$tmp/v2.csv" && ok || bad "--realism none video differs"
 
+# --room (docs/scene.md "The perspective room"): flat is today's frames, paper
+# the perspective room, part of --realism paper only (not of --content paper)
+expect 2 "--room must be flat or paper" -- "$RG" --condition LAD --imu "$tmp/x.csv" --room 3d
+"$RG" "${v[@]}" --room flat --imu "$tmp/v3.csv" --video "$tmp/v3.y4m" 2>/dev/null && ok || bad "--room flat"
+cmp -s "$tmp/v1.y4m" "$tmp/v3.y4m" && ok || bad "--room flat is not the default's frames"
+"$RG" "${v[@]}" --content paper --imu "$tmp/v4.csv" --video "$tmp/v4.y4m" 2>/dev/null &&
+    "$RG" "${v[@]}" --content paper --room flat --imu "$tmp/v5.csv" --video "$tmp/v5.y4m" 2>/dev/null &&
+    cmp -s "$tmp/v4.y4m" "$tmp/v5.y4m" && ok || bad "--content paper is not on the flat room"
+for c in LAD WAD; do
+    r=(--condition $c --minutes 0.05 --seed 4 --width 64 --height 32 --realism paper)
+    "$RG" "${r[@]}" --imu "$tmp/r1.csv" --video "$tmp/r1.y4m" 2>/dev/null &&
+        "$RG" "${r[@]}" --room paper --imu "$tmp/r2.csv" --video "$tmp/r2.y4m" 2>/dev/null &&
+        "$RG" "${r[@]}" --room flat --imu "$tmp/r3.csv" --video "$tmp/r3.y4m" 2>/dev/null && ok ||
+        bad "$c --realism paper with --room"
+    cmp -s "$tmp/r1.y4m" "$tmp/r2.y4m" && ok || bad "$c: --realism paper is not on --room paper (or not deterministic)"
+    cmp -s "$tmp/r1.y4m" "$tmp/r3.y4m" && bad "$c: --room flat changed nothing under --realism paper" || ok
+    cmp -s "$tmp/r1.csv" "$tmp/r3.csv" && ok || bad "$c: --room changed the IMU"
+done
+
 "$RG" "${a[@]}" --realism paper --imu "$tmp/paper.csv" 2>/dev/null && ok || bad "--realism paper"
 "$RG" "${a[@]}" --head-motion paper --imu-model icm20948 --imu "$tmp/parts.csv" 2>/dev/null && ok || bad "paper parts"
 cmp -s "$tmp/paper.csv" "$tmp/parts.csv" && ok || bad "--realism paper is not its parts"

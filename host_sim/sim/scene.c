@@ -1027,6 +1027,7 @@ void scene_opts_default(scene_opts_t *o)
     o->shift_y = 0.0;
     o->over = NULL;
     o->nover = 0;
+    o->bare = 0;
 }
 
 int scene_pixel_to_world(const scene_opts_t *o, double col, double row,
@@ -1127,8 +1128,9 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     }
     memset(R.acc, 0, (size_t)nb * (size_t)R.astr * sizeof *R.acc);
 
-    /* 1. geometry: exact pixel areas */
-    if (room) {
+    /* 1. geometry: exact pixel areas (bare: none, the wall's luma below) */
+    if (room && o->bare) {
+    } else if (room) {
         int64_t kmin, kmax;
         sw_room_bays(xmin, xmax, &kmin, &kmax);
         if (!g_room.valid || g_room.seed != o->seed || g_room.clutter != o->clutter ||
@@ -1158,7 +1160,7 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
     /* the running sums along the rows, four rows at a time (independent
      * chains of additions the CPU overlaps; each row's sum in its order) */
     for (r = 0; r < nb; r++) {
-        const double v0 = room ? 0.0 : SW_DESK_L;
+        const double v0 = room ? (o->bare ? SW_WALL_L : 0.0) : SW_DESK_L;
         if (r + 4 <= nb) {
             const double *a0 = R.acc + (long)r * R.astr, *a1 = a0 + R.astr, *a2 = a1 + R.astr,
                          *a3 = a2 + R.astr;
@@ -1184,9 +1186,9 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
             }
         }
     }
-    for (i = 0; room && i < g_room.nbars; i++)
+    for (i = 0; room && !o->bare && i < g_room.nbars; i++)
         draw_bar(&R, &X, &g_room.sh.v[g_room.bars[i]], buf);
-    for (i = 0; room && i < g_room.dec.n; i++) {
+    for (i = 0; room && !o->bare && i < g_room.dec.n; i++) {
         const sw_poly_t *p = &g_room.dec.v[i];
         double px[SW_POLY_MAX], py[SW_POLY_MAX];
         int k;
@@ -1312,7 +1314,7 @@ int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, 
                 }
                 f1 = lo + 1;
             }
-            if (f0 < f1)
+            if (f0 < f1 && !o->bare)
                 oct_add_row(&oc[2], 5.0, wxs, wys, f0, f1, SW_FLOOR_Y, tex, &ow);
         } else {
             coarse_row(&oc[1], 6.0, wxs, wys, W, tex, &ow, kx, ky, kv);

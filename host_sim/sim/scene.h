@@ -107,10 +107,15 @@ typedef struct {
                               centre shows world Y = shift_y; default 0 */
     const scene_poly_t *over; /* nover overlays drawn over the scene, or NULL; default NULL */
     int nover;             /* 0 .. 4096, default 0 */
+    int bare;              /* SCENE_ROOM: 1 draws no flat room (no shapes, decor or floor),
+                              only a plain wall of luma SW_WALL_L with the wall's texture
+                              under the overlays: ridegen --room paper paints the
+                              perspective room (room3d.h) as overlays; 0 (default): the
+                              flat room. 0 or 1 */
 } scene_opts_t;
 
 /* 640 x 480, theta_g 90, SCENE_ROOM, clutter 0.3, noise 2, seed 1, shift 0,
- * decor 0, shift_y 0, no overlays. */
+ * decor 0, shift_y 0, no overlays, bare 0. */
 void scene_opts_default(scene_opts_t *o);
 
 /* Fill img (height rows of width bytes, row i at img + i * stride).

@@ -154,8 +154,8 @@ int scene_render_ref(const scene_opts_t *o, uint8_t *img, size_t stride)
         !isfinite(o->clutter) || o->clutter < 0.0 || o->clutter > 1.0 ||
         !isfinite(o->noise) || o->noise < 0.0)
         return -1;
-    if (o->decor != 0.0 || o->shift_y != 0.0 || o->nover != 0)
-        return -1; /* the additions (decor, shift_y, overlays) are scene.c's only */
+    if (o->decor != 0.0 || o->shift_y != 0.0 || o->nover != 0 || o->bare != 0)
+        return -1; /* the additions (decor, shift_y, overlays, bare) are scene.c's only */
     sw_make_geom(o, &g);
     room = o->kind == SCENE_ROOM;
     /* world X range of the view: a disc of the half diagonal, plus a margin */

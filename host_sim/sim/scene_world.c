@@ -715,7 +715,8 @@ int sw_opts_ok(const scene_opts_t *o)
     int i, j;
     if (!(sw_geom_ok(o) && isfinite(o->clutter) && o->clutter >= 0.0 && o->clutter <= 1.0 &&
           isfinite(o->noise) && o->noise >= 0.0 && isfinite(o->decor) && o->decor >= 0.0 &&
-          o->decor <= 4.0 && o->nover >= 0 && o->nover <= 4096 && (o->over || o->nover == 0)))
+          o->decor <= 4.0 && o->nover >= 0 && o->nover <= 4096 && (o->over || o->nover == 0) &&
+          (o->bare == 0 || (o->bare == 1 && o->kind == SCENE_ROOM))))
         return 0;
     for (i = 0; i < o->nover; i++) {
         const scene_poly_t *p = &o->over[i];

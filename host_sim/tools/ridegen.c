@@ -114,6 +114,7 @@
 #include "../sim/head.h"
 #include "../sim/imu_model.h"
 #include "../sim/participant.h"
+#include "../sim/room3d.h"
 #include "../ref/svc_ref.h"
 #include "../sim/camcodec.h"
 #include "../sim/camfx.h"
@@ -132,6 +133,9 @@
 #define IMU_DT 0.01          /* s */
 #define WALL_D 3.0           /* m, pan distance */
 #define WAD_ROOM_FRAC 0.2
+#define EYE_H 1.2            /* m, the seated rider's eye above the floor (the flat room's) */
+#define ROOM_X0 1.25         /* m, room X of the path's start (the loop spans X 1.25 .. 11.25) */
+#define ROOM_Z0 3.0          /* m, room Z of the path's start (the loop spans Z 1.75 .. 4.25) */
 
 enum { LAD = 0, WAD = 1 };
 
@@ -267,6 +271,61 @@ static void path_at(double s, double *kappa, double *psi)
     *psi = p;
 }
 
+/* ---- path position (--room paper): the integral of the heading ---- */
+
+/* Forward is (-sin psi, -cos psi) in world (x, z) (sim/head.c). The path
+ * repeats every loop (8 half circles, heading net zero, the loop closes:
+ * tests/test_room3d.c), so one loop is tabulated at POS_DS steps by
+ * Simpson's rule and a point between nodes is integrated from the node
+ * below (Simpson again, at most POS_DS, error far below a millimetre). */
+#define POS_DS 0.01 /* m */
+#define LOOP_L (8 * PI * TURN_R)
+static double *pos_x, *pos_z;
+static long pos_n;
+
+static void pos_step(double s0, double h, double *dx, double *dz)
+{
+    double k, p0, p1, p2;
+    path_at(s0, &k, &p0);
+    path_at(s0 + 0.5 * h, &k, &p1);
+    path_at(s0 + h, &k, &p2);
+    *dx = -h / 6 * (sin(p0) + 4 * sin(p1) + sin(p2));
+    *dz = -h / 6 * (cos(p0) + 4 * cos(p1) + cos(p2));
+}
+
+static int pos_init(void)
+{
+    long i;
+    if (pos_x) {
+        return 0;
+    }
+    pos_n = (long)ceil(LOOP_L / POS_DS) + 1;
+    pos_x = malloc((size_t)(pos_n + 1) * sizeof *pos_x);
+    pos_z = malloc((size_t)(pos_n + 1) * sizeof *pos_z);
+    if (!pos_x || !pos_z) {
+        return -1;
+    }
+    pos_x[0] = pos_z[0] = 0;
+    for (i = 0; i < pos_n; i++) {
+        double dx, dz;
+        pos_step(i * POS_DS, POS_DS, &dx, &dz);
+        pos_x[i + 1] = pos_x[i] + dx;
+        pos_z[i + 1] = pos_z[i] + dz;
+    }
+    return 0;
+}
+
+/* The chair's place (m, world x and z from its start point) at arc length s. */
+static void path_pos(double s, double *x, double *z)
+{
+    double u = s - floor(s / LOOP_L) * LOOP_L, dx, dz;
+    long i = (long)floor(u / POS_DS);
+    i = i < 0 ? 0 : i >= pos_n ? pos_n - 1 : i;
+    pos_step(i * POS_DS, u - i * POS_DS, &dx, &dz);
+    *x = pos_x[i] + dx;
+    *z = pos_z[i] + dz;
+}
+
 /* Chair heading (rad), yaw rate (rad/s), lateral acceleration (m/s^2, + left) */
 static void chair(const ride_t *r, double t, double *psi, double *yr,
                   double *alat)
@@ -392,6 +451,7 @@ static int usage(const char *msg)
             "               [--content none|paper] [--decor D] [--lap S]\n"
             "               [--tablet head|stand] [--tablet-follow F] [--tablet-dist MM]\n"
             "               [--tablet-drop DEG] [--hands S] [--room-pitch on|off]\n"
+            "               [--room flat|paper]\n"
             "               [camera options]\n"
             "               --imu OUT.csv|- [--video OUT.y4m|-]   (at most one of them -, stdout)\n");
     if (msg) {
@@ -416,8 +476,8 @@ static int usage(const char *msg)
             "  --fps F              video frame rate, 1..1000 (default 30)\n"
             "  --realism none|paper the realism preset (default none: the rides as before\n"
             "                       the option, bit for bit); paper = --head-motion paper\n"
-            "                       --imu-model icm20948 --content paper and the camera's\n"
-            "                       paper preset (docs/scene.md); the options below\n"
+            "                       --imu-model icm20948 --content paper --room paper and\n"
+            "                       the camera's paper preset (docs/scene.md); the options below\n"
             "                       override its parts\n"
             "  --head-motion basic|paper  the head motion by condition: basic (WAD a\n"
             "                       constant 35 deg pitch, smaller glances) or paper\n"
@@ -440,6 +500,12 @@ static int usage(const char *msg)
             "  --tablet-drop DEG    stand: tablet centre below the horizontal, -60..80 (50)\n"
             "  --hands S            stand: hands and stylus cover the share S of the\n"
             "                       tablet, 0..0.6 (default 0)\n"
+            "  --room flat|paper    the room: flat, a wall plane about 3 m away panned and\n"
+            "                       turned with the head (today's frames), or paper, the\n"
+            "                       paper's 12.5 x 6 m room in perspective from the chair's\n"
+            "                       place on the slalom and the head's attitude (tables,\n"
+            "                       chairs, whiteboards with posters; docs/scene.md);\n"
+            "                       default flat, paper under --realism paper\n"
             "  --room-pitch on|off  LAD: the room seen at the head's pitch (default off;\n"
             "                       always on with --tablet stand under WAD)\n"
             "  --imu OUT.csv|-      the IMU CSV (docs/interfaces.md section 2); '-': stdout\n"
@@ -507,6 +573,8 @@ typedef struct {
     double hands;      /* --hands: WAD stand, share of the tablet under the hands */
     double tab_dist, tab_drop, tab_follow; /* --tablet-dist mm, --tablet-drop deg, --tablet-follow */
     int room_pitch;    /* --room-pitch on: the room seen at the head's pitch (LAD) */
+    int room;          /* --room: 0 flat (the wall plane), 1 paper (the perspective room,
+                          sim/room3d.h); -1 until parsed: the preset's */
     camfx_params_t cam;                /* the camera: --realism, then the knobs */
 } opts_t;
 
@@ -559,6 +627,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->tab_drop = 50.0;
     o->tab_follow = 0.0;
     o->room_pitch = 0;
+    o->room = -1;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -658,6 +727,14 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 return usage("bad --tablet-follow (0..1)");
             }
             given |= 16;
+        } else if (!strcmp(a, "--room")) {
+            if (!strcmp(val, "flat")) {
+                o->room = 0;
+            } else if (!strcmp(val, "paper")) {
+                o->room = 1;
+            } else {
+                return usage("--room must be flat or paper");
+            }
         } else if (!strcmp(a, "--room-pitch")) {
             if (!strcmp(val, "on")) {
                 o->room_pitch = 1;
@@ -796,6 +873,9 @@ static int parse_args(int argc, char **argv, opts_t *o)
     if (o->imu_model < 0) {
         o->imu_model = o->realism ? (int)IMU_MODEL_ICM20948 : (int)IMU_MODEL_BASIC;
     }
+    if (o->room < 0) { /* the perspective room is --realism paper's (not --content's) */
+        o->room = o->realism;
+    }
     if (!strcmp(o->imu_path, "-") && o->video_path && !strcmp(o->video_path, "-")) {
         return usage("--imu - and --video - cannot both use standard output");
     }
@@ -866,20 +946,35 @@ static int render_tablet(scene_opts_t so, uint8_t *tablet)
  * scene_render_rows) over the tablet frame (tablet, from render_tablet).
  * 0 or -1. */
 static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *img,
-                        const uint8_t *tablet, const props_ride_t *pr, int stand, int room_pitch)
+                        const uint8_t *tablet, const props_ride_t *pr, int stand, int room_pitch,
+                        const room3d_t *room)
 {
-    int width = so->width, room_rows = (int)floor(WAD_ROOM_FRAC * so->height + 0.5);
+    int width = so->width, room_rows = (int)floor(WAD_ROOM_FRAC * so->height + 0.5), nroom = 0;
     size_t npix = (size_t)width * (size_t)so->height;
     double pan, tg = true_theta_g(r, t, &pan);
-    scene_poly_t over[PROPS_MAX_POLYS];
+    static scene_poly_t over[ROOM3D_MAX_FACES + PROPS_MAX_POLYS];
     so->kind = SCENE_ROOM;
     so->theta_g = tg;
     so->shift = -WALL_D * pan;
+    so->nover = 0;
+    if (room) { /* the perspective room from the eye over the chair's place */
+        double q[4], eye[3], x, z;
+        attitude(r, t, q, NULL);
+        path_pos(arclen(r, t), &x, &z);
+        eye[0] = ROOM_X0 + x;
+        eye[1] = EYE_H;
+        eye[2] = ROOM_Z0 + z;
+        nroom = room3d_frame(room, eye, q, so->height, so->width, so->height, over,
+                             ROOM3D_MAX_FACES);
+        so->bare = 1;
+        so->nover = nroom;
+        so->over = over;
+    }
     if (pr || (room_pitch && r->cond == LAD)) {
         double ro, pi, ya;
         head_rel(r, t, &ro, &pi, &ya);
         if (pr) {
-            so->nover = props_frame(pr, t, ro, pi, ya, over);
+            so->nover = nroom + props_frame(pr, t, ro, pi, ya, over + nroom);
             so->over = over;
         }
         if (stand || room_pitch) { /* the wall WALL_D ahead, seen at the head's pitch */
@@ -948,6 +1043,7 @@ static int write_video(const ride_t *r, const opts_t *o)
     const props_ride_t *prp = NULL;
     camfx_t *cam = NULL;
     camcodec_t *codec = NULL;
+    const room3d_t *room = NULL;
     frame_sink_t sink;
     double te = 1e-3 * o->cam.exposure_ms;
     double kbps = o->cam.bitrate_kbps > 0 ? o->cam.bitrate_kbps
@@ -1009,6 +1105,15 @@ static int write_video(const ride_t *r, const opts_t *o)
     if (camfx_noisy(&o->cam)) {
         so.noise = 0; /* the camera's sensor noise replaces the scene's */
     }
+    if (rc == 0 && o->room) {
+        static room3d_t room3d;
+        room3d_build(&room3d, o->seed);
+        room = &room3d;
+        if (pos_init() != 0) {
+            fprintf(stderr, "ridegen: out of memory (path)\n");
+            rc = -1;
+        }
+    }
     if (rc == 0 && r->cond == WAD && !o->stand && render_tablet(so, tablet) != 0) {
         fprintf(stderr, "ridegen: scene_render failed (tablet)\n");
         rc = -1;
@@ -1016,7 +1121,8 @@ static int write_video(const ride_t *r, const opts_t *o)
     for (k = 0; k < nframes && rc == 0; k++) {
         double t = (double)k / o->fps;
         const uint8_t *f = img;
-        if (render_frame(r, &so, t, img, tablet, prp, r->cond == WAD && o->stand, o->room_pitch) != 0) {
+        if (render_frame(r, &so, t, img, tablet, prp, r->cond == WAD && o->stand, o->room_pitch,
+                         room) != 0) {
             fprintf(stderr, "ridegen: scene_render failed at frame %ld\n", k);
             rc = -1;
             break;
