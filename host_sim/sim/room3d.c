@@ -130,22 +130,30 @@ static void add_chair(room3d_t *rm, double cx, double cz, double yaw, double lum
     }
 }
 
-/* a whiteboard with the MISC poster (11 rows of text under a title) on the
- * end wall X = x (dir: +1 the wall at X = 0, its face toward +X) */
-static void add_board(room3d_t *rm, double x, double dir, sw_rng_t *g)
+/* a whiteboard (1.8 x 1.22 m) with the A0 MISC poster (0.841 x 1.189 m,
+ * portrait: 11 rows of text under a title) on the end wall X = x */
+static void add_board(room3d_t *rm, double x, sw_rng_t *g)
 {
     const double zc = 0.5 * ROOM3D_WID;
     int i;
-    (void)dir;
     add_rect(rm, 0, x, 0.80, 2.08, zc - 0.92, zc + 0.92, 150.0); /* aluminium frame */
     add_rect(rm, 0, x, 0.83, 2.05, zc - 0.89, zc + 0.89, 228.0); /* the board */
     add_rect(rm, 0, x, 0.80, 0.83, zc - 0.85, zc + 0.85, 120.0); /* marker tray */
-    add_rect(rm, 0, x, 1.05, 1.89, zc - 0.297, zc + 0.297, 212.0); /* A1 poster */
-    add_rect(rm, 0, x, 1.78, 1.84, zc - 0.24, zc + 0.24, 60.0);    /* its title */
+    add_rect(rm, 0, x, 0.85, 2.039, zc - 0.4205, zc + 0.4205, 212.0); /* the poster */
+    add_rect(rm, 0, x, 1.90, 1.98, zc - 0.34, zc + 0.34, 60.0);      /* its title */
     for (i = 0; i < 11; i++) { /* MISC 0 .. 10, top to bottom */
-        double y = 1.72 - 0.057 * i, w = 0.18 + 0.26 * sw_rng_u(g);
-        add_rect(rm, 0, x, y - 0.022, y, zc - 0.25, zc - 0.25 + w, 80.0);
+        double y = 1.83 - 0.082 * i, w = 0.25 + 0.40 * sw_rng_u(g);
+        add_rect(rm, 0, x, y - 0.035, y, zc - 0.36, zc - 0.36 + w, 80.0);
     }
+}
+
+/* a window (1.6 x 1.2 m, sill at 0.9 m) centred at X = xc on the side wall
+ * Z = z: frame, two panes of daylight, the mullion between them */
+static void add_window(room3d_t *rm, double z, double xc)
+{
+    add_rect(rm, 2, z, xc - 0.85, xc + 0.85, 0.85, 2.15, 128.0);
+    add_rect(rm, 2, z, xc - 0.78, xc - 0.03, 0.92, 2.08, 218.0);
+    add_rect(rm, 2, z, xc + 0.03, xc + 0.78, 0.92, 2.08, 218.0);
 }
 
 /* a door (0.9 x 2.0 m leaf in a frame, handle) on the side wall Z = z */
@@ -189,8 +197,10 @@ void room3d_build(room3d_t *rm, uint64_t seed)
         }
     add_door(rm, 0.0, 10.6);
     add_door(rm, Wd, 1.0);
-    add_board(rm, 0.0, 1.0, &g);
-    add_board(rm, L, -1.0, &g);
+    for (i = 0; i < 3; i++)
+        add_window(rm, Wd, 3.6 + 3.0 * i);
+    add_board(rm, 0.0, &g);
+    add_board(rm, L, &g);
     /* furniture along the side walls, out of the slalom's band (Z 1.45 ..
      * 4.55 with the chair's width): per side three tables at seeded angles,
      * each with two chairs turned any way */

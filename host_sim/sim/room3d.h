@@ -1,9 +1,9 @@
 /*
  * The paper's room in true perspective (host only, double): a 12.5 m x
  * 6 m x 2.7 m box (floor carpet tiles, ceiling light panels, four walls
- * with skirting, a whiteboard with the MISC poster at each end, two doors)
- * and seeded tables and chairs standing at different angles along the side
- * walls, seen by the head camera from its pose. It yields image-space
+ * with skirting, a whiteboard with the A0 MISC poster at each end, two
+ * doors, three windows) and seeded tables and chairs standing at different
+ * angles along the side walls, seen by the head camera from its pose. It yields image-space
  * polygons (scene_poly_t) painted back to front by scene.c's exact-coverage
  * rasterizer (scene_opts_t.bare = 1 draws nothing else). ridegen --room
  * paper; docs/scene.md, "The perspective room", gives the layout and where

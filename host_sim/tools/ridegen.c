@@ -67,6 +67,12 @@
  *   --room-pitch on  LAD: the room is seen at the head's pitch (the wall
  *               3 m ahead pans vertically by 3 tan(pitch) m), as under WAD
  *               with --tablet stand (there always);
+ *   --room flat|paper  flat (default): the wall plane above; paper: the
+ *               paper's 12.5 m x 6 m room in perspective (sim/room3d.h),
+ *               seen from the eye 1.2 m over the chair's place on the path
+ *               (path_pos: the loop starts at room X 1.25, Z 3, facing -Z)
+ *               at the head's attitude, focal length H px; the props above
+ *               over it; part of --realism paper, not of --content paper;
  *   --content none|paper  all of them at once: none is today's frames,
  *               paper the values of docs/scene.md, "The paper preset"
  *               (options given explicitly take precedence, in any order).
