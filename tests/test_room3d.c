@@ -225,8 +225,51 @@ static void test_frame(void)
     CHECK(scene_render(&so, img, 320) == -1, "bare tablet accepted");
 }
 
+/* the tablet under a neck posture (props_frame_posture): its centre where
+ * the head attitude with head_apply_posture (the camera of --room paper)
+ * puts the torso-fixed point; posture 0 is props_frame */
+static void test_props_posture(void)
+{
+    props_t pp;
+    static props_ride_t pr;
+    scene_poly_t a[PROPS_MAX_POLYS], b[PROPS_MAX_POLYS];
+    int i, na, nb;
+    props_default(&pp);
+    pp.f = 128.0;
+    pp.tablet = 1;
+    pp.hands = 0.12;
+    CHECK(props_init(&pr, &pp, 320, 128) == 0, "props_init");
+    na = props_frame(&pr, 1.0, 0.05, -0.1, 0.2, a);
+    nb = props_frame_posture(&pr, 1.0, 0.05, -0.1, 0.2, 0.0, b);
+    CHECK(na == nb && memcmp(a, b, (size_t)na * sizeof a[0]) == 0, "posture 0 is not props_frame");
+    for (i = 0; i < 12; i++) {
+        double ro = 0.08 * sin(1.7 * i), pi = 0.05 * cos(0.9 * i), ya = 0.15 * sin(0.4 * i);
+        double post = -0.05 * i, q[4], x, y, dr = pp.drop * DEG, xi, yi, d, u;
+        const double eye[3] = {0, 0, 0};
+        double c[3];
+        c[0] = 0;
+        c[1] = -pp.dist * sin(dr);
+        c[2] = -pp.dist * cos(dr);
+        head_attitude(0, ro, pi, ya, q);
+        head_apply_posture(post, q);
+        CHECK(room3d_project(eye, q, 128.0, c, &x, &y) == 0, "tablet behind");
+        nb = props_frame_posture(&pr, 1.0, ro, pi, ya, post, b);
+        CHECK(nb > 0 && b[0].n == 4, "no tablet body");
+        /* the body's diagonals meet at its centre's image */
+        d = (b[0].x[2] - b[0].x[0]) * (b[0].y[3] - b[0].y[1]) -
+            (b[0].y[2] - b[0].y[0]) * (b[0].x[3] - b[0].x[1]);
+        u = ((b[0].x[1] - b[0].x[0]) * (b[0].y[3] - b[0].y[1]) -
+             (b[0].y[1] - b[0].y[0]) * (b[0].x[3] - b[0].x[1])) / d;
+        xi = b[0].x[0] + u * (b[0].x[2] - b[0].x[0]);
+        yi = b[0].y[0] + u * (b[0].y[2] - b[0].y[0]);
+        CHECK_NEAR(xi, x, 1e-6, "tablet centre x under the posture");
+        CHECK_NEAR(yi, y, 1e-6, "tablet centre y under the posture");
+    }
+}
+
 int main(void)
 {
+    test_props_posture();
     test_path();
     test_layout();
     test_projection();

@@ -32,9 +32,10 @@ typedef struct {
     double m[9]; /* head <- torso: P_head = m P_torso (row-major) */
 } rot_t;
 
-/* R = Ry(yaw) Rx(pitch) Rz(roll) is head -> torso (head_attitude's order,
- * vehicle heading aside); m = R^T */
-static void make_rot(rot_t *r, double roll, double pitch, double yaw)
+/* R = Ry(yaw) Rx(pitch) Rz(roll) Rx(posture) is head -> torso
+ * (head_attitude's order, vehicle heading aside, then head_apply_posture's
+ * neck pitch); m = R^T */
+static void make_rot(rot_t *r, double roll, double pitch, double yaw, double posture)
 {
     double cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch);
     double cy = cos(yaw), sy = sin(yaw);
@@ -55,6 +56,15 @@ static void make_rot(rot_t *r, double roll, double pitch, double yaw)
             for (k = 0; k < 3; k++)
                 R[3 * i + j] += A[3 * i + k] * Rz[3 * k + j];
         }
+    if (posture != 0.0) { /* R = R Rx(posture); posture 0 leaves R as it was */
+        double c = cos(posture), s = sin(posture), P[9];
+        for (i = 0; i < 3; i++) {
+            P[3 * i] = R[3 * i];
+            P[3 * i + 1] = R[3 * i + 1] * c + R[3 * i + 2] * s;
+            P[3 * i + 2] = -R[3 * i + 1] * s + R[3 * i + 2] * c;
+        }
+        memcpy(R, P, sizeof P);
+    }
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             r->m[3 * i + j] = R[3 * j + i];
@@ -351,6 +361,12 @@ static int emit(scene_poly_t *o, const rot_t *r, double f, const double *tx, con
 int props_frame(const props_ride_t *pr, double t, double roll, double pitch, double yaw,
                 scene_poly_t *out)
 {
+    return props_frame_posture(pr, t, roll, pitch, yaw, 0.0, out);
+}
+
+int props_frame_posture(const props_ride_t *pr, double t, double roll, double pitch, double yaw,
+                        double posture, scene_poly_t *out)
+{
     const props_t *p = &pr->p;
     rot_t r;
     int n = 0;
@@ -358,7 +374,7 @@ int props_frame(const props_ride_t *pr, double t, double roll, double pitch, dou
         hpoly_t h[4];
         double c[3] = {0.0, 0.0, -1.0}, ex[3] = {1.0 / p->f, 0.0, 0.0}, ey[3] = {0.0, 1.0 / p->f, 0.0};
         int m = lap_polys(pr, pr->lap_h, h), i;
-        make_rot(&r, roll, pitch, yaw);
+        make_rot(&r, roll, pitch, yaw, posture);
         for (i = 0; i < m; i++)
             n += emit(&out[n], &r, p->f, h[i].x, h[i].y, h[i].n, c, ex, ey, h[i].luma);
     }
@@ -368,7 +384,7 @@ int props_frame(const props_ride_t *pr, double t, double roll, double pitch, dou
         double ex[3] = {1.0, 0.0, 0.0}, ey[3] = {0.0, cos(dr), -sin(dr)};
         double x[4], y[4];
         int i;
-        make_rot(&r, k * roll, p->pitch0 + k * (pitch - p->pitch0), k * yaw);
+        make_rot(&r, k * roll, p->pitch0 + k * (pitch - p->pitch0), k * yaw, posture);
         for (i = 0; i < 4; i++) {
             x[i] = (i == 1 || i == 2) ? TAB_W / 2 : -TAB_W / 2;
             y[i] = i >= 2 ? TAB_H / 2 : -TAB_H / 2;

@@ -80,6 +80,15 @@ int props_init(props_ride_t *pr, const props_t *p, int W, int H);
 int props_frame(const props_ride_t *pr, double t, double roll, double pitch, double yaw,
                 scene_poly_t *out);
 
+/* The same with the neck pitch posture (rad, head_apply_posture's: applied
+ * after roll, pitch and yaw, about the head's x axis; ridegen --room paper
+ * passes --head-motion paper's) as the last rotation of the head relative
+ * to the torso. The tablet does not follow it (the stand holds the tablet
+ * where the flexed head looks at it; --tablet-follow shares the rest of the
+ * head's motion). posture 0 is props_frame, byte for byte. */
+int props_frame_posture(const props_ride_t *pr, double t, double roll, double pitch, double yaw,
+                        double posture, scene_poly_t *out);
+
 /* Area of the polygon (x[i], y[i]) clipped to the rectangle [x0, x1] x
  * [y0, y1] (either winding; a simple polygon). */
 double props_clip_area(const double *x, const double *y, int n, double x0, double x1,

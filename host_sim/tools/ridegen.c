@@ -979,8 +979,9 @@ static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *im
     if (pr || (room_pitch && r->cond == LAD)) {
         double ro, pi, ya;
         head_rel(r, t, &ro, &pi, &ya);
-        if (pr) {
-            so->nover = nroom + props_frame(pr, t, ro, pi, ya, over + nroom);
+        if (pr) { /* the perspective room's camera has the posture: so have the props */
+            double post = room && r->head.posture != 0.0 ? head_posture(&r->head, t) : 0.0;
+            so->nover = nroom + props_frame_posture(pr, t, ro, pi, ya, post, over + nroom);
             so->over = over;
         }
         if (stand || room_pitch) { /* the wall WALL_D ahead, seen at the head's pitch */
