@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The calibration cohort of calibrate_study.sh (LAD seeds 1101.., WAD
+# 1201.., persons 1001..; never make study's) with --realism paper on the
+# flat room or the perspective room (docs/scene.md, "The perspective room"):
+#
+#   CAL_ROOM=flat|paper [CAL_N=10 CAL_MIN=5 CAL_DRIVE=4] host_sim/scripts/calibrate_room.sh [DIR]
+#
+# (default DIR build/calibrate_room_$CAL_ROOM). The rides are study.sh's
+# (320 x 128, msistudy --decimate 2 --vv-scale paper --compare paper);
+# --room flat is passed through a ridegen wrapper in DIR (msistudy
+# --ridegen), since the manifest's realism column sets only --realism.
+# Prints LAD and WAD r and the SVC-VV figures; leaves report.txt and
+# report.json in DIR. Copies the binaries into DIR first, so a rebuild
+# during the run does not change them.
+set -eu
+cd "$(dirname "$0")/../.."
+ROOM=${CAL_ROOM:-paper}
+case "$ROOM" in flat|paper) ;; *) echo "calibrate_room: CAL_ROOM=$ROOM: need flat or paper" >&2; exit 2 ;; esac
+N=${CAL_N:-10}; MIN=${CAL_MIN:-5}; DRIVE=${CAL_DRIVE:-4}; J=${CAL_JOBS:-2}
+D=${1:-build/calibrate_room_$ROOM}
+mkdir -p "$D/bin"
+for t in ridegen msisim msistudy; do cp "build/host/$t" "$D/bin/$t"; done
+B=$(cd "$D/bin" && pwd)
+printf '#!/bin/sh\nexec "%s/ridegen" "$@" --room %s\n' "$B" "$ROOM" >"$B/ridegen_room"
+chmod +x "$B/ridegen_room"
+m="$D/cohort.csv"
+{
+    echo "participant,group,condition,seed,person,minutes,drive_minutes,width,height,realism"
+    for i in $(seq 1 "$N"); do
+        p=$(printf 'C%02d' "$i")
+        g="LAD->WAD"; [ "$i" -gt $(((N + 1) / 2)) ] && g="WAD->LAD"
+        echo "$p,$g,LAD,$((1100 + i)),$((1000 + i)),$MIN,$DRIVE,320,128,paper"
+        echo "$p,$g,WAD,$((1200 + i)),$((1000 + i)),$MIN,$DRIVE,320,128,paper"
+    done
+} >"$m"
+"$B/msistudy" -j "$J" --decimate 2 --vv-scale paper --ridegen "$B/ridegen_room" --msisim "$B/msisim" \
+    --out-dir "$D/cohort.study" --compare paper --report-json "$D/report.json" "$m" >"$D/report.txt"
+python3 - "$D/report.json" "$ROOM" "$N" "$MIN" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+print("calibrate_room: room %s, %s riders, %s min: LAD r %.3f (SD %.3f), WAD r %.3f (SD %.3f), "
+      "SVC-VV WAD - LAD %.2f pp, F mean %.2f, F max %.2f, SVC p %.3f"
+      % (sys.argv[2], sys.argv[3], sys.argv[4], d["lad_r_mean"], d["lad_r_sd"], d["wad_r_mean"],
+         d["wad_r_sd"], d["svcvv_wad_minus_lad_pp"], d["svcvv_F_mean"], d["svcvv_F_max"], d["svc_p"]))
+PY
