@@ -6,7 +6,8 @@
  * (scene_render_rows); with the paper's scene content (ridegen --content
  * paper: docs/scene.md, "Scene content"): LAD with the non-vertical clutter
  * and the lap, WAD with the tablet on the neck stand and the hands over the
- * whole room frame, all drawn per frame. Also the supersampled reference renderer
+ * whole room frame, all drawn per frame; the perspective room of ridegen
+ * --room paper (sim/room3d.h) with those props. Also the supersampled reference renderer
  * (scene_ref.c) on a few 320x128 frames, for the speed-up. One core;
  * process CPU time (clock_gettime CLOCK_PROCESS_CPUTIME_ID), so other load
  * on the machine slows the figures less than wall time. Prints figures;
@@ -24,6 +25,8 @@
 
 #include "../sim/camcodec.h"
 #include "../sim/camfx.h"
+#include "../sim/head.h"
+#include "../sim/room3d.h"
 #include "../sim/scene.h"
 #include "../sim/scene_props.h"
 #include "../sim/scene_ref.h"
@@ -80,6 +83,62 @@ static double run_content(int wad, int w, int h, int n, unsigned long *sum)
         o.nover = props_frame(&pr, i / 30.0, roll, pitch, yaw, ov);
         o.over = ov;
         o.shift_y = wad ? 3.0 * tan(pitch) : 0.0;
+        if (scene_render(&o, img, (size_t)w) != 0) {
+            fprintf(stderr, "bench_render: scene_render failed\n");
+            exit(1);
+        }
+        *sum += img[(size_t)(i % h) * w + (size_t)(i % w)];
+    }
+    t = cpu_now() - t0;
+    free(img);
+    return (double)n / t;
+}
+
+/* frames per second of n frames of the perspective room (ridegen --room
+ * paper: sim/room3d.h) with the props of --content paper (LAD the lap, WAD
+ * the tablet on the stand and hands under a -20 deg neck posture), the eye
+ * moving along the room at 1.4 m/s and turning */
+static double run_room3d(int wad, int w, int h, int n, unsigned long *sum)
+{
+    static room3d_t rm;
+    static scene_poly_t ov[ROOM3D_MAX_FACES + PROPS_MAX_POLYS];
+    scene_opts_t o;
+    props_t p;
+    props_ride_t pr;
+    uint8_t *img = malloc((size_t)w * (size_t)h);
+    int i;
+    double t0, t, post = wad ? -20.0 * 3.14159265358979323846 / 180.0 : 0.0;
+    if (!img) {
+        fprintf(stderr, "bench_render: out of memory\n");
+        exit(1);
+    }
+    props_default(&p);
+    p.f = h;
+    p.tablet = wad;
+    p.hands = wad ? 0.12 : 0.0;
+    p.lap = wad ? 0.0 : 0.08;
+    p.follow = 0.5;
+    if (props_init(&pr, &p, w, h) != 0) {
+        fprintf(stderr, "bench_render: props_init failed\n");
+        exit(1);
+    }
+    room3d_build(&rm, 1);
+    scene_opts_default(&o);
+    o.width = w;
+    o.height = h;
+    o.bare = 1;
+    t0 = cpu_now();
+    for (i = 0; i < n; i++) {
+        double roll, pitch = 0.03 * sin(0.13 * i), yaw = 0.05 * sin(0.07 * i), q[4];
+        double eye[3] = {1.25 + fmod(0.047 * i, 10.0), 1.2, 3.0 + 1.2 * sin(0.02 * i)};
+        int nr;
+        frame_opts(&o, i);
+        roll = (o.theta_g - 90.0) * -3.14159265358979323846 / 180.0;
+        head_attitude(0.6 * i / 30.0, roll, pitch, yaw, q);
+        head_apply_posture(post, q);
+        nr = room3d_frame(&rm, eye, q, h, w, h, ov, ROOM3D_MAX_FACES);
+        o.nover = nr + props_frame_posture(&pr, i / 30.0, roll, pitch, yaw, post, ov + nr);
+        o.over = ov;
         if (scene_render(&o, img, (size_t)w) != 0) {
             fprintf(stderr, "bench_render: scene_render failed\n");
             exit(1);
@@ -239,6 +298,13 @@ int main(void)
             printf("  %-4s %4dx%-4d %12.0f %12.3f   (--content paper: %s)\n", c ? "WAD" : "LAD",
                    res[r][0], res[r][1], fps, 1e3 / fps,
                    c ? "tablet on the stand, hands, decor" : "decor, lap");
+        }
+    for (c = 0; c < 2; c++)
+        for (r = 0; r < 2; r++) {
+            double fps = run_room3d(c, res[r][0], res[r][1], frames[r], &sum);
+            printf("  %-4s %4dx%-4d %12.0f %12.3f   (--room paper: the perspective room, %s)\n",
+                   c ? "WAD" : "LAD", res[r][0], res[r][1], fps, 1e3 / fps,
+                   c ? "tablet, hands" : "lap");
         }
     for (c = 0; c < 2; c++) {
         double fps = run(c, 1, 320, 128, 20, &sum);
