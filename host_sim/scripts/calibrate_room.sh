@@ -3,7 +3,10 @@
 # 1201.., persons 1001..; never make study's) with --realism paper on the
 # flat room or the perspective room (docs/scene.md, "The perspective room"):
 #
-#   CAL_ROOM=flat|paper [CAL_N=10 CAL_MIN=5 CAL_DRIVE=4] host_sim/scripts/calibrate_room.sh [DIR]
+#   CAL_ROOM=flat|paper [CAL_N=10 CAL_MIN=5 CAL_DRIVE=4] [CAL_RG_ARGS='...'] host_sim/scripts/calibrate_room.sh [DIR]
+#
+# CAL_RG_ARGS: more ridegen options for every ride (e.g. '--tablet-follow
+# 0.25'), after --room, so they override the preset's.
 #
 # (default DIR build/calibrate_room_$CAL_ROOM). The rides are study.sh's
 # (320 x 128, msistudy --decimate 2 --vv-scale paper --compare paper);
@@ -21,7 +24,7 @@ D=${1:-build/calibrate_room_$ROOM}
 mkdir -p "$D/bin"
 for t in ridegen msisim msistudy; do cp "build/host/$t" "$D/bin/$t"; done
 B=$(cd "$D/bin" && pwd)
-printf '#!/bin/sh\nexec "%s/ridegen" "$@" --room %s\n' "$B" "$ROOM" >"$B/ridegen_room"
+printf '#!/bin/sh\nexec "%s/ridegen" "$@" --room %s %s\n' "$B" "$ROOM" "${CAL_RG_ARGS:-}" >"$B/ridegen_room"
 chmod +x "$B/ridegen_room"
 m="$D/cohort.csv"
 {
