@@ -38,7 +38,7 @@ typedef struct {
 /* stand_flex: normal, mean PART_STAND_FLEX_MEAN, SD PART_STAND_FLEX_SD,
  * clamped (drawn after every other parameter, so the others are as before;
  * docs/study.md "Participants", docs/scene.md "Head motion by condition") */
-#define PART_STAND_FLEX_MEAN (-20.0)
+#define PART_STAND_FLEX_MEAN (-15.0)
 #define PART_STAND_FLEX_SD 6.0
 #define PART_STAND_FLEX_MIN (-35.0)
 #define PART_STAND_FLEX_MAX (-5.0)
