@@ -63,7 +63,11 @@ int main(void)
     CHECK(mn[4] < -45.0 && mx[4] > -25.0, "WAD pitch spans %.1f..%.1f", mn[4], mx[4]);
     for (k = 5; k < 8; k++)
         CHECK(mn[k] < -2.5 && mx[k] > 2.5, "mounting %d spans %.2f..%.2f", k - 5, mn[k], mx[k]);
-    CHECK(mn[8] < PART_STAND_FLEX_MEAN - 10.0 && mx[8] > PART_STAND_FLEX_MEAN + 10.0,
+    /* 10 deg either side of the mean, or up to the clamp where it is nearer
+     * (mean -15, clamp -5: 1.7 SD, so the clamp is reached) */
+    CHECK(mn[8] < PART_STAND_FLEX_MEAN - 10.0 &&
+              mx[8] >= (PART_STAND_FLEX_MEAN + 10.0 < PART_STAND_FLEX_MAX ? PART_STAND_FLEX_MEAN + 10.0
+                                                                          : PART_STAND_FLEX_MAX),
           "stand flexion spans %.1f..%.1f", mn[8], mx[8]);
     participant_draw(&p, 1);
     participant_draw(&q, 2);
