@@ -8,10 +8,11 @@
 # CAL_RG_ARGS: more ridegen options for every ride (e.g. '--tablet-follow
 # 0.25'), after --room, so they override the preset's.
 #
-# (default DIR build/calibrate_room_$CAL_ROOM). The rides are study.sh's
-# (320 x 128, msistudy --decimate 2 --vv-scale paper --compare paper);
-# --room flat is passed through a ridegen wrapper in DIR (msistudy
-# --ridegen), since the manifest's realism column sets only --realism.
+# (default DIR build/calibrate_room_$CAL_ROOM). The study is study.sh's
+# (320 x 128, msistudy --decimate 2 --vv-scale paper --compare paper) on
+# the calibration seeds; --room and CAL_RG_ARGS reach ridegen through a
+# wrapper in DIR (study.sh's STUDY_RIDEGEN, msistudy --ridegen), since the
+# manifest's realism column sets only --realism.
 # Prints LAD and WAD r and the SVC-VV figures; leaves report.txt and
 # report.json in DIR. Copies the binaries into DIR first, so a rebuild
 # during the run does not change them.
@@ -22,22 +23,13 @@ case "$ROOM" in flat|paper) ;; *) echo "calibrate_room: CAL_ROOM=$ROOM: need fla
 N=${CAL_N:-10}; MIN=${CAL_MIN:-5}; DRIVE=${CAL_DRIVE:-4}; J=${CAL_JOBS:-2}
 D=${1:-build/calibrate_room_$ROOM}
 mkdir -p "$D/bin"
-for t in ridegen msisim msistudy; do cp "build/host/$t" "$D/bin/$t"; done
+for t in ridegen msisim; do cp "build/host/$t" "$D/bin/$t"; done
 B=$(cd "$D/bin" && pwd)
 printf '#!/bin/sh\nexec "%s/ridegen" "$@" --room %s %s\n' "$B" "$ROOM" "${CAL_RG_ARGS:-}" >"$B/ridegen_room"
 chmod +x "$B/ridegen_room"
-m="$D/cohort.csv"
-{
-    echo "participant,group,condition,seed,person,minutes,drive_minutes,width,height,realism"
-    for i in $(seq 1 "$N"); do
-        p=$(printf 'C%02d' "$i")
-        g="LAD->WAD"; [ "$i" -gt $(((N + 1) / 2)) ] && g="WAD->LAD"
-        echo "$p,$g,LAD,$((1100 + i)),$((1000 + i)),$MIN,$DRIVE,320,128,paper"
-        echo "$p,$g,WAD,$((1200 + i)),$((1000 + i)),$MIN,$DRIVE,320,128,paper"
-    done
-} >"$m"
-"$B/msistudy" -j "$J" --decimate 2 --vv-scale paper --ridegen "$B/ridegen_room" --msisim "$B/msisim" \
-    --out-dir "$D/cohort.study" --compare paper --report-json "$D/report.json" "$m" >"$D/report.txt"
+STUDY_N=$N STUDY_MIN=$MIN STUDY_DRIVE=$DRIVE STUDY_JOBS=$J STUDY_REALISM=paper STUDY_VV=paper \
+    STUDY_SEED_LAD=1100 STUDY_SEED_WAD=1200 STUDY_PERSON=1000 \
+    STUDY_RIDEGEN="$B/ridegen_room" STUDY_MSISIM="$B/msisim" host_sim/scripts/study.sh "$D"
 python3 - "$D/report.json" "$ROOM" "$N" "$MIN" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))

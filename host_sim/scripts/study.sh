@@ -16,6 +16,10 @@
 # STUDY_SEED_LAD, STUDY_SEED_WAD, STUDY_PERSON (default 100, 200, 0): seed
 # LAD i = STUDY_SEED_LAD + i, WAD STUDY_SEED_WAD + i, person STUDY_PERSON + i
 # (host_sim/scripts/calibrate_study.sh moves them off the reported cohort).
+# STUDY_RIDEGEN, STUDY_MSISIM: the ridegen and msisim msistudy runs
+# (--ridegen, --msisim; default msistudy's, beside it in build/host;
+# host_sim/scripts/calibrate_room.sh passes a ridegen wrapper with more
+# options).
 set -eu
 D=${1:-build/study}
 N=${STUDY_N:-27}; MIN=${STUDY_MIN:-25}; DRIVE=${STUDY_DRIVE:-20}; J=${STUDY_JOBS:-2}
@@ -40,6 +44,9 @@ m="$D/cohort$sfx.csv"
 cmp -s "$m.new" "$m" 2>/dev/null && rm "$m.new" || mv "$m.new" "$m"
 echo "study: $N participants x LAD/WAD, $MIN min ($DRIVE driving), ${W}x$H, -j $J, vv-scale $VV, realism $REAL -> $R" >&2
 t0=$(date +%s)
+tools=()
+[ -z "${STUDY_RIDEGEN:-}" ] || tools+=(--ridegen "$STUDY_RIDEGEN")
+[ -z "${STUDY_MSISIM:-}" ] || tools+=(--msisim "$STUDY_MSISIM")
 build/host/msistudy -j "$J" --decimate 2 --vv-scale "$VV" --out-dir "$S" --compare paper \
-    --report-json "$J_OUT" "$m" >"$R"
+    --report-json "$J_OUT" "${tools[@]}" "$m" >"$R"
 echo "study: done in $(( $(date +%s) - t0 )) s; report $R, numbers $J_OUT" >&2
