@@ -65,13 +65,6 @@ enum { SCENE_ROOM = 0, SCENE_TABLET = 1 };
 /* Largest accepted width and height (pixels). */
 #define SCENE_MAX_DIM 16384
 
-/* ridegen's largest aspect ratio, either way (width / height or height /
- * width). Real cameras stay under 3:1. The renderer itself takes any (the
- * VVP tests render odd shapes such as 1000 x 3), but the tablet's page
- * layout, sized by the image diagonal in units of its height, grows with the
- * square of the ratio: 4000 x 8 took over a minute for 18 frames. */
-#define SCENE_MAX_ASPECT 8
-
 /* Largest vertex count of an overlay polygon. */
 #define SCENE_POLY_MAX 12
 

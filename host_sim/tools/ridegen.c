@@ -563,6 +563,14 @@ static int parse_num(const char *s, double lo, double hi, double *out)
 #define PAPER_HANDS 0.12
 #define PAPER_FOLLOW 0.5
 
+/* The largest aspect ratio of the video, either way (width / height or
+ * height / width). Real cameras stay under 3:1. The renderer (sim/scene.h)
+ * takes any (the VVP tests render odd shapes such as 1000 x 3), but the
+ * tablet's page layout, sized by the image diagonal in units of its height,
+ * grows with the square of the ratio: 4000 x 8 took over a minute for 18
+ * frames. */
+#define MAX_ASPECT 8
+
 /* The command line. */
 typedef struct {
     int cond, width, height, fps;
@@ -851,7 +859,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
     if (o->cam.codec != CAMFX_CODEC_NONE && (o->width % 2 || o->height % 2)) {
         return usage("--codec needs an even --width and --height");
     }
-    if (o->width > SCENE_MAX_ASPECT * o->height || o->height > SCENE_MAX_ASPECT * o->width) {
+    if (o->width > MAX_ASPECT * o->height || o->height > MAX_ASPECT * o->width) {
         return usage("--width / --height: aspect ratio at most 8:1");
     }
     if (o->cond < 0) {
