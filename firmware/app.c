@@ -42,6 +42,7 @@ void app_config_default(app_config_t *c)
     c->no_camera_vv = APP_NOCAM_VV_NA;
     c->vvp_method = APP_VVP_PAPER;
     c->cam_fx4 = c->cam_fy4 = c->cam_cx4 = c->cam_cy4 = 0;
+    c->vp3d_k = 0;
 }
 
 int app_init(app_t *a, const app_config_t *c)
@@ -71,7 +72,8 @@ int app_init(app_t *a, const app_config_t *c)
     if (c->vvp_k < 1 || c->vvp_k > VVP_MAX_K || c->can_period_ms == 0 || c->hb_period_ms == 0 ||
         (c->vvp_kernel != VVP_KERNEL_SOBEL && c->vvp_kernel != VVP_KERNEL_SCHARR) ||
         (c->vvp_bins != VVP_BINS_ROUND && c->vvp_bins != VVP_BINS_FLOOR) ||
-        (c->no_camera_vv != APP_NOCAM_VV_NA && c->no_camera_vv != APP_NOCAM_VV_UPRIGHT)) {
+        (c->no_camera_vv != APP_NOCAM_VV_NA && c->no_camera_vv != APP_NOCAM_VV_UPRIGHT) ||
+        c->vp3d_k > 8) {
         a->err = "loop configuration out of range";
         return -1;
     }
@@ -175,6 +177,9 @@ static int camera_until_vp3d(app_t *a, const hal_t *h, int64_t t)
                 vc.fy4 = a->cfg.cam_fy4;
                 vc.cx4 = a->cfg.cam_cx4;
                 vc.cy4 = a->cfg.cam_cy4;
+            }
+            if (a->cfg.vp3d_k > 0) { /* the run's own decimation */
+                vc.k = a->cfg.vp3d_k;
             }
             if (vp3d_init(&a->vv.vp3d, &vc) != VP3D_OK) {
                 fx_count(&a->frames_bad_size);

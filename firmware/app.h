@@ -62,6 +62,11 @@ typedef struct {
      * pixels (vp3d_config_t); cam_fx4 = 0 (default): vp3d's own 60 deg
      * horizontal field of view, principal point at the centre */
     int32_t cam_fx4, cam_fy4, cam_cx4, cam_cy4;
+    /* APP_VVP_VP3D: vp3d's decimation k, 1..8 (VP3D_MAX_K); 0 (default):
+     * vp3d's own choice (vp3d_config_default: 1 below 400 columns, else 2
+     * or more; docs/vvp.md "vp3d"). A frame whose decimated width passes
+     * VP3D_MAX_WD is refused as a bad size. */
+    uint8_t vp3d_k;
 } app_config_t;
 
 /* The SVC-VV MSI without a live camera (no frame yet, none for more than

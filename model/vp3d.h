@@ -49,7 +49,9 @@
 /* Largest decimated width (columns after k x k decimation) and input
  * size; -D for a board. The Cortex-M builds default to the board's camera,
  * 160 x 120 (QQVGA, k = 1: 160 decimated columns) and 2048 edges, 23,336
- * bytes of vp3d_t in all (the host's: 55 KB): the board's static RAM
+ * bytes of vp3d_t in all (the host's: 67,632 bytes, VP3D_MAX_WD 1024 so
+ * that app_config_t.vp3d_k = 1 takes frames up to 1024 columns; the
+ * default k keeps to 640 decimated columns): the board's static RAM
  * budget (docs/performance.md). A frame with more than 2048 candidate
  * edges is thinned there (below) where the host keeps up to 4096, so the
  * board's results equal the host's on frames up to 2048 candidates (the
@@ -69,7 +71,7 @@
 #endif
 #endif
 #ifndef VP3D_MAX_WD
-#define VP3D_MAX_WD 640
+#define VP3D_MAX_WD 1024
 #endif
 #ifndef VP3D_MAX_W
 #define VP3D_MAX_W 3840

@@ -89,6 +89,8 @@ same "vp3d streaming" "${P[@]}" --vvp-method vp3d --resample off -- \
 same "vp3d intrinsics" "${P[@]}" --vvp-method vp3d --camera-intrinsics 300.5,310.25,161,118.75 -- \
     "$tmp/p.csv" "$tmp/p.y4m" vvp-method=vp3d camera-intrinsics=300.5,310.25,161,118.75
 cp "$tmp/l.csv" "$tmp/lk.csv"
+same "vp3d decimate 2" "${P[@]}" --vvp-method vp3d --vp3d-decimate 2 -- \
+    "$tmp/p.csv" "$tmp/p.y4m" vvp-method=vp3d vp3d-decimate=2
 same "vp3d model options" "${P[@]}" --vvp-method vp3d --hill-n 1 --cf-gain 0.05 -- \
     "$tmp/p.csv" "$tmp/p.y4m" vvp-method=vp3d hill-n=1 cf-gain=0.05
 # the intrinsics reach vp3d (another focal length, another pitch)
@@ -103,6 +105,11 @@ for bad_opts in "engine=double" "vv-scale=projected"; do
         grep -q "vvp-method vp3d" "$tmp/e" && ok || bad "vp3d with $bad_opts: $(cat "$tmp/e")"
     fi
 done
+if $D "$tmp/p.csv" "$tmp/p.y4m" vp3d-decimate=1 >/dev/null 2>"$tmp/e"; then
+    bad "vp3d-decimate without vp3d accepted"
+else
+    grep -q "vp3d-decimate is vp3d's" "$tmp/e" && ok || bad "vp3d-decimate alone: $(cat "$tmp/e")"
+fi
 if $D "$tmp/p.csv" "$tmp/p.y4m" camera-intrinsics=300,300,160,120 >/dev/null 2>"$tmp/e"; then
     bad "camera-intrinsics without vp3d accepted"
 else

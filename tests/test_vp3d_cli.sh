@@ -68,4 +68,21 @@ $M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vvp-method vp3d --camera-intrinsi
     --out "$tmp/k2.csv" >/dev/null 2>&1 && ok || bad "other intrinsics run"
 expect 2 "not fx,fy,cx,cy" -- $M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vvp-method vp3d --camera-intrinsics 200,200,150 --out "$tmp/x.csv"
 expect 2 "feeds --vvp-method vp3d" -- $M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --camera-intrinsics 200,200,150,110 --out "$tmp/x.csv"
+# --vp3d-decimate: the 320x240 frames' own k is 1, so 1 gives the default's
+# bytes; 2 is said in the summary and changes the estimates; paper, 0, 9 and
+# a frame too wide for k = 1 are refused
+$M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vvp-method vp3d --vp3d-decimate 1 --out "$tmp/d1.csv" \
+    >"$tmp/sumd1" 2>&1 && ok || bad "--vp3d-decimate 1 run: $(cat "$tmp/sumd1")"
+cmp -s "$tmp/vp3d.csv" "$tmp/d1.csv" && ok || bad "--vp3d-decimate 1 differs from auto at 320 x 240"
+grep -q "frames with an estimate (k = 1," "$tmp/sumd1" && ok || bad "k = 1 not in the summary: $(cat "$tmp/sumd1")"
+$M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vvp-method vp3d --vp3d-decimate 2 --out "$tmp/d2.csv" \
+    >"$tmp/sumd2" 2>&1 && ok || bad "--vp3d-decimate 2 run: $(cat "$tmp/sumd2")"
+grep -q "frames with an estimate (k = 2," "$tmp/sumd2" && ok || bad "k = 2 not in the summary: $(cat "$tmp/sumd2")"
+cmp -s <(cut -d, -f15 "$tmp/vp3d.csv") <(cut -d, -f15 "$tmp/d2.csv") && bad "--vp3d-decimate 2 changed no pitch" || ok
+expect 2 "is vp3d's" -- $M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vp3d-decimate 1 --out "$tmp/x.csv"
+expect 2 "not auto or a decimation 1..8" -- $M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vvp-method vp3d --vp3d-decimate 0 --out "$tmp/x.csv"
+expect 2 "not auto or a decimation 1..8" -- $M --imu "$tmp/imu.csv" --video "$tmp/v.y4m" --vvp-method vp3d --vp3d-decimate 9 --out "$tmp/x.csv"
+ffmpeg -loglevel error -y -f lavfi -i "nullsrc=s=1100x40:r=10:d=1,format=gray" -f yuv4mpegpipe -pix_fmt gray \
+    "$tmp/w.y4m" && ok || bad "ffmpeg 1100x40"
+expect 3 "does not suit --vp3d-decimate 1" -- $M --imu "$tmp/imu.csv" --video "$tmp/w.y4m" --vvp-method vp3d --vp3d-decimate 1 --out "$tmp/x.csv"
 finish test_vp3d_cli

@@ -55,6 +55,24 @@ static int parse_gyro_bias(const opt_t *o, void *base, const char *v, char *msg,
     return -1;
 }
 
+/* --vp3d-decimate auto|1..8 (app_config_t.vp3d_k; auto: 0) */
+static int parse_vp3d_k(const opt_t *o, void *base, const char *v, char *msg, size_t n)
+{
+    simopts_t *s = base;
+    char tail;
+    int k;
+    if (!strcmp(v, "auto")) {
+        s->vp3d_k = 0;
+        return 0;
+    }
+    if (sscanf(v, "%d%c", &k, &tail) == 1 && k >= 1 && k <= 8) {
+        s->vp3d_k = k;
+        return 0;
+    }
+    snprintf(msg, n, "'%s' is not %s", v, o->what);
+    return -1;
+}
+
 /* libsvcvv's camera-intrinsics fx,fy,cx,cy (msisim has its own
  * --camera-intrinsics row, host_sim/tools/msisim.c, with the same ranges) */
 static int parse_cam_k(const opt_t *o, void *base, const char *v, char *msg, size_t n)
@@ -132,6 +150,12 @@ const opt_t simopts[] = {
              "CSV the columns theta_vv_pitch, theta_g_pitch, vv_conf; --engine fixed only "
              "(docs/vvp.md, \"vp3d\")",
      OPT_AT(simopts_t, vvp_method), .scope = CLI_LIB},
+    {.name = "vp3d-decimate", .type = OPT_CUSTOM, .parse = parse_vp3d_k, .arg = "K",
+     .def = "auto", .what = "auto or a decimation 1..8",
+     .help = "with vvp-method vp3d: its K x K block means; auto: vp3d's own choice (1 below "
+             "400 columns, else 2 or more); 1 may suit a real camera up to 1000 columns "
+             "(docs/vvp.md, \"vp3d\", \"Decimation on real cameras\")",
+     .scope = CLI_LIB | SIMOPT_STUDY},
     {.name = "camera-intrinsics", .type = OPT_CUSTOM, .parse = parse_cam_k, .arg = "FX,FY,CX,CY",
      .def = "none", .what = "fx,fy,cx,cy in pixels or none", .unit = "px",
      .help = "with vvp-method vp3d: the pinhole intrinsics in pixels of the full frame "

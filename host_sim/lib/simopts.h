@@ -20,6 +20,7 @@ typedef struct {
     int border;                /* VVP_BORDER_* */
     int vvp_kernel, vvp_bins;  /* VVP_KERNEL_*, VVP_BINS_* */
     int vvp_method;            /* APP_VVP_* (firmware/app.h): paper or vp3d */
+    int vp3d_k;                /* vp3d's decimation 1..8, 0: its own (app_config_t.vp3d_k) */
     double cam_k[4];           /* libsvcvv camera-intrinsics fx, fy, cx, cy (pixels of
                                 * the full frame; fx 0: none, vp3d's 60 deg default) */
     int no_camera_vv;          /* APP_NOCAM_VV_* (firmware/app.h) */

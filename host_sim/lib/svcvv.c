@@ -622,6 +622,10 @@ static int setup(svcvv_t *s)
         return fail_final(s, "camera-intrinsics feeds vvp-method vp3d (Algorithm 1 has no "
                           "camera model)");
     }
+    if (s->o.vp3d_k > 0 && s->o.vvp_method != APP_VVP_VP3D) {
+        return fail_final(s, "vp3d-decimate is vp3d's (vvp-method vp3d); Algorithm 1's is "
+                          "decimate");
+    }
     if (s->o.vvp_method == APP_VVP_VP3D && s->o.engine != ENGINE_FIXED) {
         return fail_final(s, "vvp-method vp3d runs in the firmware loop: it needs engine fixed");
     }
@@ -638,6 +642,7 @@ static int setup(svcvv_t *s)
         sim_app_config(&c, &s->o.eo, s->o.no_camera_vv, s->cam_on, s->o.decimate, s->o.border,
                        s->o.vvp_kernel, s->o.vvp_bins);
         c.vvp_method = (uint8_t)s->o.vvp_method;
+        c.vp3d_k = (uint8_t)s->o.vp3d_k; /* vp3d-decimate (0: vp3d's own) */
         if (s->o.cam_k[0] > 0) { /* Q.4 pixels, as msisim rounds them */
             c.cam_fx4 = (int32_t)llround(s->o.cam_k[0] * 16);
             c.cam_fy4 = (int32_t)llround(s->o.cam_k[1] * 16);
@@ -904,6 +909,9 @@ int svcvv_vp3d(svcvv_t *s, const unsigned char *luma, int width, int height, siz
             return fail(s, "out of memory");
         }
         vp3d_config_default(&c, (uint16_t)width, (uint16_t)height);
+        if (s->o.vp3d_k > 0) { /* vp3d-decimate */
+            c.k = (uint8_t)s->o.vp3d_k;
+        }
         if (s->o.cam_k[0] > 0) { /* Q.4 pixels, as the model run rounds them */
             c.fx4 = (int32_t)llround(s->o.cam_k[0] * 16);
             c.fy4 = (int32_t)llround(s->o.cam_k[1] * 16);

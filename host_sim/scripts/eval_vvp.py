@@ -99,14 +99,15 @@ RECS = [
      'past a building, 10.5 s, 848x480 29.97 fps',
      ['--acc', 'max_walk/acc.csv', '--gyro', 'max_walk/gyro.csv',
       '--resample', 'auto', '--video', 'max_walk.mp4', '--video-t0', '0'],
-     DATA, {'paper': WALK_CAM, 'vp3d': WALK_CAM,
+     DATA, {'paper': WALK_CAM, 'vp3d': WALK_CAM, 'vp3d k=1': WALK_CAM,
             'vp3d, 60 deg FOV': WALK_REMAP}),
     ('gopro_karma_flight', 'GoPro HERO5 on the Karma drone\'s gimbal, '
      'coast flight, 6 s, 854x480 29.97 fps',
      ['--acc', 'karma_flight/acc.csv', '--gyro', 'karma_flight/gyro.csv',
       '--resample', 'auto', '--video', 'karma_flight.mp4', '--video-t0', '0'],
      DATA, {'paper': ['--axis-remap', 'x=-z,y=x,z=-y'],
-            'vp3d': ['--axis-remap', 'x=-z,y=x,z=-y']}),
+            'vp3d': ['--axis-remap', 'x=-z,y=x,z=-y'],
+            'vp3d k=1': ['--axis-remap', 'x=-z,y=x,z=-y']}),
     ('azure_kinect_still', 'Azure Kinect DK standing still on a desk, '
      'looking 15.7 deg up at a wall and window; its one frame held 3 s, '
      '1280x720',
@@ -116,7 +117,8 @@ RECS = [
      'office (roll, pitch, yaw), first 10 s of its frames, 640x480 30 fps',
      ['--acc', 'acc.csv', '--gyro', 'gyro.csv', '--resample', 'auto',
       '--video', 'video.mkv', '--video-t0', '1'] + TUM_MOUNT,
-     TUM, {'paper': [], 'vp3d': ['--camera', 'camera.yaml']}),
+     TUM, {'paper': [], 'vp3d': ['--camera', 'camera.yaml'],
+           'vp3d k=1': ['--camera', 'camera.yaml']}),
 ]
 # the walk's own image-frame gravity (GRAV, IORI: gpmf_imu.py --orient)
 ORIENT = {'gopro_max_walk': os.path.join(DATA, 'max_walk', 'orient.csv')}
@@ -126,12 +128,14 @@ EUROC = ('euroc_v1_01_micro', 'EuRoC V1_01 (95 frames, 4.75 s; local, not '
          ['--imu-format', 'euroc', '--imu', 'imu0/data.csv',
           '--video-frames', 'cam0/data.csv'],
          {'paper': EUROC_REMAP, 'vp3d': ['--camera', 'cam0/sensor.yaml'],
+          'vp3d k=1': ['--camera', 'cam0/sensor.yaml'],
           'vp3d, pinhole only': EUROC_REMAP + [
               '--camera-intrinsics', '458.654,457.296,367.215,248.375']})
 METHODS = [('paper k=1', ['--decimate', '1']),
            ('paper k=2', ['--decimate', '2']),
            ('paper k=4', ['--decimate', '4']),
            ('vp3d', ['--vvp-method', 'vp3d']),
+           ('vp3d k=1', ['--vvp-method', 'vp3d', '--vp3d-decimate', '1']),
            ('vp3d, 60 deg FOV', ['--vvp-method', 'vp3d']),
            ('vp3d, pinhole only', ['--vvp-method', 'vp3d'])]
 
@@ -355,7 +359,9 @@ def unstab(msisim, tmp):
     rows = evaluate(msisim, name + '_unstab', cwd, a,
                     {'paper': WALK_REMAP,
                      'vp3d': WALK_REMAP + ['--camera-intrinsics',
-                                           k.replace(' ', '')]}, tmp)
+                                           k.replace(' ', '')],
+                     'vp3d k=1': WALK_REMAP + ['--camera-intrinsics',
+                                               k.replace(' ', '')]}, tmp)
     os.unlink(vid)
     return rows
 

@@ -564,6 +564,10 @@ static int parse_args(int argc, char **argv, args_t *a)
         return usage_error("--camera-intrinsics feeds --vvp-method vp3d (Algorithm 1 has no "
                            "camera model)");
     }
+    if (a->m.vp3d_k > 0 && a->m.vvp_method != APP_VVP_VP3D) {
+        return usage_error("--vp3d-decimate is vp3d's (--vvp-method vp3d); Algorithm 1's is "
+                           "--decimate");
+    }
     if (a->m.vvp_method == APP_VVP_VP3D && a->m.engine != ENGINE_FIXED) {
         return usage_error("--vvp-method vp3d runs in the firmware loop: it needs --engine fixed");
     }
@@ -730,6 +734,7 @@ static int sim_open(sim_t *m, const args_t *a)
                        a->m.border, a->m.vvp_kernel, a->m.vvp_bins);
         c.can_base = (uint16_t)a->can_base;
         c.vvp_method = (uint8_t)a->m.vvp_method; /* --vvp-method */
+        c.vp3d_k = (uint8_t)a->m.vp3d_k;         /* --vp3d-decimate (0: vp3d's own) */
         if (a->cam_k[0] > 0) { /* --camera-intrinsics, Q.4 pixels */
             c.cam_fx4 = (int32_t)llround(a->cam_k[0] * 16);
             c.cam_fy4 = (int32_t)llround(a->cam_k[1] * 16);
@@ -759,6 +764,15 @@ static int sim_open(sim_t *m, const args_t *a)
             fprintf(stderr, "msisim: %s: %d x %d is too small for --decimate %d (need 3 x 3 "
                     "decimated pixels)\n", a->video, m->hal.cam.width, m->hal.cam.height,
                     a->m.decimate);
+            hal_linux_close(&m->hal);
+            return EXIT_INPUT;
+        }
+        if (a->video && a->m.vvp_method == APP_VVP_VP3D && a->m.vp3d_k > 0 &&
+            (m->hal.cam.width / a->m.vp3d_k > VP3D_MAX_WD || m->hal.cam.width < 5 * a->m.vp3d_k ||
+             m->hal.cam.height < 5 * a->m.vp3d_k)) {
+            fprintf(stderr, "msisim: %s: %d x %d does not suit --vp3d-decimate %d (vp3d takes "
+                    "at least 5 x 5 and at most %d decimated columns)\n", a->video,
+                    m->hal.cam.width, m->hal.cam.height, a->m.vp3d_k, VP3D_MAX_WD);
             hal_linux_close(&m->hal);
             return EXIT_INPUT;
         }

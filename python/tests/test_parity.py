@@ -112,6 +112,7 @@ VP3D_CASES = [
     ("vp3d", dict(vvp_method="vp3d")),
     ("vp3d-intrinsics", dict(vvp_method="vp3d", camera_intrinsics=(300.5, 310.25, 161, 118.75))),
     ("vp3d-model-options", dict(vvp_method="vp3d", hill_n=1, cf_gain=0.05)),
+    ("vp3d-decimate", dict(vvp_method="vp3d", vp3d_decimate=2)),
     ("paper", dict(vvp_method="paper")),
 ]
 
