@@ -155,7 +155,7 @@ const opt_t simopts[] = {
      .help = "with vvp-method vp3d: its K x K block means; auto: vp3d's own choice (1 below "
              "400 columns, else 2 or more); 1 may suit a real camera up to 1000 columns "
              "(docs/vvp.md, \"vp3d\", \"Decimation on real cameras\")",
-     .scope = CLI_LIB | SIMOPT_STUDY},
+     .scope = CLI_LIB},
     {.name = "camera-intrinsics", .type = OPT_CUSTOM, .parse = parse_cam_k, .arg = "FX,FY,CX,CY",
      .def = "none", .what = "fx,fy,cx,cy in pixels or none", .unit = "px",
      .help = "with vvp-method vp3d: the pinhole intrinsics in pixels of the full frame "
