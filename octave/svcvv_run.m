@@ -29,6 +29,7 @@
 %            vvp_method    'paper' (default: Algorithm 1) | 'vp3d' (the 3D
 %                          visual vertical, roll and pitch; engine fixed,
 %                          frames, not theta_vv; docs/vvp.md "vp3d")
+%            vp3d_decimate  'auto' (default: vp3d's own k) | 1..8 (vp3d)
 %            camera_intrinsics  [fx fy cx cy] pixels of the full frame
 %                          (vp3d; default 'none': a 60 deg horizontal
 %                          field of view, principal point at the centre)

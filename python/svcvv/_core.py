@@ -388,7 +388,8 @@ def run(t: ArrayLike, acc: ArrayLike, gyro: ArrayLike, theta_vv: Optional[ArrayL
     no_camera_vv="upright"). options: msisim's options with '_' for '-'
     (engine="double", hill_n=1, cf_gain=0.02, decimate=1, ...);
     vvp_method="vp3d" (the 3D visual vertical, with frames; engine fixed)
-    with camera_intrinsics=(fx, fy, cx, cy) in pixels of the full frame.
+    with camera_intrinsics=(fx, fy, cx, cy) in pixels of the full frame
+    and vp3d_decimate="auto" (vp3d's own k) or 1..8.
 
     Returns a dict of arrays keyed by column name (columns(), and with
     vvp_method="vp3d" vp3d_columns() too), one row per model step; a pandas
