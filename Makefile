@@ -62,7 +62,11 @@ LDFLAGS_host =
 # binaries; the fuzz and ARM flavours never link them
 # (--as-needed: only binaries that use the reader depend on them)
 FFMPEG_LIBS  := -Wl,--as-needed -lavformat -lavcodec -lswscale -lavutil -Wl,--no-as-needed
-LDLIBS_host  = $(FFMPEG_LIBS)
+# SLEEF's scalar math (host_sim/sim/dmath.h: the synthetic world's sin, cos,
+# exp, ... the same bits on every x86-64 CPU, where glibc's libm picks an
+# FMA variant by the CPU)
+SLEEF_LIBS   := -Wl,--as-needed -lsleef -Wl,--no-as-needed
+LDLIBS_host  = $(FFMPEG_LIBS) $(SLEEF_LIBS)
 # the model's objects of the host flavour at -O3 (model/ and model/arch/:
 # the pattern's % spans the folder): the VVP's plain row loops (model/vvp.c)
 # are written for gcc's vectoriser, which -O2 leaves out; the
@@ -92,7 +96,8 @@ CC_asan      = $(CC)
 # -fPIC: the same objects also make build/asan/libsvcvv.so (make lib-asan)
 CFLAGS_asan  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O1 -g $(SANITIZE) -fPIC
 LDFLAGS_asan = $(SANITIZE)
-LDLIBS_asan  = $(FFMPEG_LIBS)
+LDLIBS_asan  = $(FFMPEG_LIBS) $(SLEEF_LIBS)
+LDLIBS_fuzz  = $(SLEEF_LIBS)
 CC_fuzz      = $(FUZZ_CC)
 CFLAGS_fuzz  = $(CSTD) -D_DEFAULT_SOURCE $(WARN) -O2 -g -fsanitize=fuzzer-no-link,address,undefined \
                -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -266,14 +271,14 @@ $(eval $(call BIN,host,build/host/bench_render,host_sim/bench/bench_render.c,sim
 TEST_DEPS := gcc make libc6-dev gcc-arm-none-eabi binutils-arm-none-eabi ffmpeg \
              python3 python3-canmatrix python3-pandas can-utils user-mode-linux kmod iproute2 \
              util-linux qemu-system-arm qemu-user python3-can clang libclang-rt-14-dev valgrind \
-             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libsleef-dev \
              python3-numpy python3-pytest python3-pip python3-setuptools python3-wheel \
              python3-matplotlib python3-distributed octave liboctave-dev
 # make check alone: the host build of the unit tests
 CHECK_DEPS := gcc make libc6-dev python3 \
-             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libsleef-dev
 DEMO_DEPS := gcc make libc6-dev gnuplot-nox \
-             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+             libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libsleef-dev
 # make bench alone: the OpenCV float pipeline it compares the VVP with
 # (host_sim/bench/bench_opencv.py); never needed by make demo or make test
 BENCH_DEPS := python3-opencv python3-numpy

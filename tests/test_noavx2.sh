@@ -5,7 +5,8 @@
 # AVX) and must give the native run's CSV (--out-format exact) and CAN
 # log byte for byte, on a ride with 320 x 128 video at --decimate 1 and 2
 # and with the Scharr kernel. tests/cpu_probe.c shows which path each run
-# had: AVX2 natively (where the host has it), none under qemu. The forced
+# had: AVX2 natively (where the host has it), none under qemu; and ridegen's
+# IMU CSV and video, natively and under qemu, byte for byte. The forced
 # portable path in the same process (vvp_t.simd = 0) against the AVX2 one
 # is build/host/tests/test_vvp_fast's part.
 set -u
@@ -40,4 +41,25 @@ run() { # NAME msisim-options...
 run k1 --decimate 1
 run k2 --decimate 2
 run k1_scharr --decimate 1 --vvp-kernel scharr
+
+# ridegen's rides and renders (host_sim/sim/dmath.h: SLEEF's scalar math, not
+# glibc's libm, whose FMA variants on an FMA + AVX2 CPU gave other last bits
+# and so other pixels: every case of tests/test_render_bytes.sh differed
+# under -cpu $QCPU before): the IMU CSV and the video byte for byte, the
+# flat room (the demo's and test_render_bytes.sh's) and the perspective
+# room with the camera realism
+rg() { # NAME ridegen-options...
+    local name=$1; shift
+    $B/ridegen "$@" --minutes 0.05 --width 160 --height 64 --imu "$tmp/$name.n.csv" \
+        --video "$tmp/$name.n.y4m" >/dev/null 2>"$tmp/$name.n.err" || { bad "$name: native ridegen: $(cat "$tmp/$name.n.err")"; return; }
+    qemu-x86_64 -cpu $QCPU $B/ridegen "$@" --minutes 0.05 --width 160 --height 64 --imu "$tmp/$name.q.csv" \
+        --video "$tmp/$name.q.y4m" >/dev/null 2>"$tmp/$name.q.err" || { bad "$name: ridegen under qemu: $(cat "$tmp/$name.q.err")"; return; }
+    cmp -s "$tmp/$name.n.csv" "$tmp/$name.q.csv" && ok || bad "ridegen $name: IMU CSV differs without FMA / AVX2"
+    cmp -s "$tmp/$name.n.y4m" "$tmp/$name.q.y4m" && ok || bad "ridegen $name: video differs without FMA / AVX2"
+    echo "  ridegen $name: $(($(wc -c <"$tmp/$name.n.y4m") / 1024)) KiB of video, identical"
+}
+rg lad_flat --condition LAD --seed 1 --content paper
+rg wad_flat --condition WAD --seed 2 --participant 3 --head-motion paper --tablet stand --hands 0.12
+rg lad_none --condition LAD --seed 7 --participant 3 --realism none
+rg wad_paper --condition WAD --seed 5 --participant 4 --realism paper
 finish test_noavx2

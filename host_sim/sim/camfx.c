@@ -2,6 +2,7 @@
 #include "camfx.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -136,7 +137,7 @@ static double norm_quantile(double u)
                                 2.445134137142996e+00, 3.754408661907416e+00};
     double q, r;
     if (u < 0.02425 || u > 1 - 0.02425) {
-        q = sqrt(-2 * log(u < 0.5 ? u : 1 - u));
+        q = sqrt(-2 * dm_log(u < 0.5 ? u : 1 - u));
         r = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
             ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
         return u < 0.5 ? r : -r;

@@ -2,6 +2,7 @@
 #include "head.h"
 
 #include <math.h>
+#include "dmath.h"
 
 #include "../ref/svc_ref.h"
 #include "rng.h"
@@ -30,26 +31,26 @@ void head_angles(const head_params_t *c, const head_random_t *k, double t, doubl
                  double along, double *roll, double *pitch, double *yaw)
 {
     const double *a = k->amp, *p = k->ph;
-    double glance = sin(2 * PI * t / 37.0 + p[9]);
+    double glance = dm_sin(2 * PI * t / 37.0 + p[9]);
     glance = glance * glance * glance * glance * glance; /* rare, large */
-    *roll = c->roll_lat * DEG * alat + c->roll_amp[0] * DEG * a[0] * sin(2 * PI * 0.31 * t + p[0]) +
-            c->roll_amp[1] * DEG * a[1] * sin(2 * PI * 0.83 * t + p[1]) +
-            c->roll_amp[2] * DEG * a[2] * sin(2 * PI * 1.7 * t + p[2]) +
-            c->glance_roll * DEG * c->glance_scale * sin(2 * PI * t / 53.0 + p[10]) * glance;
+    *roll = c->roll_lat * DEG * alat + c->roll_amp[0] * DEG * a[0] * dm_sin(2 * PI * 0.31 * t + p[0]) +
+            c->roll_amp[1] * DEG * a[1] * dm_sin(2 * PI * 0.83 * t + p[1]) +
+            c->roll_amp[2] * DEG * a[2] * dm_sin(2 * PI * 1.7 * t + p[2]) +
+            c->glance_roll * DEG * c->glance_scale * dm_sin(2 * PI * t / 53.0 + p[10]) * glance;
     /* sway leads each product, so that sway 1 gives the same bits as before */
-    *pitch = c->pitch_long * DEG * along + c->sway * 2 * DEG * a[3] * sin(2 * PI * 0.23 * t + p[3]) +
-             c->sway * 1 * DEG * a[4] * sin(2 * PI * 0.97 * t + p[4]) +
-             c->sway * 0.4 * DEG * a[5] * sin(2 * PI * 2.1 * t + p[5]) + c->pitch_offset;
-    *yaw = c->sway * 5 * DEG * a[6] * sin(2 * PI * 0.17 * t + p[6]) +
-           c->sway * 2 * DEG * a[7] * sin(2 * PI * 0.61 * t + p[7]) +
+    *pitch = c->pitch_long * DEG * along + c->sway * 2 * DEG * a[3] * dm_sin(2 * PI * 0.23 * t + p[3]) +
+             c->sway * 1 * DEG * a[4] * dm_sin(2 * PI * 0.97 * t + p[4]) +
+             c->sway * 0.4 * DEG * a[5] * dm_sin(2 * PI * 2.1 * t + p[5]) + c->pitch_offset;
+    *yaw = c->sway * 5 * DEG * a[6] * dm_sin(2 * PI * 0.17 * t + p[6]) +
+           c->sway * 2 * DEG * a[7] * dm_sin(2 * PI * 0.61 * t + p[7]) +
            c->glance_yaw * DEG * c->glance_scale * glance;
 }
 
 static void qaxis(double ang, int axis, double q[4])
 {
-    q[0] = cos(ang / 2);
+    q[0] = dm_cos(ang / 2);
     q[1] = q[2] = q[3] = 0;
-    q[1 + axis] = sin(ang / 2);
+    q[1 + axis] = dm_sin(ang / 2);
 }
 
 void head_attitude(double psi, double roll, double pitch, double yaw, double q[4])
@@ -107,7 +108,7 @@ double head_posture(const head_params_t *p, double t)
         return p->posture;
     }
     u = (t - p->posture_t0) / (p->posture_t1 - p->posture_t0);
-    return p->posture * (0.5 - 0.5 * cos(PI * u));
+    return p->posture * (0.5 - 0.5 * dm_cos(PI * u));
 }
 
 void head_apply_posture(double posture, double q[4])
@@ -128,9 +129,9 @@ void head_imu_clean(head_attitude_fn att, void *ctx, double t, double psi, doubl
     body_rate(q, q0, q1, h, w);
     /* vehicle acceleration in the world: forward (-sin psi, 0, -cos psi),
      * left (-cos psi, 0, sin psi) */
-    acc[0] = -along * sin(psi) - alat * cos(psi);
+    acc[0] = -along * dm_sin(psi) - alat * dm_cos(psi);
     acc[1] = 0;
-    acc[2] = -along * cos(psi) + alat * sin(psi);
+    acc[2] = -along * dm_cos(psi) + alat * dm_sin(psi);
     specific_force(q, acc, f);
 }
 

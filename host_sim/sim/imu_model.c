@@ -2,6 +2,7 @@
 #include "imu_model.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <string.h>
 
 #include "rng.h"
@@ -71,7 +72,7 @@ double imu_model_quantise(double v, double lsb)
 
 void imu_model_apply(imu_model_t *m, double t, double f[3], double w[3])
 {
-    double temp = IMU_WARMUP_C * (1.0 - exp(-(t > 0 ? t : 0) / IMU_WARMUP_S));
+    double temp = IMU_WARMUP_C * (1.0 - dm_exp(-(t > 0 ? t : 0) / IMU_WARMUP_S));
     int i;
     for (i = 0; i < 3; i++) {
         double a = (1.0 + m->acc_sens[i]) * f[i] + m->acc_off[i] + m->acc_drift[i] * temp +

@@ -2,6 +2,7 @@
 #include "participant.h"
 
 #include <math.h>
+#include "dmath.h"
 
 #include "rng.h"
 
@@ -38,10 +39,10 @@ void participant_draw(participant_t *p, uint64_t seed)
     }
     rng_u64(&r); /* decorrelate neighbouring seeds */
     /* log-normal around 1 (sigma 0.35): a factor of about 2 either way */
-    p->motion = clampd(exp(0.35 * rng_gauss(&r)), PART_MOTION_MIN, PART_MOTION_MAX);
+    p->motion = clampd(dm_exp(0.35 * rng_gauss(&r)), PART_MOTION_MIN, PART_MOTION_MAX);
     p->roll_lat = uni(&r, PART_ROLL_LAT_MIN, PART_ROLL_LAT_MAX);
     p->pitch_long = uni(&r, PART_PITCH_LONG_MIN, PART_PITCH_LONG_MAX);
-    p->look_around = clampd(exp(0.4 * rng_gauss(&r)), PART_LOOK_MIN, PART_LOOK_MAX);
+    p->look_around = clampd(dm_exp(0.4 * rng_gauss(&r)), PART_LOOK_MIN, PART_LOOK_MAX);
     p->wad_pitch = clampd(-35.0 + 6.0 * rng_gauss(&r), PART_WAD_PITCH_MIN, PART_WAD_PITCH_MAX);
     for (i = 0; i < 3; i++) {
         p->mount[i] = uni(&r, -PART_MOUNT_MAX, PART_MOUNT_MAX);
@@ -79,7 +80,7 @@ void participant_head_paper(const participant_t *p, int wad, head_params_t *h)
 static void rot_into(double v[3], int axis, double angle)
 {
     int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    double c = cos(angle), s = sin(angle), va = v[a], vb = v[b];
+    double c = dm_cos(angle), s = dm_sin(angle), va = v[a], vb = v[b];
     v[a] = c * va + s * vb;
     v[b] = -s * va + c * vb;
 }

@@ -8,6 +8,7 @@
 #define HOST_SIM_RNG_H
 
 #include <math.h>
+#include "dmath.h"
 #include <stdint.h>
 
 static inline uint64_t rng_u64(uint64_t *x)
@@ -28,7 +29,7 @@ static inline double rng_uniform(uint64_t *x)
 static inline double rng_gauss(uint64_t *x)
 {
     double u = rng_uniform(x), v = rng_uniform(x);
-    return sqrt(-2.0 * log(u)) * cos(2.0 * 3.14159265358979323846 * v);
+    return sqrt(-2.0 * dm_log(u)) * dm_cos(2.0 * 3.14159265358979323846 * v);
 }
 
 #endif

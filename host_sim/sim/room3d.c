@@ -6,6 +6,7 @@
 #include "room3d.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -65,7 +66,7 @@ static void add_box(room3d_t *rm, int obj, double cx, double cz, double yaw, dou
     /* outward normals in local (u, y, w) of the faces above: -w, +w, -y, +y, -u, +u */
     static const double fn[6][3] = {{0, 0, -1}, {0, 0, 1}, {0, -1, 0},
                                     {0, 1, 0},  {-1, 0, 0}, {1, 0, 0}};
-    double v[8][3], cs = cos(yaw), sn = sin(yaw);
+    double v[8][3], cs = dm_cos(yaw), sn = dm_sin(yaw);
     int i, k;
     for (i = 0; i < 8; i++) { /* vertex i: y from bit 0, u from bit 1, w from bit 2 */
         double u = (i & 2) ? u1 : u0, y = (i & 1) ? y1 : y0, w = (i & 4) ? w1 : w0;

@@ -35,6 +35,7 @@
 #include "scene.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -226,8 +227,8 @@ static void make_xform(const scene_opts_t *o, const sw_geom_t *g, xform_t *X)
     double t = o->theta_g * SCENE_PI / 180.0;
     X->shift = o->shift;
     X->shift_y = o->shift_y;
-    X->s = sin(t);
-    X->c = cos(t);
+    X->s = dm_sin(t);
+    X->c = dm_cos(t);
     X->inv_p = 1.0 / g->p;
     X->hw = 0.5 * o->width;
     X->hh = 0.5 * o->height;
@@ -958,7 +959,7 @@ static void nz_init(void)
         double p = ((double)k + 0.5) / (double)n;
         for (it = 0; it < 60; it++) {
             double f = 0.5 * erfc(-z / sqrt(2.0)) - p;
-            double step = f / (exp(-0.5 * z * z) / sqrt(2.0 * SCENE_PI));
+            double step = f / (dm_exp(-0.5 * z * z) / sqrt(2.0 * SCENE_PI));
             z -= step;
             if (fabs(step) < 1e-13)
                 break;

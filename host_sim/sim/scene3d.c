@@ -2,6 +2,7 @@
 #include "scene3d.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <stdlib.h>
 
 #define PI 3.14159265358979323846
@@ -25,9 +26,9 @@ void scene3d_opts_default(scene3d_opts_t *o)
 static void rot(const scene3d_opts_t *o, double R[3][3])
 {
     double r = -o->roll * PI / 180, p = -o->pitch * PI / 180, y = o->yaw * PI / 180;
-    double Rz[3][3] = {{cos(r), -sin(r), 0}, {sin(r), cos(r), 0}, {0, 0, 1}};
-    double Rx[3][3] = {{1, 0, 0}, {0, cos(p), -sin(p)}, {0, sin(p), cos(p)}};
-    double Ry[3][3] = {{cos(y), 0, sin(y)}, {0, 1, 0}, {-sin(y), 0, cos(y)}};
+    double Rz[3][3] = {{dm_cos(r), -dm_sin(r), 0}, {dm_sin(r), dm_cos(r), 0}, {0, 0, 1}};
+    double Rx[3][3] = {{1, 0, 0}, {0, dm_cos(p), -dm_sin(p)}, {0, dm_sin(p), dm_cos(p)}};
+    double Ry[3][3] = {{dm_cos(y), 0, dm_sin(y)}, {0, 1, 0}, {-dm_sin(y), 0, dm_cos(y)}};
     double T[3][3];
     int i, j, k;
     for (i = 0; i < 3; i++) {
@@ -59,8 +60,8 @@ void scene3d_truth(const scene3d_opts_t *o, double up_cam[3], double *theta_g, d
     up_cam[0] = uh[0];
     up_cam[1] = -uh[1];
     up_cam[2] = -uh[2];
-    *theta_g = atan2(uh[1], uh[0]) * 180 / PI;
-    *pitch = asin(uh[2] > 1 ? 1 : (uh[2] < -1 ? -1 : uh[2])) * 180 / PI;
+    *theta_g = dm_atan2(uh[1], uh[0]) * 180 / PI;
+    *pitch = dm_asin(uh[2] > 1 ? 1 : (uh[2] < -1 ? -1 : uh[2])) * 180 / PI;
 }
 
 static double frac(double x) { return x - floor(x); }
@@ -140,7 +141,7 @@ static double gauss(uint64_t seed, uint64_t i)
     uint64_t h1 = mix(seed * 0x100000001B3ull ^ (2 * i)), h2 = mix(h1 ^ (2 * i + 1));
     double u1 = ((double)(h1 >> 11) + 0.5) / 9007199254740992.0;
     double u2 = (double)(h2 >> 11) / 9007199254740992.0;
-    return sqrt(-2 * log(u1)) * cos(2 * PI * u2);
+    return sqrt(-2 * dm_log(u1)) * dm_cos(2 * PI * u2);
 }
 
 int scene3d_render(const scene3d_opts_t *o, uint8_t *img, size_t stride)
@@ -159,7 +160,7 @@ int scene3d_render(const scene3d_opts_t *o, uint8_t *img, size_t stride)
         return -1;
     }
     rot(o, R);
-    f = o->width / 2.0 / tan(o->fov_h * PI / 360);
+    f = o->width / 2.0 / dm_tan(o->fov_h * PI / 360);
     for (r = 0; r < o->height; r++) {
         for (c = 0; c < o->width; c++) {
             double sum = 0;
@@ -170,8 +171,8 @@ int scene3d_render(const scene3d_opts_t *o, uint8_t *img, size_t stride)
                     double yc = (r + (j + 0.5) / ss - o->height / 2.0) / f;
                     if (o->kind == SCENE3D_HSTRIPES) {
                         double a = o->roll * PI / 180;
-                        double yr = (-xc * sin(a) + yc * cos(a)) * f;
-                        sum += 128 + 60 * sin(2 * PI * yr / 24);
+                        double yr = (-xc * dm_sin(a) + yc * dm_cos(a)) * f;
+                        sum += 128 + 60 * dm_sin(2 * PI * yr / 24);
                     } else {
                         double h[3] = {xc, -yc, -1}, d[3];
                         int k;

@@ -5,6 +5,7 @@
 #include "scene_props.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <string.h>
 
 #include "scene_world.h"
@@ -37,8 +38,8 @@ typedef struct {
  * neck pitch); m = R^T */
 static void make_rot(rot_t *r, double roll, double pitch, double yaw, double posture)
 {
-    double cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch);
-    double cy = cos(yaw), sy = sin(yaw);
+    double cr = dm_cos(roll), sr = dm_sin(roll), cp = dm_cos(pitch), sp = dm_sin(pitch);
+    double cy = dm_cos(yaw), sy = dm_sin(yaw);
     double Rz[9] = {cr, -sr, 0, sr, cr, 0, 0, 0, 1};
     double Rx[9] = {1, 0, 0, 0, cp, -sp, 0, sp, cp};
     double Ry[9] = {cy, 0, sy, 0, 1, 0, -sy, 0, cy};
@@ -57,7 +58,7 @@ static void make_rot(rot_t *r, double roll, double pitch, double yaw, double pos
                 R[3 * i + j] += A[3 * i + k] * Rz[3 * k + j];
         }
     if (posture != 0.0) { /* R = R Rx(posture); posture 0 leaves R as it was */
-        double c = cos(posture), s = sin(posture), P[9];
+        double c = dm_cos(posture), s = dm_sin(posture), P[9];
         for (i = 0; i < 3; i++) {
             P[3 * i] = R[3 * i];
             P[3 * i + 1] = R[3 * i + 1] * c + R[3 * i + 2] * s;
@@ -145,9 +146,9 @@ static void ellipse(double cx, double cy, double a, double b, double ang, double
 {
     int i;
     for (i = 0; i < 10; i++) {
-        double t = 2.0 * PI_D * i / 10.0, u = a * cos(t), v = b * sin(t);
-        x[i] = cx + u * cos(ang) - v * sin(ang);
-        y[i] = cy + u * sin(ang) + v * cos(ang);
+        double t = 2.0 * PI_D * i / 10.0, u = a * dm_cos(t), v = b * dm_sin(t);
+        x[i] = cx + u * dm_cos(ang) - v * dm_sin(ang);
+        y[i] = cy + u * dm_sin(ang) + v * dm_cos(ang);
     }
 }
 
@@ -265,8 +266,8 @@ static int lap_polys(const props_ride_t *pr, double hgt, hpoly_t *h)
         h[n].y[1] = b;
         for (i = 0; i < 9; i++) {
             double t = PI_D * i / 8.0;
-            h[n].x[2 + i] = cx + a * cos(t);
-            h[n].y[2 + i] = cy + r * sin(t);
+            h[n].x[2 + i] = cx + a * dm_cos(t);
+            h[n].y[2 + i] = cy + r * dm_sin(t);
         }
         h[n].n = 11;
         h[n++].luma = pr->luma_knee;
@@ -380,8 +381,8 @@ int props_frame_posture(const props_ride_t *pr, double t, double roll, double pi
     }
     if (p->tablet) {
         double k = 1.0 - p->follow, dr = p->drop * PI_D / 180.0;
-        double c[3] = {0.0, -p->dist * sin(dr), -p->dist * cos(dr)};
-        double ex[3] = {1.0, 0.0, 0.0}, ey[3] = {0.0, cos(dr), -sin(dr)};
+        double c[3] = {0.0, -p->dist * dm_sin(dr), -p->dist * dm_cos(dr)};
+        double ex[3] = {1.0, 0.0, 0.0}, ey[3] = {0.0, dm_cos(dr), -dm_sin(dr)};
         double x[4], y[4];
         int i;
         make_rot(&r, k * roll, p->pitch0 + k * (pitch - p->pitch0), k * yaw, posture);
@@ -427,10 +428,10 @@ int props_frame_posture(const props_ride_t *pr, double t, double roll, double pi
             double mv = p->hand_move, tx, ty;
             int m;
             /* the tip sweeps along the lines (5.3 s a line) and down the page (61 s) */
-            tx = mv * (100.0 * sin(2.0 * PI_D * t / 5.3 + pr->ph[0]) +
-                       12.0 * sin(2.0 * PI_D * t / 1.7 + pr->ph[1]));
-            ty = mv * (75.0 * sin(2.0 * PI_D * t / 61.0 + pr->ph[2]) +
-                       6.0 * sin(2.0 * PI_D * t / 2.9 + pr->ph[3]));
+            tx = mv * (100.0 * dm_sin(2.0 * PI_D * t / 5.3 + pr->ph[0]) +
+                       12.0 * dm_sin(2.0 * PI_D * t / 1.7 + pr->ph[1]));
+            ty = mv * (75.0 * dm_sin(2.0 * PI_D * t / 61.0 + pr->ph[2]) +
+                       6.0 * dm_sin(2.0 * PI_D * t / 2.9 + pr->ph[3]));
             m = hand_polys(pr, tx, ty, pr->hand_scale, h);
             for (i = 0; i < m; i++)
                 n += emit(&out[n], &r, p->f, h[i].x, h[i].y, h[i].n, c, ex, ey, h[i].luma);

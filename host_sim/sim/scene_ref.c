@@ -6,6 +6,7 @@
 #include "scene_ref.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -227,9 +228,9 @@ int scene_render_ref(const scene_opts_t *o, uint8_t *img, size_t stride)
                     double u1 = sw_rng_u(&nr), u2 = sw_rng_u(&nr), m;
                     if (u1 < 1e-300)
                         u1 = 1e-300;
-                    m = sqrt(-2.0 * log(u1));
-                    z = m * cos(2.0 * PI_D * u2);
-                    spare = m * sin(2.0 * PI_D * u2);
+                    m = sqrt(-2.0 * dm_log(u1));
+                    z = m * dm_cos(2.0 * PI_D * u2);
+                    spare = m * dm_sin(2.0 * PI_D * u2);
                     have_spare = 1;
                 }
                 v += o->noise * z;

@@ -6,6 +6,7 @@
 #include "scene_world.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -117,8 +118,8 @@ static int add_bar(sw_shapes_t *s, int layer, double cx, double cy, double len,
     sh.layer = layer;
     sh.cx = cx;
     sh.cy = cy;
-    sh.ux = cos(a);
-    sh.uy = sin(a);
+    sh.ux = dm_cos(a);
+    sh.uy = dm_sin(a);
     sh.hl = 0.5 * len;
     sh.hw = 0.5 * wid;
     ex = fabs(sh.ux) * sh.hl + fabs(sh.uy) * sh.hw;
@@ -304,7 +305,7 @@ static int push_limb(sw_polys_t *s, int layer, double ax, double ay, double bx, 
 static int push_rot_rect(sw_polys_t *s, int layer, double cx, double cy, double hx, double hy,
                          double ang, double luma)
 {
-    double c = cos(ang), sn = sin(ang), q[8];
+    double c = dm_cos(ang), sn = dm_sin(ang), q[8];
     int i;
     for (i = 0; i < 4; i++) {
         double a = (i == 1 || i == 2) ? hx : -hx, b = i >= 2 ? hy : -hy;
@@ -328,14 +329,14 @@ static int decor_person(sw_polys_t *s, sw_rng_t *r, double cx, double fy)
     double top = sw_rng_u(r) < 0.6 ? rng_range(r, 35.0, 90.0) : rng_range(r, 185.0, 230.0);
     double legs = rng_range(r, 30.0, 110.0), skin = rng_range(r, 115.0, 160.0);
     double stride = deg(rng_range(r, 2.0, 20.0)), swing = deg(rng_range(r, 5.0, 32.0));
-    double hx = cx, sx = cx - sin(lean) * (shy - hipy);
+    double hx = cx, sx = cx - dm_sin(lean) * (shy - hipy);
     double ll = hipy - fy, al = 0.36 * h, q[20], hr = 0.105, hcx, hcy;
     int e = 0, i, side;
     /* legs: each from its hip to a foot, spread by the stride */
     for (side = -1; side <= 1; side += 2) {
         double a = side * stride * (0.5 + 0.5 * sw_rng_u(r));
         double ax = hx + side * 0.07;
-        e |= push_limb(s, 2, ax, hipy, ax + ll * sin(a), hipy - ll * cos(a), 0.15, 0.10, legs);
+        e |= push_limb(s, 2, ax, hipy, ax + ll * dm_sin(a), hipy - ll * dm_cos(a), 0.15, 0.10, legs);
     }
     /* torso: hips to shoulders, leaning */
     q[0] = hx - hip_w;
@@ -351,20 +352,20 @@ static int decor_person(sw_polys_t *s, sw_rng_t *r, double cx, double fy)
     for (side = -1; side <= 1; side += 2) {
         double a = -side * swing * (0.4 + 0.6 * sw_rng_u(r)), ex, ey;
         double ax = sx + side * (sh_w - 0.03), ay = shy - 0.03;
-        ex = ax + 0.5 * al * sin(a) + side * 0.03;
-        ey = ay - 0.5 * al * cos(a);
+        ex = ax + 0.5 * al * dm_sin(a) + side * 0.03;
+        ey = ay - 0.5 * al * dm_cos(a);
         e |= push_limb(s, 2, ax, ay, ex, ey, 0.10, 0.085, top);
         a += sw_rng_u(r) < 0.5 ? side * deg(rng_range(r, 10.0, 50.0)) : 0.0;
-        e |= push_limb(s, 2, ex, ey, ex + 0.5 * al * sin(-a), ey - 0.5 * al * cos(a), 0.085,
+        e |= push_limb(s, 2, ex, ey, ex + 0.5 * al * dm_sin(-a), ey - 0.5 * al * dm_cos(a), 0.085,
                        0.07, skin);
     }
     /* head, a little ahead of the shoulders along the lean */
-    hcx = sx - sin(lean) * 0.14;
+    hcx = sx - dm_sin(lean) * 0.14;
     hcy = shy + 0.05 + hr;
     for (i = 0; i < 10; i++) {
         double t = 2.0 * PI_D * (double)i / 10.0;
-        q[2 * i] = hcx + 0.85 * hr * cos(t);
-        q[2 * i + 1] = hcy + hr * sin(t);
+        q[2 * i] = hcx + 0.85 * hr * dm_cos(t);
+        q[2 * i + 1] = hcy + hr * dm_sin(t);
     }
     e |= push_limb(s, 2, sx, shy - 0.02, hcx, hcy - 0.6 * hr, 0.07, 0.07, skin);
     e |= push_poly(s, 2, q, 10, skin * rng_range(r, 0.55, 1.0));
@@ -390,15 +391,15 @@ static int decor_chair(sw_polys_t *s, sw_rng_t *r, double cx, double d)
     q[6] = cx - 0.5 * sw + skew;
     q[7] = sy + 0.06;
     e |= push_poly(s, 1, q, 4, l);
-    e |= push_limb(s, 1, bx + 0.5 * skew, sy + 0.04, bx + 0.5 * skew + bh * sin(back),
-                   sy + 0.04 + bh * cos(back), 0.05, 0.05, l);
-    e |= push_rot_rect(s, 1, bx + 0.5 * skew + 0.8 * bh * sin(back),
-                       sy + 0.04 + 0.8 * bh * cos(back), 0.5 * sw * 0.8, 0.09, -back * 0.4, l);
+    e |= push_limb(s, 1, bx + 0.5 * skew, sy + 0.04, bx + 0.5 * skew + bh * dm_sin(back),
+                   sy + 0.04 + bh * dm_cos(back), 0.05, 0.05, l);
+    e |= push_rot_rect(s, 1, bx + 0.5 * skew + 0.8 * bh * dm_sin(back),
+                       sy + 0.04 + 0.8 * bh * dm_cos(back), 0.5 * sw * 0.8, 0.09, -back * 0.4, l);
     for (i = 0; i < 4; i++) {
         double fx = cx + (i & 1 ? 0.45 : -0.45) * sw + (i & 2 ? skew : 0.0);
         double splay = deg(rng_range(r, 3.0, 14.0)) * (i & 1 ? 1.0 : -1.0);
         double lh = sy - SW_FLOOR_Y + (i & 2 ? 0.5 * skew : 0.0);
-        e |= push_limb(s, 1, fx, sy + (i & 2 ? 0.04 : 0.0), fx + lh * tan(splay),
+        e |= push_limb(s, 1, fx, sy + (i & 2 ? 0.04 : 0.0), fx + lh * dm_tan(splay),
                        SW_FLOOR_Y + (i & 2 ? 0.06 : 0.0), 0.035, 0.03, l * 0.85);
     }
     return e;
@@ -410,7 +411,7 @@ static int decor_table(sw_polys_t *s, sw_rng_t *r, double cx, double d)
     double ty = SW_FLOOR_Y + rng_range(r, 0.7, 0.76), tw = rng_range(r, 0.8, 1.5);
     double tilt = deg(rng_range(r, 4.0, 14.0)) * d, depth = rng_range(r, 0.08, 0.16);
     double l = SW_WALL_L + (sw_rng_u(r) < 0.5 ? -1.0 : 1.0) * rng_range(r, 30.0, 55.0);
-    double q[8], x0 = cx - 0.5 * tw, x1 = cx + 0.5 * tw, dy0 = 0.0, dy1 = tw * tan(tilt);
+    double q[8], x0 = cx - 0.5 * tw, x1 = cx + 0.5 * tw, dy0 = 0.0, dy1 = tw * dm_tan(tilt);
     int e = 0, i;
     q[0] = x0;
     q[1] = ty + dy0;
@@ -425,7 +426,7 @@ static int decor_table(sw_polys_t *s, sw_rng_t *r, double cx, double d)
         double fx = i ? x1 - 0.06 : x0 + 0.06, fy = ty + (i ? dy1 : dy0);
         double splay = deg(rng_range(r, 2.0, 10.0)) * (i ? 1.0 : -1.0);
         double lh = fy - SW_FLOOR_Y + 0.04;
-        e |= push_limb(s, 1, fx, fy, fx + lh * tan(splay), SW_FLOOR_Y - 0.04, 0.045, 0.04,
+        e |= push_limb(s, 1, fx, fy, fx + lh * dm_tan(splay), SW_FLOOR_Y - 0.04, 0.045, 0.04,
                        l * 0.8);
     }
     return e;
@@ -438,7 +439,7 @@ static int decor_poster(sw_polys_t *s, sw_rng_t *r, double cx)
     int big = sw_rng_u(r) < 0.4, e = 0, i;
     double hx = big ? 0.42 : rng_range(r, 0.18, 0.3), hy = big ? 0.595 : rng_range(r, 0.22, 0.4);
     double ang = deg(rng_range(r, 1.0, 7.0)) * (sw_rng_u(r) < 0.5 ? -1.0 : 1.0);
-    double cy = rng_range(r, 0.0, 0.75), c = cos(ang), sn = sin(ang);
+    double cy = rng_range(r, 0.0, 0.75), c = dm_cos(ang), sn = dm_sin(ang);
     double pl = rng_range(r, 215.0, 242.0), il = rng_range(r, 70.0, 160.0);
     e |= push_rot_rect(s, 0, cx, cy, hx, hy, ang, pl);
     /* picture in the upper half, text lines below */
@@ -499,13 +500,13 @@ static int decor_corner(sw_polys_t *s, sw_rng_t *r, double cx, double d)
     double l = SW_WALL_L + (sw_rng_u(r) < 0.5 ? -1.0 : 1.0) * rng_range(r, 18.0, 40.0);
     /* near edge: floor far below, top far above; far edge: closer to Y = 0 */
     q[0] = xn;
-    q[1] = SW_FLOOR_Y - w * tan(fl);
+    q[1] = SW_FLOOR_Y - w * dm_tan(fl);
     q[2] = xf;
     q[3] = SW_FLOOR_Y;
     q[4] = xf;
     q[5] = 1.6;
     q[6] = xn;
-    q[7] = 1.6 + w * tan(tl);
+    q[7] = 1.6 + w * dm_tan(tl);
     if (d < 0) { /* keep the winding (either is drawn the same) */
         double t0 = q[0], t1 = q[1];
         q[0] = q[2];
@@ -686,7 +687,7 @@ int sw_geom_ok(const scene_opts_t *o)
 void sw_make_geom(const scene_opts_t *o, sw_geom_t *g)
 {
     double t = o->theta_g * PI_D / 180.0;
-    double s = sin(t), c = cos(t);
+    double s = dm_sin(t), c = dm_cos(t);
     g->p = (o->kind == SCENE_ROOM ? 3.0 : 1.0) / (double)o->height;
     /* xh = (sin t, cos t), yh = (-cos t, sin t), scaled by the pitch */
     g->ax = g->p * s;

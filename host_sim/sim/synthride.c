@@ -1,6 +1,7 @@
 #include "synthride.h"
 
 #include <math.h>
+#include "dmath.h"
 #include <string.h>
 
 #define PI 3.14159265358979323846
@@ -29,10 +30,10 @@ static double speed(const synthride_t *s, double t)
         return 0;
     }
     if (t < 10) {
-        v *= 0.5 - 0.5 * cos(PI * t / 10);
+        v *= 0.5 - 0.5 * dm_cos(PI * t / 10);
     }
     if (t > T - 10) {
-        v *= 0.5 - 0.5 * cos(PI * (T - t) / 10);
+        v *= 0.5 - 0.5 * dm_cos(PI * (T - t) / 10);
     }
     return v;
 }
@@ -41,7 +42,7 @@ static double yaw_rate(const synthride_t *s, double t)
 {
     const double R = 1.25, half = PI * R / 1.5; /* s per half circle */
     double ph = fmod(t, 2 * half) / half;       /* 0..2 */
-    double sgn = tanh(6.0 * sin(PI * ph));      /* smooth +-1 */
+    double sgn = dm_tanh(6.0 * dm_sin(PI * ph));      /* smooth +-1 */
     return speed(s, t) / R * sgn;
 }
 

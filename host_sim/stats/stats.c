@@ -4,6 +4,8 @@
 #include "stats.h"
 
 #include <math.h>
+#include <sleef.h> /* SLEEF's scalar log, log1p, exp: the same bits on every x86-64
+                     * CPU, as host_sim/sim/dmath.h says for the synthetic world */
 
 /* A sum of squared deviations at or below STATS_DEGEN_REL times the sum of
  * squares of the raw values is rounding noise: treated as exactly zero. */
@@ -39,13 +41,13 @@ static double stats_lgamma(double x)
     int i;
 
     if (x < 0.5)
-        return stats_lgamma(x + 1.0) - log(x);
+        return stats_lgamma(x + 1.0) - Sleef_log_u10(x);
     z = x - 1.0;
     a = c[0];
     for (i = 1; i < 9; i++)
         a += c[i] / (z + (double)i);
     t = z + 7.5;
-    return 0.91893853320467274178 + (z + 0.5) * log(t) - t + log(a);
+    return 0.91893853320467274178 + (z + 0.5) * Sleef_log_u10(t) - t + Sleef_log_u10(a);
 }
 
 /* One modified-Lentz step with the coefficient aa: updates c and d (kept
@@ -108,17 +110,17 @@ int stats_betainc(double a, double b, double x, double *out)
         return 0;
     }
     lbt = stats_lgamma(a + b) - stats_lgamma(a) - stats_lgamma(b) +
-          a * log(x) + b * log1p(-x);
+          a * Sleef_log_u10(x) + b * Sleef_log1p_u10(-x);
     if (x < (a + 1.0) / (a + b + 2.0)) {
         rc = stats_betacf(a, b, x, &cf);
         if (rc)
             return rc;
-        *out = exp(lbt) * cf / a;
+        *out = Sleef_exp_u10(lbt) * cf / a;
     } else {
         rc = stats_betacf(b, a, 1.0 - x, &cf);
         if (rc)
             return rc;
-        *out = 1.0 - exp(lbt) * cf / b;
+        *out = 1.0 - Sleef_exp_u10(lbt) * cf / b;
     }
     if (*out < 0.0)
         *out = 0.0;

@@ -36,7 +36,7 @@
  * paper (below); and the camera's paper preset (below).
  *
  * Video (frame i at t = i / fps). LAD: SCENE_ROOM at the true theta_g =
- * atan2(g_y, g_x) of the head attitude, shift = -3 m x (chair heading + head
+ * dm_atan2(g_y, g_x) of the head attitude, shift = -3 m x (chair heading + head
  * yaw) so the room pans as the chair turns (a wall about 3 m away). WAD: the
  * tablet is fixed to the head, so SCENE_TABLET at a constant theta_g of 90
  * fills the lower 80 % of the frame; the top 20 % rows show the room at the
@@ -65,7 +65,7 @@
  *               and the holding hand cover the share S (0..0.6) of the
  *               tablet's face;
  *   --room-pitch on  LAD: the room is seen at the head's pitch (the wall
- *               3 m ahead pans vertically by 3 tan(pitch) m), as under WAD
+ *               3 m ahead pans vertically by 3 dm_tan(pitch) m), as under WAD
  *               with --tablet stand (there always);
  *   --room flat|paper  flat (default): the wall plane above; paper: the
  *               paper's 12.5 m x 6 m room in perspective (sim/room3d.h),
@@ -110,6 +110,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include "../sim/dmath.h"
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -173,10 +174,10 @@ static double speed(const ride_t *r, double t)
         return 0;
     }
     if (t < RAMP_S) {
-        v *= 0.5 - 0.5 * cos(PI * t / RAMP_S);
+        v *= 0.5 - 0.5 * dm_cos(PI * t / RAMP_S);
     }
     if (t > T - RAMP_S) {
-        v *= 0.5 - 0.5 * cos(PI * (T - t) / RAMP_S);
+        v *= 0.5 - 0.5 * dm_cos(PI * (T - t) / RAMP_S);
     }
     return v;
 }
@@ -188,14 +189,14 @@ static double accel_long(const ride_t *r, double t)
         return 0;
     }
     if (t < RAMP_S) {
-        a = r->V * 0.5 * PI / RAMP_S * sin(PI * t / RAMP_S);
+        a = r->V * 0.5 * PI / RAMP_S * dm_sin(PI * t / RAMP_S);
         if (t > T - RAMP_S) { /* overlapping ramps (very short drive) */
-            a = a * (0.5 - 0.5 * cos(PI * (T - t) / RAMP_S)) -
-                r->V * (0.5 - 0.5 * cos(PI * t / RAMP_S)) * 0.5 * PI / RAMP_S *
-                    sin(PI * (T - t) / RAMP_S);
+            a = a * (0.5 - 0.5 * dm_cos(PI * (T - t) / RAMP_S)) -
+                r->V * (0.5 - 0.5 * dm_cos(PI * t / RAMP_S)) * 0.5 * PI / RAMP_S *
+                    dm_sin(PI * (T - t) / RAMP_S);
         }
     } else if (t > T - RAMP_S) {
-        a = -r->V * 0.5 * PI / RAMP_S * sin(PI * (T - t) / RAMP_S);
+        a = -r->V * 0.5 * PI / RAMP_S * dm_sin(PI * (T - t) / RAMP_S);
     }
     return a;
 }
@@ -203,7 +204,7 @@ static double accel_long(const ride_t *r, double t)
 /* integral of v over [0, t] for the ramp-up / cruise / ramp-down shape */
 static double ramp_int(double V, double t) /* integral of V(0.5-0.5cos(pi x/T)) */
 {
-    return V * (0.5 * t - 0.5 * RAMP_S / PI * sin(PI * t / RAMP_S));
+    return V * (0.5 * t - 0.5 * RAMP_S / PI * dm_sin(PI * t / RAMP_S));
 }
 
 static double arclen(const ride_t *r, double t)
@@ -233,7 +234,7 @@ static double arclen(const ride_t *r, double t)
         return s + V * (t - RAMP_S);
     }
     s += V * (T - 2 * RAMP_S);
-    /* ramp down: v = V(0.5 - 0.5 cos(pi (T - x)/RAMP_S)), x in [T-RAMP_S, t] */
+    /* ramp down: v = V(0.5 - 0.5 dm_cos(pi (T - x)/RAMP_S)), x in [T-RAMP_S, t] */
     return s + ramp_int(V, RAMP_S) - ramp_int(V, T - t);
 }
 
@@ -270,8 +271,8 @@ static void path_at(double s, double *kappa, double *psi)
     b = seg_sign(ib) / TURN_R;
     if (ib > 0 && fabs(x) < h && a != b) {
         double z = PI * (x + h) / (2 * h);
-        k = a + (b - a) * 0.5 * (1 - cos(z));
-        p += (b - a) * ((x + h) / 2 - h / PI * sin(z) - (x > 0 ? x : 0));
+        k = a + (b - a) * 0.5 * (1 - dm_cos(z));
+        p += (b - a) * ((x + h) / 2 - h / PI * dm_sin(z) - (x > 0 ? x : 0));
     }
     *kappa = k;
     *psi = p;
@@ -295,8 +296,8 @@ static void pos_step(double s0, double h, double *dx, double *dz)
     path_at(s0, &k, &p0);
     path_at(s0 + 0.5 * h, &k, &p1);
     path_at(s0 + h, &k, &p2);
-    *dx = -h / 6 * (sin(p0) + 4 * sin(p1) + sin(p2));
-    *dz = -h / 6 * (cos(p0) + 4 * cos(p1) + cos(p2));
+    *dx = -h / 6 * (dm_sin(p0) + 4 * dm_sin(p1) + dm_sin(p2));
+    *dz = -h / 6 * (dm_cos(p0) + 4 * dm_cos(p1) + dm_cos(p2));
 }
 
 static int pos_init(void)
@@ -400,7 +401,7 @@ static double true_theta_g(const ride_t *r, double t, double *pan)
     double q[4], g[3];
     attitude(r, t, q, pan);
     svc_ref_gravity(q, g);
-    return atan2(g[1], g[0]) / DEG;
+    return dm_atan2(g[1], g[0]) / DEG;
 }
 
 static void ride_init(ride_t *r, int cond, double total_s, double drive_s,
@@ -997,7 +998,7 @@ static int render_frame(const ride_t *r, scene_opts_t *so, double t, uint8_t *im
             so->over = over;
         }
         if (stand || room_pitch) { /* the wall WALL_D ahead, seen at the head's pitch */
-            so->shift_y = WALL_D * tan(pi);
+            so->shift_y = WALL_D * dm_tan(pi);
         }
     }
     if (r->cond == LAD || stand) {
