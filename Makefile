@@ -293,7 +293,7 @@ ASAN_TOOL_TESTS := $(addprefix tests/test_asan_tools.sh@tests/,test_bad_input.sh
                    test_camera_mount.sh test_realism.sh test_camfx.sh)
 SCRIPT_TESTS := tests/test_resample.sh tests/test_python.sh $(ASAN_TOOL_TESTS) tests/fuzz/run_fuzz.sh tests/test_valgrind.sh \
                 tests/qemu/test_qemu_bitexact.sh tests/test_can_uml.sh tests/test_can_realtime.sh tests/test_can_socket.sh \
-                tests/check_budget.sh tests/test_ridegen.sh tests/test_render_bytes.sh tests/check_model.sh tests/check_layers.sh tests/check_readmes.sh tests/test_vvp_tables.sh \
+                tests/check_budget.sh tests/test_ridegen.sh tests/test_render_bytes.sh tests/check_model.sh tests/check_layers.sh tests/check_dmath.sh tests/check_readmes.sh tests/test_vvp_tables.sh \
                 tests/test_cli.sh tests/test_video_cli.sh tests/test_can_cli.sh tests/test_msimon.sh \
                 tests/test_msistudy.sh tests/test_bad_input.sh tests/test_resample_ride.sh \
                 tests/test_cam_dropout.sh tests/test_video_sync.sh tests/test_bench_build.sh \
@@ -319,7 +319,7 @@ TEST_JOBS  ?= $(shell echo $$(( $(NPROC) + 1 )))
 # layer and README rules (slowest first). make test runs all of these too.
 CHECK_TESTS := $(addprefix build/host/tests/,test_vvp_fast test_vvp_parity test_model test_fx test_vvp \
                  test_parity test_vv_scale test_in1 test_msdv test_vvp_ref test_app test_faults) \
-               tests/check_layers.sh tests/check_readmes.sh
+               tests/check_layers.sh tests/check_dmath.sh tests/check_readmes.sh
 
 # ---- board images ----------------------------------------------------------
 BOARDS := stm32f407-helmet qemu-netduinoplus2

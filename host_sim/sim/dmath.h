@@ -31,5 +31,6 @@ static inline double dm_exp(double x) { return Sleef_exp_u10(x); }
 static inline double dm_log(double x) { return Sleef_log_u10(x); }
 static inline double dm_log1p(double x) { return Sleef_log1p_u10(x); }
 static inline double dm_tanh(double x) { return Sleef_tanh_u10(x); }
+static inline double dm_erfc(double x) { return Sleef_erfc_u15(x); } /* 1.5 ULP */
 
 #endif

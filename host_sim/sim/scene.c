@@ -958,7 +958,7 @@ static void nz_init(void)
     for (k = n / 2; k < n; k++) { /* Newton on Phi(z) = p from the previous root */
         double p = ((double)k + 0.5) / (double)n;
         for (it = 0; it < 60; it++) {
-            double f = 0.5 * erfc(-z / sqrt(2.0)) - p;
+            double f = 0.5 * dm_erfc(-z / sqrt(2.0)) - p;
             double step = f / (dm_exp(-0.5 * z * z) / sqrt(2.0 * SCENE_PI));
             z -= step;
             if (fabs(step) < 1e-13)
