@@ -77,8 +77,8 @@ expect 2 '--compare x: need paper or none' -- $M --compare x "$tmp/rp.csv"
 grep -q '^Against the paper' "$tmp/rp.out" && ok || bad "--compare paper: no comparison section"
 grep -q 'SVC-VV, condition effect on max MSI, F *10.72 ' "$tmp/rp.out" && ok || bad "paper's max F missing"
 grep -q '^Against the paper' "$tmp/full.out" && bad "comparison printed without --compare" || ok
-python3 - "$tmp/rp.json" "$tmp/rp.out" <<'PY' && ok || bad "report JSON"
-import json, re, sys
+python3 - "$tmp/rp.json" "$tmp/rp.out" "$tmp/rp.study" <<'PY' && ok || bad "report JSON"
+import csv, json, math, re, sys
 j = json.load(open(sys.argv[1]))
 rep = open(sys.argv[2]).read()
 for k in ("lad_r_mean", "lad_r_sd", "svc_F", "svc_p", "svcvv_F_mean", "svcvv_F_max", "svcvv_wad_minus_lad_pp"):
@@ -95,8 +95,24 @@ lad = [float(x[5].rstrip("%")) for x in t if x[2] == "LAD"]
 wad = [float(x[5].rstrip("%")) for x in t if x[2] == "WAD"]
 d = sum(wad) / len(wad) - sum(lad) / len(lad)
 assert abs(j["svcvv_wad_minus_lad_pp"] - d) < 1e-3, (j["svcvv_wad_minus_lad_pp"], d)
+# r: against msisim's theta_g (lad_r_g_mean); r_f: against the measured
+# f's direction (lad_r_mean, the paper's evaluation), and it differs
 r = [float(x[7]) for x in t if x[2] == "LAD"]
-assert abs(j["lad_r_mean"] - sum(r) / len(r)) < 1e-3
+rf = [float(x[8]) for x in t if x[2] == "LAD"]
+assert abs(j["lad_r_g_mean"] - sum(r) / len(r)) < 1e-3, (j["lad_r_g_mean"], r)
+assert abs(j["lad_r_mean"] - sum(rf) / len(rf)) < 1e-3, (j["lad_r_mean"], rf)
+assert all(abs(a - b) > 1e-4 for a, b in zip(r, rf)), (r, rf)
+# r_f of P1's LAD trial from its own files: theta_vv of msisim's CSV against
+# atan2(ay, ax) of the ride's IMU CSV, row by row
+m = list(csv.DictReader(open(sys.argv[3] + "/P1-LAD.msi.csv")))
+u = list(csv.DictReader(open(sys.argv[3] + "/P1-LAD.imu.csv")))
+x = [float(a["theta_vv"]) for a in m]
+y = [math.degrees(math.atan2(float(b["ay"]), float(b["ax"]))) for b in u[:len(m)]]
+mx, my = sum(x) / len(x), sum(y) / len(y)
+cxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
+want = cxy / math.sqrt(sum((a - mx) ** 2 for a in x) * sum((b - my) ** 2 for b in y))
+got = [float(l[8]) for l in t if l[0] == "P1" and l[2] == "LAD"][0]
+assert abs(got - want) < 1e-3, (got, want)
 assert set(j["bands"]) >= {"lad_r_mean", "lad_r_sd", "svc_p", "svcvv_wad_minus_lad_pp", "svcvv_F_mean", "svcvv_F_max"}
 assert j["bands"]["svc_p"]["in_band"] == (j["svc_p"] > 0.05)
 PY

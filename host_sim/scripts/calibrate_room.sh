@@ -13,7 +13,7 @@
 # the calibration seeds; --room and CAL_RG_ARGS reach ridegen through a
 # wrapper in DIR (study.sh's STUDY_RIDEGEN, msistudy --ridegen), since the
 # manifest's realism column sets only --realism.
-# Prints LAD and WAD r and the SVC-VV figures; leaves report.txt and
+# Prints LAD and WAD r_f (and r against theta_g) and the SVC-VV figures; leaves report.txt and
 # report.json in DIR. Copies the binaries into DIR first, so a rebuild
 # during the run does not change them.
 set -eu
@@ -33,8 +33,10 @@ STUDY_N=$N STUDY_MIN=$MIN STUDY_DRIVE=$DRIVE STUDY_JOBS=$J STUDY_REALISM=paper S
 python3 - "$D/report.json" "$ROOM" "$N" "$MIN" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-print("calibrate_room: room %s, %s riders, %s min: LAD r %.3f (SD %.3f), WAD r %.3f (SD %.3f), "
+print("calibrate_room: room %s, %s riders, %s min: LAD r_f %.3f (SD %.3f), WAD r_f %.3f (SD %.3f) "
+      "(against msisim's theta_g: LAD %.3f, WAD %.3f), "
       "SVC-VV WAD - LAD %.2f pp, F mean %.2f, F max %.2f, SVC p %.3f"
       % (sys.argv[2], sys.argv[3], sys.argv[4], d["lad_r_mean"], d["lad_r_sd"], d["wad_r_mean"],
-         d["wad_r_sd"], d["svcvv_wad_minus_lad_pp"], d["svcvv_F_mean"], d["svcvv_F_max"], d["svc_p"]))
+         d["wad_r_sd"], d["lad_r_g_mean"], d["wad_r_g_mean"], d["svcvv_wad_minus_lad_pp"],
+         d["svcvv_F_mean"], d["svcvv_F_max"], d["svc_p"]))
 PY

@@ -53,6 +53,7 @@
 
 #include "../io/outfile.h"
 #include "../lib/simopts.h"
+#include "../sim/dmath.h"
 #include "../stats/stats.h"
 #include "../version.h"
 
@@ -74,7 +75,12 @@ typedef struct {
     char realism[16]; /* ridegen --realism: none (column absent or empty) or paper */
     char stem[1100], key[17];
     /* results */
-    double msi_mean[2], msi_max[2], r, misc_mean, misc_max;
+    /* r: r(theta_vv, theta_g), theta_g msisim's (the model's gravity);
+     * r_f: r(theta_vv, theta_f), theta_f = atan2(f_y, f_x) of the measured
+     * specific force f = g + a of the trial's IMU file, the paper's
+     * evaluation (docs/study.md, "theta_g or theta_f"); NaN where the file
+     * has no ax, ay on msisim's 10 ms grid */
+    double msi_mean[2], msi_max[2], r, r_f, misc_mean, misc_max;
     int misc_all_zero, have_misc;
 } trial_t;
 
@@ -348,10 +354,44 @@ static int read_misc(trial_t *t)
     return 0;
 }
 
+/* theta_f of the trial's IMU file at msisim's row times t[0..n-1] (s):
+ * atan2(ay, ax) in degrees (90: f straight up the head's y, as theta_g),
+ * the paper's theta_g "estimated from the measured acceleration (f = g +
+ * a)"; 0 with every row matched (an IMU row within 0.5 ms), -1 otherwise
+ * (a file without t, ax, ay columns, or not on the grid: recorded at
+ * another rate, msisim resampled it). */
+static int read_theta_f(const char *path, const double *tt, long n, double *th_f)
+{
+    char line[1024], *f[32];
+    int nf, i, ct = -1, cx = -1, cy = -1;
+    long k = 0;
+    FILE *fp = fopen(path, "r");
+    if (!fp || !fgets(line, sizeof line, fp)) { if (fp) fclose(fp); return -1; }
+    nf = split(line, f, 32);
+    for (i = 0; i < nf; i++) {
+        if (!strcmp(f[i], "t")) ct = i;
+        if (!strcmp(f[i], "ax")) cx = i;
+        if (!strcmp(f[i], "ay")) cy = i;
+    }
+    if (ct < 0 || cx < 0 || cy < 0) { fclose(fp); return -1; }
+    while (k < n && fgets(line, sizeof line, fp)) {
+        double t;
+        nf = split(line, f, 32);
+        if (nf <= ct || nf <= cx || nf <= cy) break;
+        t = atof(f[ct]);
+        if (t < tt[k] - 5e-4) continue; /* before this row (msisim cut it) */
+        if (t > tt[k] + 5e-4) break;    /* a row of msisim's without an IMU row */
+        th_f[k++] = dm_atan2(atof(f[cy]), atof(f[cx])) * (180.0 / 3.14159265358979323846);
+    }
+    fclose(fp);
+    return k == n ? 0 : -1;
+}
+
 /* Per-trial figures from msisim's CSV. */
 static int read_result(trial_t *t)
 {
-    static double th_vv[200000], th_g[200000];
+    static double th_vv[200000], th_g[200000], th_t[200000], th_f[200000];
+    char ipath[1200];
     char line[1024], *f[32];
     long n = 0;
     int i, nf;
@@ -374,6 +414,7 @@ static int read_result(trial_t *t)
             if (v > t->msi_max[i]) t->msi_max[i] = v;
         }
         if (n < 200000) {
+            th_t[n] = atof(f[0]);
             th_vv[n] = atof(f[1]);
             th_g[n] = atof(f[2]);
         }
@@ -387,6 +428,13 @@ static int read_result(trial_t *t)
         if (!nv[i]) t->msi_max[i] = NAN;
     }
     if (stats_pearson(th_vv, th_g, (size_t)(n < 200000 ? n : 200000), &t->r) != 0) t->r = NAN;
+    /* the IMU file: the manifest's, or the ride's own (DIR/P-COND.imu.csv) */
+    if (t->imu[0]) snprintf(ipath, sizeof ipath, "%s", t->imu);
+    else snprintf(ipath, sizeof ipath, "%s.imu.csv", t->stem);
+    if (read_theta_f(ipath, th_t, n < 200000 ? n : 200000, th_f) != 0 ||
+        stats_pearson(th_vv, th_f, (size_t)(n < 200000 ? n : 200000), &t->r_f) != 0) {
+        t->r_f = NAN;
+    }
     return 0;
 }
 
@@ -969,13 +1017,14 @@ static int run_trials(const opts_t *o)
 static void print_trials(void)
 {
     int i;
-    printf("Per trial\n  %-12s %-9s %-4s %10s %10s %10s %10s %8s\n", "participant", "group", "cond",
-           "mean SVC", "max SVC", "mean VV", "max VV", "r");
+    printf("Per trial (r: r(theta_vv, theta_g), msisim's gravity; r_f: r(theta_vv, theta_f), the "
+           "measured f's direction, the paper's)\n  %-12s %-9s %-4s %10s %10s %10s %10s %8s %8s\n",
+           "participant", "group", "cond", "mean SVC", "max SVC", "mean VV", "max VV", "r", "r_f");
     for (i = 0; i < ntr; i++) {
         trial_t *t = &tr[i];
-        printf("  %-12s %-9s %-4s %9.4f%% %9.4f%% %9.4f%% %9.4f%% %8.4f\n", t->participant,
+        printf("  %-12s %-9s %-4s %9.4f%% %9.4f%% %9.4f%% %9.4f%% %8.4f %8.4f\n", t->participant,
                t->group ? "WAD->LAD" : "LAD->WAD", t->cond ? "WAD" : "LAD", t->msi_mean[0], t->msi_max[0],
-               t->msi_mean[1], t->msi_max[1], t->r);
+               t->msi_mean[1], t->msi_max[1], t->r, t->r_f);
     }
 }
 
@@ -1033,21 +1082,27 @@ static void print_spread(void)
         }
 }
 
-/* Paired t-test of r(theta_vv, theta_g), LAD vs WAD. */
+/* Paired t-tests of r(theta_vv, theta_g) and of r(theta_vv, theta_f), LAD vs WAD. */
 static void print_ttest(void)
 {
     double rl[MAXP], rw[MAXP];
     stats_t_result_t t;
-    int i;
-    for (i = 0; i < np; i++) {
-        rl[i] = tr[pl[i]].r;
-        rw[i] = tr[pw[i]].r;
-    }
-    if (stats_paired_t(rl, rw, (size_t)np, &t) == 0) {
-        printf("\nPaired t-test of r(theta_vv, theta_g), LAD vs WAD: mean difference %.4f, t(%.0f) = %.4f, "
-               "p = %.4g (two-sided)%s\n", t.mean_diff, t.df, t.t, t.p, t.p < 0.05 ? " *" : "");
-    } else {
-        printf("\nPaired t-test of r: not available (r needs video with varying theta_vv in every trial)\n");
+    int i, k;
+    for (k = 0; k < 2; k++) {
+        const char *th = k ? "theta_f" : "theta_g";
+        for (i = 0; i < np; i++) {
+            rl[i] = k ? tr[pl[i]].r_f : tr[pl[i]].r;
+            rw[i] = k ? tr[pw[i]].r_f : tr[pw[i]].r;
+        }
+        if (stats_paired_t(rl, rw, (size_t)np, &t) == 0) {
+            printf("%sPaired t-test of r(theta_vv, %s), LAD vs WAD: mean difference %.4f, t(%.0f) = %.4f, "
+                   "p = %.4g (two-sided)%s\n", k ? "" : "\n", th, t.mean_diff, t.df, t.t, t.p,
+                   t.p < 0.05 ? " *" : "");
+        } else {
+            printf("%sPaired t-test of r(theta_vv, %s): not available (r needs video with varying "
+                   "theta_vv in every trial%s)\n", k ? "" : "\n", th,
+                   k ? " and an IMU file with t, ax, ay on msisim's 10 ms grid" : "");
+        }
     }
 }
 
@@ -1086,7 +1141,8 @@ static void print_misc(void)
 /* ---- the summary: our figures, the paper's, issue 26's bands ---- */
 
 typedef struct {
-    double lad_r_mean, lad_r_sd, wad_r_mean, wad_r_sd;
+    double lad_r_mean, lad_r_sd, wad_r_mean, wad_r_sd;     /* r(theta_vv, theta_f): the paper's */
+    double lad_rg_mean, lad_rg_sd, wad_rg_mean, wad_rg_sd; /* r(theta_vv, theta_g): the model's gravity */
     double svc_lad, svc_wad, svc_max_lad, svc_max_wad;     /* mean over participants, % */
     double vv_lad, vv_wad, vv_max_lad, vv_max_wad;
 } summary_t;
@@ -1107,9 +1163,15 @@ static void summarise(summary_t *s)
     double v[8][MAXP], sd;
     int i, k;
     for (i = 0; i < np; i++) {
+        v[0][i] = tr[pl[i]].r;
+        v[1][i] = tr[pw[i]].r;
+    }
+    mean_sd(v[0], np, &s->lad_rg_mean, &s->lad_rg_sd);
+    mean_sd(v[1], np, &s->wad_rg_mean, &s->wad_rg_sd);
+    for (i = 0; i < np; i++) {
         const trial_t *a = &tr[pl[i]], *b = &tr[pw[i]];
-        v[0][i] = a->r;
-        v[1][i] = b->r;
+        v[0][i] = a->r_f;
+        v[1][i] = b->r_f;
         v[2][i] = a->msi_mean[0];
         v[3][i] = b->msi_mean[0];
         v[4][i] = a->msi_max[0];
@@ -1133,6 +1195,7 @@ static void summarise(summary_t *s)
     mean_sd(v[7], np, &s->vv_max_wad, &sd);
     for (k = 0; k < 2; k++) { /* r undefined somewhere: no mean */
         if (isnan(k ? s->wad_r_mean : s->lad_r_mean)) *(k ? &s->wad_r_sd : &s->lad_r_sd) = NAN;
+        if (isnan(k ? s->wad_rg_mean : s->lad_rg_mean)) *(k ? &s->wad_rg_sd : &s->lad_rg_sd) = NAN;
     }
 }
 
@@ -1146,8 +1209,8 @@ typedef struct {
 static int bands(const summary_t *s, band_t *b)
 {
     int n = 0;
-    b[n++] = (band_t){"lad_r_mean", "LAD r(theta_vv, theta_g), mean", "0.44", 0.30, 0.58, s->lad_r_mean};
-    b[n++] = (band_t){"lad_r_sd", "LAD r(theta_vv, theta_g), SD", "0.14", 0.08, 0.20, s->lad_r_sd};
+    b[n++] = (band_t){"lad_r_mean", "LAD r(theta_vv, theta_f), mean", "0.44", 0.30, 0.58, s->lad_r_mean};
+    b[n++] = (band_t){"lad_r_sd", "LAD r(theta_vv, theta_f), SD", "0.14", 0.08, 0.20, s->lad_r_sd};
     b[n++] = (band_t){"svc_p", "SVC, condition effect on mean MSI, p", "0.626 (F = 0.244)", 0.05, NAN,
                       cond_p[0]};
     b[n++] = (band_t){"svcvv_wad_minus_lad_pp", "SVC-VV, WAD - LAD mean MSI, pp", "about 0.8", 0.4, 1.6,
@@ -1182,6 +1245,10 @@ static void print_compare(const summary_t *s)
     printf("  (also: SVC condition F %.4g (paper 0.244), max MSI F %.4g p %.4g (paper 0.104, 0.750); "
            "SVC-VV p mean %.4g, max %.4g (paper 0.005, 0.003))\n",
            cond_f[0], cond_f[1], cond_p[1], cond_p[2], cond_p[3]);
+    printf("  (theta_f: the measured specific force's direction, as the paper evaluated theta_g \"from the "
+           "measured acceleration (f = g + a)\"; against msisim's theta_g, the model's gravity: LAD r "
+           "mean %.4g SD %.4g, WAD r mean %.4g SD %.4g)\n",
+           s->lad_rg_mean, s->lad_rg_sd, s->wad_rg_mean, s->wad_rg_sd);
 }
 
 /* A JSON number, null for NaN (JSON has none). */
@@ -1206,6 +1273,10 @@ static int write_json(const char *path, const summary_t *s)
     json_num(fp, "lad_r_sd", s->lad_r_sd, 0);
     json_num(fp, "wad_r_mean", s->wad_r_mean, 0);
     json_num(fp, "wad_r_sd", s->wad_r_sd, 0);
+    json_num(fp, "lad_r_g_mean", s->lad_rg_mean, 0);
+    json_num(fp, "lad_r_g_sd", s->lad_rg_sd, 0);
+    json_num(fp, "wad_r_g_mean", s->wad_rg_mean, 0);
+    json_num(fp, "wad_r_g_sd", s->wad_rg_sd, 0);
     json_num(fp, "svc_F", cond_f[0], 0);
     json_num(fp, "svc_p", cond_p[0], 0);
     json_num(fp, "svc_F_max", cond_f[1], 0);
