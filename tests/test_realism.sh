@@ -4,7 +4,8 @@
 # bit for bit (and the default); --realism paper is --head-motion paper
 # --imu-model icm20948; the ICM-20948's readings are whole LSBs at +-4 g
 # and +-500 dps; the paper WAD ride starts upright (no "from upright"
-# warning from msisim) and reaches the tablet posture; bad words exit 2.
+# warning from msisim) and reaches the tablet posture; --room and
+# --room-clutter; bad words exit 2.
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib.sh
@@ -49,7 +50,20 @@ for c in LAD WAD; do
     cmp -s "$tmp/r1.y4m" "$tmp/r2.y4m" && ok || bad "$c: --realism paper is not on --room paper (or not deterministic)"
     cmp -s "$tmp/r1.y4m" "$tmp/r3.y4m" && bad "$c: --room flat changed nothing under --realism paper" || ok
     cmp -s "$tmp/r1.csv" "$tmp/r3.csv" && ok || bad "$c: --room changed the IMU"
+    # --room-clutter (docs/scene.md "Clutter in the perspective room"): the
+    # preset's value is PAPER_ROOM_CLUTTER (2), 0 is the bare perspective
+    # room; the flat room has none; the IMU never changes
+    "$RG" "${r[@]}" --room-clutter 2 --imu "$tmp/c2.csv" --video "$tmp/c2.y4m" 2>/dev/null &&
+        "$RG" "${r[@]}" --room-clutter 0 --imu "$tmp/c0.csv" --video "$tmp/c0.y4m" 2>/dev/null &&
+        "$RG" "${r[@]}" --room flat --room-clutter 4 --imu "$tmp/c4.csv" --video "$tmp/c4.y4m" 2>/dev/null &&
+        ok || bad "$c --room-clutter rides"
+    cmp -s "$tmp/r1.y4m" "$tmp/c2.y4m" && ok || bad "$c: --realism paper's clutter is not 2"
+    cmp -s "$tmp/r1.y4m" "$tmp/c0.y4m" && bad "$c: --room-clutter 0 changed nothing" || ok
+    cmp -s "$tmp/r3.y4m" "$tmp/c4.y4m" && ok || bad "$c: --room-clutter changed the flat room"
+    cmp -s "$tmp/r1.csv" "$tmp/c0.csv" && cmp -s "$tmp/r1.csv" "$tmp/c4.csv" && ok ||
+        bad "$c: --room-clutter changed the IMU"
 done
+expect 2 "bad --room-clutter \\(0\\.\\.4\\)" -- "$RG" --condition LAD --imu "$tmp/x.csv" --room-clutter 5
 
 "$RG" "${a[@]}" --realism paper --imu "$tmp/paper.csv" 2>/dev/null && ok || bad "--realism paper"
 "$RG" "${a[@]}" --head-motion paper --imu-model icm20948 --imu "$tmp/parts.csv" 2>/dev/null && ok || bad "paper parts"

@@ -4,7 +4,10 @@
  * (ridegen's path_pos, integrated from its heading), the camera model of
  * room3d_project against the head attitude's own rotation and gravity,
  * world verticals vertical in the image at zero roll and pitch, the
- * furniture out of the slalom's band, determinism, and scene.c's bare room.
+ * furniture out of the slalom's band, determinism, and scene.c's bare room;
+ * the clutter of --room-clutter (room3d_clutter.h): nothing at density 0,
+ * seeded, in the room and out of the band, and an edge histogram (Algorithm
+ * 1's bins 30..150) less peaked than the bare room's.
  * ridegen.c is included whole (its main renamed) to reach its statics.
  */
 #define main ridegen_main
@@ -267,6 +270,119 @@ static void test_props_posture(void)
     }
 }
 
+/* Algorithm 1's histogram (docs/vvp.md steps 3-7: Sobel at full
+ * resolution, magnitude weights normalised, rounding bins) of a frame: the
+ * share of bins 30..150's weight in their three heaviest bins */
+static double top3_share(const uint8_t *img, int W, int H)
+{
+    static double M[320 * 128], A[320 * 128];
+    double h[181] = {0}, mn = 1e300, mx = -1e300, tot = 0, t3 = 0;
+    int r, c, k, n = 0;
+    for (r = 1; r < H - 1; r++)
+        for (c = 1; c < W - 1; c++) {
+            const uint8_t *p = img + r * W + c;
+            double gx = (p[-W + 1] + 2.0 * p[1] + p[W + 1]) - (p[-W - 1] + 2.0 * p[-1] + p[W - 1]);
+            double gr = (p[W - 1] + 2.0 * p[W] + p[W + 1]) - (p[-W - 1] + 2.0 * p[-W] + p[-W + 1]);
+            double a = atan2(gx, gr) / DEG;
+            M[n] = sqrt(gx * gx + gr * gr);
+            A[n] = a < 0 ? a + 180 : a;
+            mn = M[n] < mn ? M[n] : mn;
+            mx = M[n] > mx ? M[n] : mx;
+            n++;
+        }
+    for (k = 0; k < n; k++) {
+        int b = (int)floor(A[k] + 0.5) % 180;
+        if (b >= 30 && b <= 150)
+            h[b] += (M[k] - mn) / (mx - mn);
+    }
+    for (k = 0; k < 3; k++) {
+        int b, best = 30;
+        for (b = 30; b <= 150; b++)
+            best = h[b] > h[best] ? b : best;
+        t3 += h[best];
+        h[best] = -h[best] - 1; /* taken; restored for the total below */
+    }
+    for (k = 30; k <= 150; k++)
+        tot += h[k] < 0 ? -h[k] - 1 : h[k];
+    return t3 / tot;
+}
+
+/* --room-clutter: density 0 adds nothing; seeded; grows with the density
+ * and fits; every vertex in the room, above the floor and out of the
+ * slalom's band (X 0.95 .. 11.55, Z 1.45 .. 4.55); drawn, it spreads the
+ * edge histogram (six LAD views along the path, no camera effects) */
+static void test_clutter(void)
+{
+    static room3d_t a, b, c0;
+    static scene_poly_t ov[ROOM3D_MAX_FACES];
+    static uint8_t img[320 * 128];
+    uint64_t seed;
+    int i, j, out = 0, inband = 0, bad_n = 0, differ = 0, pose;
+    double sh[2] = {0, 0};
+    for (seed = 1; seed <= 30; seed++) {
+        int n1, n2, n4;
+        room3d_build(&a, seed);
+        memcpy(&c0, &a, sizeof a);
+        CHECK(room3d_clutter(&a, seed, 0.0) == 0 && memcmp(&a, &c0, sizeof a) == 0,
+              "seed %llu: density 0 changed the room", (unsigned long long)seed);
+        n1 = room3d_clutter(&a, seed, 1.0);
+        memcpy(&b, &c0, sizeof b);
+        CHECK(room3d_clutter(&b, seed, 1.0) == n1 && memcmp(&a, &b, sizeof a) == 0,
+              "seed %llu: two clutters differ", (unsigned long long)seed);
+        memcpy(&b, &c0, sizeof b);
+        room3d_clutter(&b, seed + 1000, 1.0);
+        differ += memcmp(&a, &b, sizeof a) != 0;
+        memcpy(&b, &c0, sizeof b);
+        n2 = room3d_clutter(&b, seed, 2.0);
+        memcpy(&b, &c0, sizeof b);
+        n4 = room3d_clutter(&b, seed, ROOM3D_CLUTTER_MAX);
+        bad_n += !(n1 > 100 && n2 > n1 && n4 > n2 && b.nface < ROOM3D_MAX_FACES &&
+                   b.nobj < ROOM3D_MAX_OBJS && b.nface == c0.nface + n4);
+        for (i = c0.nface; i < b.nface; i++)
+            for (j = 0; j < b.face[i].n; j++) {
+                const double *p = b.face[i].p[j];
+                if (p[0] < -1e-9 || p[0] > ROOM3D_LEN + 1e-9 || p[1] < -1e-9 ||
+                    p[1] > ROOM3D_HGT + 1e-9 || p[2] < -1e-9 || p[2] > ROOM3D_WID + 1e-9)
+                    out++;
+                if (p[0] > 0.95 && p[0] < 11.55 && p[2] > 1.45 && p[2] < 4.55)
+                    inband++;
+            }
+    }
+    CHECK(bad_n == 0, "%d seeds: face counts not growing with the density or too many", bad_n);
+    CHECK(differ == 30, "seeds give the same clutter (%d of 30 differ)", differ);
+    CHECK(out == 0, "%d clutter vertices outside the room", out);
+    CHECK(inband == 0, "%d clutter vertices in the slalom's band", inband);
+    room3d_build(&a, 5);
+    memcpy(&b, &a, sizeof b);
+    room3d_clutter(&b, 5, 2.0);
+    for (pose = 0; pose < 6; pose++) {
+        double q[4], eye[3], x, z, psi, k, s = 2.1 + 5.0 * pose;
+        scene_opts_t so;
+        int m;
+        path_pos(s, &x, &z);
+        path_at(s, &k, &psi);
+        eye[0] = ROOM_X0 + x;
+        eye[1] = EYE_H;
+        eye[2] = ROOM_Z0 + z;
+        head_attitude(psi, 0.05 * sin(pose), -0.05, 0.3 * cos(pose), q);
+        for (m = 0; m < 2; m++) {
+            scene_opts_default(&so);
+            so.width = 320;
+            so.height = 128;
+            so.noise = 0;
+            so.bare = 1;
+            so.over = ov;
+            so.nover = room3d_frame(m ? &b : &a, eye, q, 128.0, 320, 128, ov, ROOM3D_MAX_FACES);
+            CHECK(scene_render(&so, img, 320) == 0, "render");
+            sh[m] += top3_share(img, 320, 128) / 6;
+        }
+    }
+    printf("test_room3d: top-3 share of bins 30..150, six views: bare room %.4f, clutter 2 %.4f\n",
+           sh[0], sh[1]);
+    CHECK(sh[1] < 0.9 * sh[0], "clutter 2 leaves the histogram as peaked (%.4f vs %.4f)", sh[1],
+          sh[0]);
+}
+
 int main(void)
 {
     test_props_posture();
@@ -275,5 +391,6 @@ int main(void)
     test_projection();
     test_verticals();
     test_frame();
+    test_clutter();
     return th_done("test_room3d");
 }

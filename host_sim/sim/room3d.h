@@ -33,8 +33,8 @@
 
 /* A planar convex face of at most 4 vertices (m, room frame). */
 #define ROOM3D_FACE_V 4
-#define ROOM3D_MAX_FACES 1024
-#define ROOM3D_MAX_OBJS 40
+#define ROOM3D_MAX_FACES 2560 /* the room 827, its clutter (room3d_clutter.h) up to about 1400 */
+#define ROOM3D_MAX_OBJS 120
 
 typedef struct {
     int n;

@@ -73,6 +73,11 @@
  *               (path_pos: the loop starts at room X 1.25, Z 3, facing -Z)
  *               at the head's attitude, focal length H px; the props above
  *               over it; part of --realism paper, not of --content paper;
+ *   --room-clutter C  paper room: the clutter of a laboratory in use
+ *               (sim/room3d_clutter.h: monitors, laptops, binders and
+ *               boxes on the tables, standing people, tripods, boards
+ *               leaning on the walls, boxes on the floor), density 0..4
+ *               (default 0; --realism paper: PAPER_ROOM_CLUTTER);
  *   --content none|paper  all of them at once: none is today's frames,
  *               paper the values of docs/scene.md, "The paper preset"
  *               (options given explicitly take precedence, in any order).
@@ -121,6 +126,7 @@
 #include "../sim/imu_model.h"
 #include "../sim/participant.h"
 #include "../sim/room3d.h"
+#include "../sim/room3d_clutter.h"
 #include "../ref/svc_ref.h"
 #include "../sim/camcodec.h"
 #include "../sim/camfx.h"
@@ -457,7 +463,7 @@ static int usage(const char *msg)
             "               [--content none|paper] [--decor D] [--lap S]\n"
             "               [--tablet head|stand] [--tablet-follow F] [--tablet-dist MM]\n"
             "               [--tablet-drop DEG] [--hands S] [--room-pitch on|off]\n"
-            "               [--room flat|paper]\n"
+            "               [--room flat|paper] [--room-clutter C]\n"
             "               [camera options]\n"
             "               --imu OUT.csv|- [--video OUT.y4m|-]   (at most one of them -, stdout)\n");
     if (msg) {
@@ -513,6 +519,9 @@ static int usage(const char *msg)
             "                       place on the slalom and the head's attitude (tables,\n"
             "                       chairs, whiteboards with posters; docs/scene.md);\n"
             "                       default flat, paper under --realism paper\n"
+            "  --room-clutter C     paper room: monitors, laptops, binders on the tables,\n"
+            "                       people, tripods, leaning boards, floor boxes; density\n"
+            "                       0..4 (default 0; --realism paper: the preset's)\n"
             "  --room-pitch on|off  LAD: the room seen at the head's pitch (default off;\n"
             "                       always on with --tablet stand under WAD)\n"
             "  --imu OUT.csv|-      the IMU CSV (docs/interfaces.md section 2); '-': stdout\n"
@@ -562,6 +571,10 @@ static int parse_num(const char *s, double lo, double hi, double *out)
 #define PAPER_LAP 0.08
 #define PAPER_HANDS 0.12
 #define PAPER_FOLLOW 0.5
+/* --realism paper's clutter in the perspective room (docs/scene.md,
+ * "Clutter in the perspective room": calibrated on the calibration cohort
+ * and on real indoor frames' edge histograms) */
+#define PAPER_ROOM_CLUTTER 2.0
 
 /* The largest aspect ratio of the video, either way (width / height or
  * height / width). Real cameras stay under 3:1. The renderer (sim/scene.h)
@@ -590,6 +603,8 @@ typedef struct {
     int room_pitch;    /* --room-pitch on: the room seen at the head's pitch (LAD) */
     int room;          /* --room: 0 flat (the wall plane), 1 paper (the perspective room,
                           sim/room3d.h); -1 until parsed: the preset's */
+    double room_clutter; /* --room-clutter: the perspective room's clutter density, 0..4;
+                            -1 until parsed: the preset's */
     camfx_params_t cam;                /* the camera: --realism, then the knobs */
 } opts_t;
 
@@ -643,6 +658,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->tab_follow = 0.0;
     o->room_pitch = 0;
     o->room = -1;
+    o->room_clutter = -1.0;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -749,6 +765,10 @@ static int parse_args(int argc, char **argv, opts_t *o)
                 o->room = 1;
             } else {
                 return usage("--room must be flat or paper");
+            }
+        } else if (!strcmp(a, "--room-clutter")) {
+            if (parse_num(val, 0, ROOM3D_CLUTTER_MAX, &o->room_clutter)) {
+                return usage("bad --room-clutter (0..4)");
             }
         } else if (!strcmp(a, "--room-pitch")) {
             if (!strcmp(val, "on")) {
@@ -893,6 +913,9 @@ static int parse_args(int argc, char **argv, opts_t *o)
     }
     if (o->room < 0) { /* the perspective room is --realism paper's (not --content's) */
         o->room = o->realism;
+    }
+    if (o->room_clutter < 0) {
+        o->room_clutter = o->realism ? PAPER_ROOM_CLUTTER : 0.0;
     }
     if (!strcmp(o->imu_path, "-") && o->video_path && !strcmp(o->video_path, "-")) {
         return usage("--imu - and --video - cannot both use standard output");
@@ -1127,6 +1150,7 @@ static int write_video(const ride_t *r, const opts_t *o)
     if (rc == 0 && o->room) {
         static room3d_t room3d;
         room3d_build(&room3d, o->seed);
+        room3d_clutter(&room3d, o->seed, o->room_clutter);
         room = &room3d;
         if (pos_init() != 0) {
             fprintf(stderr, "ridegen: out of memory (path)\n");
