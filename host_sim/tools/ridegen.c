@@ -521,7 +521,7 @@ static int usage(const char *msg)
             "                       default flat, paper under --realism paper\n"
             "  --room-clutter C     paper room: monitors, laptops, binders on the tables,\n"
             "                       people, tripods, leaning boards, floor boxes; density\n"
-            "                       0..4 (default 0; --realism paper: the preset's)\n"
+            "                       0..4 (default 0; --realism paper: 2)\n"
             "  --room-pitch on|off  LAD: the room seen at the head's pitch (default off;\n"
             "                       always on with --tablet stand under WAD)\n"
             "  --imu OUT.csv|-      the IMU CSV (docs/interfaces.md section 2); '-': stdout\n"
@@ -572,8 +572,9 @@ static int parse_num(const char *s, double lo, double hi, double *out)
 #define PAPER_HANDS 0.12
 #define PAPER_FOLLOW 0.5
 /* --realism paper's clutter in the perspective room (docs/scene.md,
- * "Clutter in the perspective room": calibrated on the calibration cohort
- * and on real indoor frames' edge histograms) */
+ * "Clutter in the perspective room": as much as a plausible laboratory
+ * holds, which real indoor frames' edge histograms ask for; measured on
+ * the calibration cohort) */
 #define PAPER_ROOM_CLUTTER 2.0
 
 /* The largest aspect ratio of the video, either way (width / height or
