@@ -338,6 +338,9 @@ static void test_clutter(void)
         n4 = room3d_clutter(&b, seed, ROOM3D_CLUTTER_MAX);
         bad_n += !(n1 > 100 && n2 > n1 && n4 > n2 && b.nface < ROOM3D_MAX_FACES &&
                    b.nobj < ROOM3D_MAX_OBJS && b.nface == c0.nface + n4);
+        /* it only appends: the room's own faces and objects as they were */
+        bad_n += memcmp(b.face, c0.face, (size_t)c0.nface * sizeof b.face[0]) != 0 ||
+                 memcmp(b.obj_c, c0.obj_c, sizeof b.obj_c[0] * (size_t)(c0.nobj + 1)) != 0;
         for (i = c0.nface; i < b.nface; i++)
             for (j = 0; j < b.face[i].n; j++) {
                 const double *p = b.face[i].p[j];
@@ -348,7 +351,8 @@ static void test_clutter(void)
                     inband++;
             }
     }
-    CHECK(bad_n == 0, "%d seeds: face counts not growing with the density or too many", bad_n);
+    CHECK(bad_n == 0, "%d: face counts not growing with the density, too many, or the room changed",
+          bad_n);
     CHECK(differ == 30, "seeds give the same clutter (%d of 30 differ)", differ);
     CHECK(out == 0, "%d clutter vertices outside the room", out);
     CHECK(inband == 0, "%d clutter vertices in the slalom's band", inband);
