@@ -51,13 +51,13 @@ for c in LAD WAD; do
     cmp -s "$tmp/r1.y4m" "$tmp/r3.y4m" && bad "$c: --room flat changed nothing under --realism paper" || ok
     cmp -s "$tmp/r1.csv" "$tmp/r3.csv" && ok || bad "$c: --room changed the IMU"
     # --room-clutter (docs/scene.md "Clutter in the perspective room"): the
-    # preset's value is PAPER_ROOM_CLUTTER (2), 0 is the bare perspective
+    # preset's value is PAPER_ROOM_CLUTTER (1), 0 is the bare perspective
     # room; the flat room has none; the IMU never changes
-    "$RG" "${r[@]}" --room-clutter 2 --imu "$tmp/c2.csv" --video "$tmp/c2.y4m" 2>/dev/null &&
+    "$RG" "${r[@]}" --room-clutter 1 --imu "$tmp/c2.csv" --video "$tmp/c2.y4m" 2>/dev/null &&
         "$RG" "${r[@]}" --room-clutter 0 --imu "$tmp/c0.csv" --video "$tmp/c0.y4m" 2>/dev/null &&
         "$RG" "${r[@]}" --room flat --room-clutter 4 --imu "$tmp/c4.csv" --video "$tmp/c4.y4m" 2>/dev/null &&
         ok || bad "$c --room-clutter rides"
-    cmp -s "$tmp/r1.y4m" "$tmp/c2.y4m" && ok || bad "$c: --realism paper's clutter is not 2"
+    cmp -s "$tmp/r1.y4m" "$tmp/c2.y4m" && ok || bad "$c: --realism paper's clutter is not 1"
     cmp -s "$tmp/r1.y4m" "$tmp/c0.y4m" && bad "$c: --room-clutter 0 changed nothing" || ok
     cmp -s "$tmp/r3.y4m" "$tmp/c4.y4m" && ok || bad "$c: --room-clutter changed the flat room"
     cmp -s "$tmp/r1.csv" "$tmp/c0.csv" && cmp -s "$tmp/r1.csv" "$tmp/c4.csv" && ok ||

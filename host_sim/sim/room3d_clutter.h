@@ -18,8 +18,8 @@
  * walls, 4 at the end walls beside the whiteboards) floor(C / 2 + u)
  * items, at most 2 (a person 40 %, a tripod 20 %, a box stack 40 %; at the
  * end walls box stacks only); per table gap by a side wall a leaning board
- * with probability 0.4 C. At C = 2 (--realism paper): 3 items a table,
- * one item a spot (about 3 people, 1.6 tripods), about 6 boards.
+ * with probability 0.4 C. At C = 1 (--realism paper): 2 items a table,
+ * an item in half the spots (about 1.6 people), about 3 boards.
  * C = 0 adds nothing (the room's faces stay as room3d_build made them).
  * Reproducible from the seed: a random stream of its own (not room3d's).
  */

@@ -521,7 +521,7 @@ static int usage(const char *msg)
             "                       default flat, paper under --realism paper\n"
             "  --room-clutter C     paper room: monitors, laptops, binders on the tables,\n"
             "                       people, tripods, leaning boards, floor boxes; density\n"
-            "                       0..4 (default 0; --realism paper: 2)\n"
+            "                       0..4 (default 0; --realism paper: 1)\n"
             "  --room-pitch on|off  LAD: the room seen at the head's pitch (default off;\n"
             "                       always on with --tablet stand under WAD)\n"
             "  --imu OUT.csv|-      the IMU CSV (docs/interfaces.md section 2); '-': stdout\n"
@@ -575,7 +575,7 @@ static int parse_num(const char *s, double lo, double hi, double *out)
  * "Clutter in the perspective room": as much as a plausible laboratory
  * holds, which real indoor frames' edge histograms ask for; measured on
  * the calibration cohort) */
-#define PAPER_ROOM_CLUTTER 2.0
+#define PAPER_ROOM_CLUTTER 1.0
 
 /* The largest aspect ratio of the video, either way (width / height or
  * height / width). Real cameras stay under 3:1. The renderer (sim/scene.h)
