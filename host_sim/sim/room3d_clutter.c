@@ -8,6 +8,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "dmath.h"
 #include "scene_world.h"
 
 /* room3d.c's light for the furniture's shading (unit, from above and the
@@ -66,7 +67,7 @@ static void v_madd(const double a[3], double s, const double b[3], double o[3])
 /* v turned by ang (rad) about the unit axis k (Rodrigues) */
 static void v_rot(double v[3], const double k[3], double ang)
 {
-    double c = cos(ang), s = sin(ang), kv[3], d = v_dot(k, v), o[3];
+    double c = dm_cos(ang), s = dm_sin(ang), kv[3], d = v_dot(k, v), o[3];
     int i;
     v_cross(k, v, kv);
     for (i = 0; i < 3; i++)
@@ -138,9 +139,9 @@ static void cl_box(cl_t *c, int obj, const double ctr[3], double a[3][3],
  * a2 across (room3d.c's u, y, w) */
 static void yaw_axes(double yaw, double a[3][3])
 {
-    v_set(a[0], cos(yaw), 0, -sin(yaw));
+    v_set(a[0], dm_cos(yaw), 0, -dm_sin(yaw));
     v_set(a[1], 0, 1, 0);
-    v_set(a[2], sin(yaw), 0, cos(yaw));
+    v_set(a[2], dm_sin(yaw), 0, dm_cos(yaw));
 }
 
 /* a beam of object obj from point p to point q, cross-section t0 (along
@@ -214,7 +215,7 @@ static void table_item(cl_t *c, double x, double z, double yaw, int mid)
         v_rot(a2[0], a[2], lean);
         v_rot(a2[1], a[2], lean);
         for (i = 0; i < n; i++) {
-            double off = (i - 0.5 * (n - 1)) * 0.062 / cos(lean);
+            double off = (i - 0.5 * (n - 1)) * 0.062 / dm_cos(lean);
             v_set(ctr, x, y0, z);
             v_madd(ctr, off, a[0], ctr);
             v_madd(ctr, 0.16, a2[1], ctr);
@@ -268,7 +269,7 @@ static void person(cl_t *c, double x, double z)
     obj = cl_obj(c, hip);
     for (s = -1; s <= 1; s += 2) { /* legs: apart, one ahead */
         v_madd(hip, 0.09 * s, a[0], p);
-        v_madd(p, 0.06 * s + s * 0.52 * hgt * tan(spread), a[0], q);
+        v_madd(p, 0.06 * s + s * 0.52 * hgt * dm_tan(spread), a[0], q);
         v_madd(q, s * stride, a[2], q);
         q[1] = 0.0;
         cl_beam(c, obj, q, p, 0.13, 0.15, a[0], trous);
@@ -304,8 +305,8 @@ static void tripod(cl_t *c, double x, double z)
     obj = cl_obj(c, hd);
     for (k = 0; k < 3; k++) {
         double ang = t0 + k * 2.0 * SCENE_PI / 3.0;
-        v_set(ft, x + r * cos(ang), 0.0, z + r * sin(ang));
-        v_set(side, -sin(ang), 0, cos(ang));
+        v_set(ft, x + r * dm_cos(ang), 0.0, z + r * dm_sin(ang));
+        v_set(side, -dm_sin(ang), 0, dm_cos(ang));
         cl_beam(c, obj, ft, hd, 0.03, 0.03, side, lu);
     }
     yaw_axes(U(c, 0, 2 * SCENE_PI), a);
@@ -339,10 +340,10 @@ static void leaning_board(cl_t *c, double x, double zw)
     double a[3][3], h[3], ctr[3], in = zw > 0 ? -1.0 : 1.0;
     int obj;
     v_set(a[0], 1, 0, 0);
-    v_set(a[1], 0, cos(lean), -in * sin(lean)); /* up and toward the wall */
+    v_set(a[1], 0, dm_cos(lean), -in * dm_sin(lean)); /* up and toward the wall */
     v_cross(a[0], a[1], a[2]);
     v_set(h, 0.5 * wd, 0.5 * ht, 0.012);
-    v_set(ctr, x, 0.5 * ht * cos(lean), zw + in * (0.5 * ht * sin(lean) + 0.02));
+    v_set(ctr, x, 0.5 * ht * dm_cos(lean), zw + in * (0.5 * ht * dm_sin(lean) + 0.02));
     obj = cl_obj(c, ctr);
     cl_box(c, obj, ctr, a, h, U(c, 90, 230));
 }
