@@ -73,12 +73,12 @@ build/host/obj/model/%.o: CFLAGS_host += -O3
 # realism") at -O3 too, and sqrtf without errno (its argument is never
 # negative) so that the noise loop vectorises: float code without
 # -ffast-math, so the same bytes (tests/test_camfx.sh compares runs across CPUs)
-build/host/obj/host_sim/sim/camfx.o: CFLAGS_host += -O3 -fno-math-errno
+build/host/obj/host_sim/sim/camfx.o: CFLAGS_host += -O3 -fno-math-errno -fno-trapping-math
 # the head-camera renderer's row loops likewise (host_sim/sim/scene.c,
 # docs/scene.md "Speed"): plain IEEE double arithmetic, no -ffast-math and
 # no FP contraction (-std=c99), so vectorised or not the same bytes
 # (tests/test_render_bytes.sh, golden.sh)
-build/host/obj/host_sim/sim/scene.o: CFLAGS_host += -O3
+build/host/obj/host_sim/sim/scene.o: CFLAGS_host += -O3 -fno-trapping-math
 # pic: the host flavour's code position-independent, for the shared library
 # build/host/libsvcvv.so (make lib) alone; the tools stay in the host flavour
 # (PIE), where the VVP runs 6-8 % faster than with -fPIC. -fvisibility=hidden:

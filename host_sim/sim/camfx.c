@@ -1,5 +1,6 @@
 /* A real head camera's effects on a rendered frame; see camfx.h. */
 #include "camfx.h"
+#include "hotclone.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -323,7 +324,7 @@ static void sincos_small(double a, double *s, double *co)
  * TILE pixels takes its centre's displacement (the rotation's spread over
  * a tile: |angle| x 11 px, a tenth of a pixel at 0.01 rad) and so one set
  * of bilinear weights. Returns K. */
-static int blur(camfx_t *c, const uint8_t *in, const double w[3])
+HOT_AVX2 static int blur(camfx_t *c, const uint8_t *in, const double w[3])
 {
     int W = c->w, H = c->h, PW = W + 2 * PAD, K = 1, j, col, row, tx, ty;
     float cs[CAMFX_BLUR_MAX], sn[CAMFX_BLUR_MAX], sx[CAMFX_BLUR_MAX], sy[CAMFX_BLUR_MAX];
@@ -440,7 +441,7 @@ static void geometry(camfx_t *c, const uint8_t *in, const double w[3])
     }
 }
 
-void camfx_frame(camfx_t *c, const uint8_t *in, uint8_t *out, const double w[3], long index)
+HOT_AVX2 void camfx_frame(camfx_t *c, const uint8_t *in, uint8_t *out, const double w[3], long index)
 {
     float g = (float)c->ae, shot = (float)(c->p.shot * c->ae), read2 = c->read2;
     float *v = c->geo, *z = c->z;

@@ -38,6 +38,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hotclone.h"
 #include "scene_world.h"
 
 /* ---- edges ------------------------------------------------------------- */
@@ -426,7 +427,7 @@ out:
 
 /* composite bar s over buf (band rows, W wide) with its exact coverage;
  * R->acc is scratch */
-static void draw_bar(const raster_t *R, const xform_t *X, const sw_shape_t *s, double *buf)
+HOT_AVX2 static void draw_bar(const raster_t *R, const xform_t *X, const sw_shape_t *s, double *buf)
 {
     double px[4], py[4], cmin = 1e300, cmax = -1e300, rmin = 1e300, rmax = -1e300;
     double nx = -s->uy, ny = s->ux;
@@ -462,14 +463,60 @@ static void draw_bar(const raster_t *R, const xform_t *X, const sw_shape_t *s, d
     }
 }
 
+/* The first c >= e below ce with a[c] != 0 (or ce): eight at a time
+ * while all eight are +-0 (their bits but the sign are zero), then one by
+ * one. */
+static int zero_run_end(const double *a, int e, int ce)
+{
+    while (e + 8 <= ce) {
+        uint64_t u[8];
+        memcpy(u, a + e, sizeof u);
+        if (((u[0] | u[1] | u[2] | u[3] | u[4] | u[5] | u[6] | u[7]) << 1) != 0)
+            break;
+        e += 8;
+    }
+    while (e < ce && a[e] == 0.0)
+        e++;
+    return e;
+}
+
+/* d[c] += al_c (l - d[c]) for c in c0 .. ce - 1, al_c = min(|cov_c|, 1),
+ * cov_c the running sum of a[c0 .. c]: draw_poly's blend. Where a[c] is
+ * zero (most of a row: the edges touch only the cells they cross) cov_c
+ * is the sum before it, so a run of zeros takes one al, in a loop the
+ * compiler vectorises, and al = 0 (outside the polygon) leaves d as it is
+ * (d + 0 (l - d) is d); the same values as the running sum pixel by pixel. */
+static void blend_row(const double *a, double *d, int c0, int ce, double l)
+{
+    double cov = 0.0, al;
+    int c = c0, e, k;
+    while (c < ce) {
+        if (a[c] != 0.0) {
+            cov += a[c];
+            al = cov < 0.0 ? -cov : cov;
+            al = al > 1.0 ? 1.0 : al;
+            d[c] += al * (l - d[c]);
+            c++;
+            continue;
+        }
+        e = zero_run_end(a, c + 1, ce);
+        al = cov < 0.0 ? -cov : cov;
+        al = al > 1.0 ? 1.0 : al;
+        if (al != 0.0)
+            for (k = c; k < e; k++)
+                d[k] += al * (l - d[k]);
+        c = e;
+    }
+}
+
 /* composite the polygon of n vertices (pixel coordinates: column, row) of
  * luma l over buf with its exact coverage, as draw_bar; R->acc is scratch.
  * Either winding; the coverage of a simple polygon is |winding| clamped. */
-static void draw_poly(const raster_t *R, const double *px, const double *py, int n, double l,
+HOT_AVX2 static void draw_poly(const raster_t *R, const double *px, const double *py, int n, double l,
                       double *buf)
 {
     double cmin = 1e300, cmax = -1e300, rmin = 1e300, rmax = -1e300;
-    int i, r, r0, r1, c0, c1, c, ce;
+    int i, r, r0, r1, c0, c1, ce;
     for (i = 0; i < n; i++) {
         cmin = px[i] < cmin ? px[i] : cmin;
         cmax = px[i] > cmax ? px[i] : cmax;
@@ -488,32 +535,9 @@ static void draw_poly(const raster_t *R, const double *px, const double *py, int
     for (i = 0; i < n; i++)
         raster_edge(R, px[i], py[i], px[(i + 1) % n], py[(i + 1) % n], 1.0);
     ce = c1 + 1 < R->W ? c1 + 1 : R->W;
-    for (r = r0; r + 1 < r1; r += 2) { /* two rows at a time: independent sums */
-        const double *a = R->acc + (long)(r - R->rb0) * R->astr, *a2 = a + R->astr;
-        double *d = buf + (long)(r - R->rb0) * R->W, *d2 = d + R->W, cov = 0.0, cov2 = 0.0;
-        for (c = c0; c < ce; c++) {
-            double al, al2;
-            cov += a[c];
-            cov2 += a2[c];
-            al = cov < 0.0 ? -cov : cov;
-            al2 = cov2 < 0.0 ? -cov2 : cov2;
-            al = al > 1.0 ? 1.0 : al;
-            al2 = al2 > 1.0 ? 1.0 : al2;
-            d[c] += al * (l - d[c]);
-            d2[c] += al2 * (l - d2[c]);
-        }
-    }
-    for (; r < r1; r++) {
-        const double *a = R->acc + (long)(r - R->rb0) * R->astr;
-        double *d = buf + (long)(r - R->rb0) * R->W, cov = 0.0;
-        for (c = c0; c < ce; c++) {
-            double al;
-            cov += a[c];
-            al = cov < 0.0 ? -cov : cov;
-            al = al > 1.0 ? 1.0 : al;
-            d[c] += al * (l - d[c]);
-        }
-    }
+    for (r = r0; r < r1; r++)
+        blend_row(R->acc + (long)(r - R->rb0) * R->astr, buf + (long)(r - R->rb0) * R->W, c0, ce,
+                  l);
 }
 
 /* ---- text layers (scene.h, scene_poly_t n == 0) ------------------------ */
@@ -814,7 +838,7 @@ typedef struct {
  * so the same bits. (int) truncation equals oct_eval's (long): the
  * coordinates relative to the table are positive and below OCT_MAX_TABLE,
  * and so are the cell indices. */
-static void oct_add_row(const oct_t *o, double amp, const double *wx, const double *wy, int c0,
+HOT_AVX2 static void oct_add_row(const oct_t *o, double amp, const double *wx, const double *wy, int c0,
                         int c1, double ylim, double *tex, const octw_t *w)
 {
     const double fx = o->fx, fy = o->fy, x0 = (double)o->ix0, y0 = (double)o->iy0;
@@ -897,7 +921,7 @@ static void oct_points(const oct_t *o, double amp, const double *x, const double
  * The knots are pixels 0, 4, .., 4 m (the last multiple of 4 below n) and
  * n - 1 when that is not one of them; kx, ky, kv: n / 4 + 2 entries. */
 #define COARSE_STEP 4
-static void coarse_row(const oct_t *o, double amp, const double *wx, const double *wy, int n,
+HOT_AVX2 static void coarse_row(const oct_t *o, double amp, const double *wx, const double *wy, int n,
                        double *t, const octw_t *w, double *kx, double *ky, double *kv)
 {
     int m = (n - 1) / COARSE_STEP, nk = m + 1, j, c;
@@ -1066,7 +1090,7 @@ static void blur_row_to(const double *src, double *dst, int n, double *tmp)
                   src[n - 1]) * (1.0 / 16.0);
 }
 
-int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, size_t stride)
+HOT_AVX2 int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8_t *img, size_t stride)
 {
     sw_geom_t g;
     xform_t X;
