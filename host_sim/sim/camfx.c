@@ -150,15 +150,20 @@ static double norm_quantile(double u)
 
 /* Fill z[0..n-1] with standard normals from the quantile table, stream s:
  * one 64-bit hash of (s, k) gives 5 draws of 12 bits. */
-static void normals(const camfx_t *c, uint64_t s, float *z, size_t n)
+static HOT_INLINE void normals(const camfx_t *c, uint64_t s, float *z, size_t n)
 {
-    size_t i, k;
-    for (i = 0, k = 0; i < n; k++) {
-        uint64_t x = splitmix(s ^ splitmix(k));
-        int j;
-        for (j = 0; j < 5 && i < n; j++, i++, x >>= 12) {
-            z[i] = c->q[x & (NQ - 1)];
-        }
+    size_t i = 0, k = 0;
+    uint64_t x;
+    for (; i + 5 <= n; i += 5, k++) { /* whole hashes: no test per draw */
+        x = splitmix(s ^ splitmix(k));
+        z[i] = c->q[x & (NQ - 1)];
+        z[i + 1] = c->q[(x >> 12) & (NQ - 1)];
+        z[i + 2] = c->q[(x >> 24) & (NQ - 1)];
+        z[i + 3] = c->q[(x >> 36) & (NQ - 1)];
+        z[i + 4] = c->q[(x >> 48) & (NQ - 1)];
+    }
+    for (x = splitmix(s ^ splitmix(k)); i < n; i++, x >>= 12) {
+        z[i] = c->q[x & (NQ - 1)];
     }
 }
 
@@ -405,7 +410,7 @@ HOT_AVX2 static int blur(camfx_t *c, const uint8_t *in, const double w[3])
 }
 
 /* Stages 1 and 2 into c->geo. */
-static void geometry(camfx_t *c, const uint8_t *in, const double w[3])
+static HOT_INLINE void geometry(camfx_t *c, const uint8_t *in, const double w[3])
 {
     int K = w && c->p.exposure_ms > 0 ? blur(c, in, w) : 0, W = c->w;
     size_t k;

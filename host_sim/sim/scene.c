@@ -39,6 +39,9 @@
 #include <string.h>
 
 #include "hotclone.h"
+#if HOT_CLONES
+#include <immintrin.h>
+#endif
 #include "scene_world.h"
 
 /* ---- edges ------------------------------------------------------------- */
@@ -83,9 +86,28 @@ static int push_rect(edges_t *e, double x0, double x1, double y0, double y1, dou
 
 /* ---- rasterizer -------------------------------------------------------- */
 
+/* The columns an edge touches in a row, for draw_poly (blend_spans): per
+ * band row SP_STRIDE ints, the number of spans (-1: more than SP_MAX, not
+ * kept), then start and end (exclusive) of each, in the order drawn. */
+#define SP_MAX 16
+#define SP_STRIDE (1 + 2 * SP_MAX)
+static void span_add(int *sp, int s, int e)
+{
+    if (sp[0] < 0)
+        return;
+    if (sp[0] == SP_MAX) {
+        sp[0] = -1;
+        return;
+    }
+    sp[1 + 2 * sp[0]] = s;
+    sp[2 + 2 * sp[0]] = e;
+    sp[0]++;
+}
+
 /* One edge piece inside row `row` (acc row pointer), x from xa to xb in
- * [0, W], signed height dy (weight included): the area right of it. */
-static void cells(double *row, double xa, double xb, double dy, int W)
+ * [0, W], signed height dy (weight included): the area right of it. The
+ * cells it adds to, c0 .. (int)hi + 1, go to sp unless NULL. */
+static void cells(double *row, double xa, double xb, double dy, int W, int *sp)
 {
     double lo = xa < xb ? xa : xb, hi = xa < xb ? xb : xa, inv;
     int c0, c1, c;
@@ -96,6 +118,8 @@ static void cells(double *row, double xa, double xb, double dy, int W)
     if (lo > hi)
         lo = hi;
     c0 = (int)lo;
+    if (sp)
+        span_add(sp, c0, (int)hi + 2);
     if (hi <= (double)c0 + 1.0) { /* within one cell */
         double a = dy * ((double)c0 + 1.0 - 0.5 * (lo + hi));
         row[c0] += a;
@@ -112,11 +136,14 @@ static void cells(double *row, double xa, double xb, double dy, int W)
     }
 }
 
-/* acc: rows rb0 .. rb1 - 1 of the image, astr doubles apart, W + 2 used */
+/* acc: rows rb0 .. rb1 - 1 of the image, astr doubles apart, W + 2 used;
+ * sp: NULL, or the band rows' span records the edges add to (SP_STRIDE
+ * ints a row); spbuf: the records draw_poly uses */
 typedef struct {
     double *acc;
     long astr;
     int W, H, rb0, rb1;
+    int *sp, *spbuf;
 } raster_t;
 
 /* a piece with y0 < y1 inside the band and x within [0, W] */
@@ -134,7 +161,8 @@ static void raster_piece(const raster_t *R, double x0, double y0, double x1, dou
         if (yb <= ya)
             continue;
         cells(R->acc + (long)(r - R->rb0) * R->astr, x0 + (ya - y0) * dxdy,
-              x0 + (yb - y0) * dxdy, (yb - ya) * w, R->W);
+              x0 + (yb - y0) * dxdy, (yb - ya) * w, R->W,
+              R->sp ? R->sp + (long)(r - R->rb0) * SP_STRIDE : NULL);
     }
 }
 
@@ -155,6 +183,8 @@ static void raster_left(const raster_t *R, double y0, double y1, double w)
         if (yb <= ya)
             continue;
         R->acc[(long)(r - R->rb0) * R->astr] += (yb - ya) * w;
+        if (R->sp)
+            span_add(R->sp + (long)(r - R->rb0) * SP_STRIDE, 0, 1);
     }
 }
 
@@ -466,7 +496,7 @@ HOT_AVX2 static void draw_bar(const raster_t *R, const xform_t *X, const sw_shap
 /* The first c >= e below ce with a[c] != 0 (or ce): eight at a time
  * while all eight are +-0 (their bits but the sign are zero), then one by
  * one. */
-static int zero_run_end(const double *a, int e, int ce)
+static HOT_INLINE int zero_run_end(const double *a, int e, int ce)
 {
     while (e + 8 <= ce) {
         uint64_t u[8];
@@ -486,7 +516,7 @@ static int zero_run_end(const double *a, int e, int ce)
  * is the sum before it, so a run of zeros takes one al, in a loop the
  * compiler vectorises, and al = 0 (outside the polygon) leaves d as it is
  * (d + 0 (l - d) is d); the same values as the running sum pixel by pixel. */
-static void blend_row(const double *a, double *d, int c0, int ce, double l)
+static HOT_INLINE void blend_row(const double *a, double *d, int c0, int ce, double l)
 {
     double cov = 0.0, al;
     int c = c0, e, k;
@@ -509,6 +539,49 @@ static void blend_row(const double *a, double *d, int c0, int ce, double l)
     }
 }
 
+/* blend_row with the row's spans sp (span_add): the cells outside them are
+ * zero (draw_poly cleared them and no edge touched them), so each gap
+ * between spans is one run of the same al, as blend_row's runs, found
+ * without reading it; the spans' cells as blend_row's nonzero ones. The
+ * same values; more spans than kept: blend_row. */
+static HOT_INLINE void blend_spans(const double *a, double *d, int c0, int ce, double l, int *sp)
+{
+    double cov = 0.0, al;
+    int n = sp[0], *q = sp + 1, i, j, c = c0, k;
+    if (n < 0) {
+        blend_row(a, d, c0, ce, l);
+        return;
+    }
+    for (i = 1; i < n; i++) { /* by start, insertion (two or three as a rule) */
+        int s0 = q[2 * i], e0 = q[2 * i + 1];
+        for (j = i; j > 0 && q[2 * j - 2] > s0; j--) {
+            q[2 * j] = q[2 * j - 2];
+            q[2 * j + 1] = q[2 * j - 1];
+        }
+        q[2 * j] = s0;
+        q[2 * j + 1] = e0;
+    }
+    for (i = 0; i <= n; i++) {
+        int s = i < n ? q[2 * i] : ce, e = i < n ? q[2 * i + 1] : ce;
+        s = s < c ? c : s > ce ? ce : s;
+        e = e > ce ? ce : e;
+        if (s > c) { /* the gap c .. s - 1: zeros */
+            al = cov < 0.0 ? -cov : cov;
+            al = al > 1.0 ? 1.0 : al;
+            if (al != 0.0)
+                for (k = c; k < s; k++)
+                    d[k] += al * (l - d[k]);
+            c = s;
+        }
+        for (; c < e; c++) {
+            cov += a[c];
+            al = cov < 0.0 ? -cov : cov;
+            al = al > 1.0 ? 1.0 : al;
+            d[c] += al * (l - d[c]);
+        }
+    }
+}
+
 /* composite the polygon of n vertices (pixel coordinates: column, row) of
  * luma l over buf with its exact coverage, as draw_bar; R->acc is scratch.
  * Either winding; the coverage of a simple polygon is |winding| clamped. */
@@ -517,6 +590,7 @@ HOT_AVX2 static void draw_poly(const raster_t *R, const double *px, const double
 {
     double cmin = 1e300, cmax = -1e300, rmin = 1e300, rmax = -1e300;
     int i, r, r0, r1, c0, c1, ce;
+    raster_t Q = *R; /* R, the edges' spans kept */
     for (i = 0; i < n; i++) {
         cmin = px[i] < cmin ? px[i] : cmin;
         cmax = px[i] > cmax ? px[i] : cmax;
@@ -529,15 +603,18 @@ HOT_AVX2 static void draw_poly(const raster_t *R, const double *px, const double
     r1 = rmax > (double)R->rb1 ? R->rb1 : (int)ceil(rmax);
     c0 = cmin < 0.0 ? 0 : (int)floor(cmin);
     c1 = cmax > (double)R->W ? R->W : (int)floor(cmax);
-    for (r = r0; r < r1; r++)
+    Q.sp = R->spbuf;
+    for (r = r0; r < r1; r++) {
         memset(R->acc + (long)(r - R->rb0) * R->astr + c0, 0,
                (size_t)(c1 + 2 - c0) * sizeof *R->acc);
+        Q.sp[(long)(r - R->rb0) * SP_STRIDE] = 0;
+    }
     for (i = 0; i < n; i++)
-        raster_edge(R, px[i], py[i], px[(i + 1) % n], py[(i + 1) % n], 1.0);
+        raster_edge(&Q, px[i], py[i], px[(i + 1) % n], py[(i + 1) % n], 1.0);
     ce = c1 + 1 < R->W ? c1 + 1 : R->W;
     for (r = r0; r < r1; r++)
-        blend_row(R->acc + (long)(r - R->rb0) * R->astr, buf + (long)(r - R->rb0) * R->W, c0, ce,
-                  l);
+        blend_spans(R->acc + (long)(r - R->rb0) * R->astr, buf + (long)(r - R->rb0) * R->W, c0,
+                    ce, l, Q.sp + (long)(r - R->rb0) * SP_STRIDE);
 }
 
 /* ---- text layers (scene.h, scene_poly_t n == 0) ------------------------ */
@@ -830,6 +907,35 @@ typedef struct {
     int *iu, *iv;
 } octw_t;
 
+#if HOT_CLONES
+/* oct_add_row's last loop, four pixels at a time, for CPUs with AVX2: a
+ * pixel's cell (a, ba, c, dc) is one 32-byte load, four of them transposed
+ * into a vector of each (instead of the 16 scalar loads gcc's emulated
+ * gather makes), then the loop's operations in its order, no FMA. Returns
+ * the first pixel left to the plain loop. */
+__attribute__((target("avx2"))) static int oct_interp_avx2(const cell4_t *tab, const int *iu,
+                                                           const double *sx, const double *sy,
+                                                           double amp, int c0, int c1, double *tex)
+{
+    const __m256d va = _mm256_set1_pd(amp);
+    int c;
+    for (c = c0; c + 4 <= c1; c += 4) {
+        __m256d q0 = _mm256_loadu_pd(&tab[iu[c]].a), q1 = _mm256_loadu_pd(&tab[iu[c + 1]].a);
+        __m256d q2 = _mm256_loadu_pd(&tab[iu[c + 2]].a), q3 = _mm256_loadu_pd(&tab[iu[c + 3]].a);
+        __m256d l01 = _mm256_unpacklo_pd(q0, q1), h01 = _mm256_unpackhi_pd(q0, q1);
+        __m256d l23 = _mm256_unpacklo_pd(q2, q3), h23 = _mm256_unpackhi_pd(q2, q3);
+        __m256d a = _mm256_permute2f128_pd(l01, l23, 0x20), cc = _mm256_permute2f128_pd(l01, l23, 0x31);
+        __m256d ba = _mm256_permute2f128_pd(h01, h23, 0x20), dc = _mm256_permute2f128_pd(h01, h23, 0x31);
+        __m256d tx = _mm256_loadu_pd(sx + c), ty = _mm256_loadu_pd(sy + c);
+        __m256d e = _mm256_add_pd(a, _mm256_mul_pd(ba, tx));
+        __m256d f = _mm256_add_pd(cc, _mm256_mul_pd(dc, tx));
+        __m256d v = _mm256_add_pd(e, _mm256_mul_pd(_mm256_sub_pd(f, e), ty));
+        _mm256_storeu_pd(tex + c, _mm256_add_pd(_mm256_loadu_pd(tex + c), _mm256_mul_pd(va, v)));
+    }
+    return c;
+}
+#endif
+
 /* tex[c] += amp * oct_eval(o, wx[c], wy[c]) for c in c0 .. c1 - 1, all of
  * which have wy[c] < ylim (the caller's floor run; +inf: no limit; the
  * direct evaluation without a table tests it per pixel): oct_eval's
@@ -869,6 +975,10 @@ HOT_AVX2 static void oct_add_row(const oct_t *o, double amp, const double *wx, c
     }
     for (c = c0; c < c1; c++)
         iu[c] += iv[c] * (int)st;
+#if HOT_CLONES
+    if (hot_avx2())
+        c0 = oct_interp_avx2(tab, iu, sx, sy, amp, c0, c1, tex);
+#endif
     for (c = c0; c < c1; c++) {
         const cell4_t *q = tab + iu[c];
         double tx = sx[c], ty = sy[c], e = q->a + q->ba * tx;
@@ -877,7 +987,7 @@ HOT_AVX2 static void oct_add_row(const oct_t *o, double amp, const double *wx, c
 }
 
 /* out[i] = amp * oct_eval(o, x[i], y[i]) for i < n, as oct_add_row */
-static void oct_points(const oct_t *o, double amp, const double *x, const double *y, int n,
+static HOT_INLINE void oct_points(const oct_t *o, double amp, const double *x, const double *y, int n,
                        double *out, const octw_t *w)
 {
     const double fx = o->fx, fy = o->fy, x0 = (double)o->ix0, y0 = (double)o->iy0;
@@ -1004,7 +1114,7 @@ typedef struct {
     double *v;
     size_t n;
 } scratch_t;
-static scratch_t g_acc, g_buf, g_tmp, g_wk;
+static scratch_t g_acc, g_buf, g_tmp, g_wk, g_sp;
 
 /* The room's edges for the last seed, clutter and bays: the frames of a
  * video mostly see the same bays, so their shapes are resolved into tiles
@@ -1071,7 +1181,7 @@ int scene_pixel_to_world(const scene_opts_t *o, double col, double row,
 
 /* 1 4 6 4 1 / 16 along a row of n of src into dst, ends clamped
  * (sw_blur_line's arithmetic) */
-static void blur_row_to(const double *src, double *dst, int n, double *tmp)
+static HOT_INLINE void blur_row_to(const double *src, double *dst, int n, double *tmp)
 {
     int i;
     if (n < 5) {
@@ -1132,7 +1242,9 @@ HOT_AVX2 int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8
     buf = scratch(&g_buf, (size_t)nb * (size_t)W);
     tmp = scratch(&g_tmp, (size_t)(W > H ? W : H) * 5);
     wk = scratch(&g_wk, (size_t)W * 15 + 8);
-    if (!R.acc || !buf || !tmp || !wk)
+    R.sp = NULL;
+    R.spbuf = (int *)(void *)scratch(&g_sp, ((size_t)nb * SP_STRIDE + 1) / 2);
+    if (!R.acc || !buf || !tmp || !wk || !R.spbuf)
         goto out;
     ow.sx = wk;
     ow.sy = wk + W;
