@@ -1294,8 +1294,12 @@ HOT_AVX2 int scene_render_rows(const scene_opts_t *o, int row0, int nrows, uint8
         raster_edges(&R, &X, &E);
     }
     /* the running sums along the rows, four rows at a time (independent
-     * chains of additions the CPU overlaps; each row's sum in its order) */
-    for (r = 0; r < nb; r++) {
+     * chains of additions the CPU overlaps; each row's sum in its order);
+     * bare: no edges, the sums of zeros are the wall's luma itself */
+    if (room && o->bare)
+        for (c = 0; c < nb * W; c++)
+            buf[c] = SW_WALL_L;
+    for (r = 0; r < nb && !(room && o->bare); r++) {
         const double v0 = room ? (o->bare ? SW_WALL_L : 0.0) : SW_DESK_L;
         if (r + 4 <= nb) {
             const double *a0 = R.acc + (long)r * R.astr, *a1 = a0 + R.astr, *a2 = a1 + R.astr,
