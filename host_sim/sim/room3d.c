@@ -262,14 +262,16 @@ typedef struct {
     double od, fd; /* squared distances of its object's centre and its centroid */
 } ord_t;
 
-static int cmp_ord(const void *a, const void *b)
+/* p is drawn before q: its object farther, then the face farther, then
+ * the lower face index (a total order: the sorted list is the same
+ * whatever the algorithm) */
+static int ord_before(const ord_t *p, const ord_t *q)
 {
-    const ord_t *p = a, *q = b;
     if (p->od != q->od)
-        return p->od > q->od ? -1 : 1;
+        return p->od > q->od;
     if (p->fd != q->fd)
-        return p->fd > q->fd ? -1 : 1;
-    return p->face < q->face ? -1 : p->face > q->face;
+        return p->fd > q->fd;
+    return p->face < q->face;
 }
 
 static double dist2(const double a[3], const double b[3])
@@ -324,9 +326,14 @@ static int emit(const room3d_face_t *f, const double R[9], const double eye[3], 
 int room3d_frame(const room3d_t *rm, const double eye[3], const double q[4], double f, int W,
                  int H, scene_poly_t *out, int max)
 {
-    static ord_t ord[ROOM3D_MAX_FACES];
+    /* the faces to sort (cand, in face order), then in the last call's
+     * order (prev: its sorted faces; slot: a face's cand entry + 1), so
+     * that an insertion sort has little to move: the eye moves little
+     * from one frame to the next */
+    static ord_t cand[ROOM3D_MAX_FACES], ord[ROOM3D_MAX_FACES];
+    static int prev[ROOM3D_MAX_FACES], nprev, slot[ROOM3D_MAX_FACES];
     double R[9], hw = 0.5 * W, hh = 0.5 * H;
-    int i, n = 0, no = 0;
+    int i, j, n = 0, no = 0, nc = 0;
     rot_of(q, R);
     for (i = 0; i < rm->nface && n < max; i++) {
         const room3d_face_t *fc = &rm->face[i];
@@ -337,12 +344,30 @@ int room3d_frame(const room3d_t *rm, const double eye[3], const double q[4], dou
         if (fc->cull && (eye[0] - fc->c[0]) * fc->nrm[0] + (eye[1] - fc->c[1]) * fc->nrm[1] +
                                 (eye[2] - fc->c[2]) * fc->nrm[2] <= 0)
             continue;
-        ord[no].face = i;
-        ord[no].od = dist2(rm->obj_c[fc->obj], eye);
-        ord[no].fd = dist2(fc->c, eye);
-        no++;
+        cand[nc].face = i;
+        cand[nc].od = dist2(rm->obj_c[fc->obj], eye);
+        cand[nc].fd = dist2(fc->c, eye);
+        slot[i] = ++nc;
     }
-    qsort(ord, (size_t)no, sizeof ord[0], cmp_ord);
+    for (i = 0; i < nprev; i++) /* the last order first, */
+        if (prev[i] < rm->nface && slot[prev[i]]) {
+            ord[no++] = cand[slot[prev[i]] - 1];
+            slot[prev[i]] = 0;
+        }
+    for (i = 0; i < nc; i++) /* then the new ones */
+        if (slot[cand[i].face]) {
+            ord[no++] = cand[i];
+            slot[cand[i].face] = 0;
+        }
+    for (i = 1; i < no; i++) {
+        ord_t t = ord[i];
+        for (j = i; j > 0 && ord_before(&t, &ord[j - 1]); j--)
+            ord[j] = ord[j - 1];
+        ord[j] = t;
+    }
+    for (i = 0; i < no; i++)
+        prev[i] = ord[i].face;
+    nprev = no;
     for (i = 0; i < no && n < max; i++)
         n += emit(&rm->face[ord[i].face], R, eye, f, hw, hh, &out[n]);
     return n;
