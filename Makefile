@@ -72,12 +72,18 @@ build/host/obj/model/%.o: CFLAGS_host += -O3
 # the head camera's pixel loops (ridegen --realism, docs/scene.md "Camera
 # realism") at -O3 too, and sqrtf without errno (its argument is never
 # negative) so that the noise loop vectorises: float code without
-# -ffast-math, so the same bytes (tests/test_camfx.sh compares runs across CPUs)
+# -ffast-math, so the same bytes (tests/test_camfx.sh compares runs across CPUs).
+# -fno-trapping-math (here and in scene.o): gcc may then if-convert the
+# clamp before a float -> int conversion, so the clip-and-round loops
+# vectorise; it changes no value (no reassociation, contraction or NaN and
+# signed-zero assumptions: those are other flags), docs/scene.md "Speed of
+# the study's rides"
 build/host/obj/host_sim/sim/camfx.o: CFLAGS_host += -O3 -fno-math-errno -fno-trapping-math
 # the head-camera renderer's row loops likewise (host_sim/sim/scene.c,
 # docs/scene.md "Speed"): plain IEEE double arithmetic, no -ffast-math and
 # no FP contraction (-std=c99), so vectorised or not the same bytes
-# (tests/test_render_bytes.sh, golden.sh)
+# (tests/test_render_bytes.sh, golden.sh); both files' hottest functions
+# are also built for AVX2 beside baseline x86-64 (host_sim/sim/hotclone.h)
 build/host/obj/host_sim/sim/scene.o: CFLAGS_host += -O3 -fno-trapping-math
 # pic: the host flavour's code position-independent, for the shared library
 # build/host/libsvcvv.so (make lib) alone; the tools stay in the host flavour
