@@ -1,5 +1,6 @@
 /* A real head camera's effects on a rendered frame; see camfx.h. */
 #include "camfx.h"
+#include "hotclone.h"
 
 #include <math.h>
 #include "dmath.h"
@@ -150,15 +151,20 @@ static double norm_quantile(double u)
 
 /* Fill z[0..n-1] with standard normals from the quantile table, stream s:
  * one 64-bit hash of (s, k) gives 5 draws of 12 bits. */
-static void normals(const camfx_t *c, uint64_t s, float *z, size_t n)
+static HOT_INLINE void normals(const camfx_t *c, uint64_t s, float *z, size_t n)
 {
-    size_t i, k;
-    for (i = 0, k = 0; i < n; k++) {
-        uint64_t x = splitmix(s ^ splitmix(k));
-        int j;
-        for (j = 0; j < 5 && i < n; j++, i++, x >>= 12) {
-            z[i] = c->q[x & (NQ - 1)];
-        }
+    size_t i = 0, k = 0;
+    uint64_t x;
+    for (; i + 5 <= n; i += 5, k++) { /* whole hashes: no test per draw */
+        x = splitmix(s ^ splitmix(k));
+        z[i] = c->q[x & (NQ - 1)];
+        z[i + 1] = c->q[(x >> 12) & (NQ - 1)];
+        z[i + 2] = c->q[(x >> 24) & (NQ - 1)];
+        z[i + 3] = c->q[(x >> 36) & (NQ - 1)];
+        z[i + 4] = c->q[(x >> 48) & (NQ - 1)];
+    }
+    for (x = splitmix(s ^ splitmix(k)); i < n; i++, x >>= 12) {
+        z[i] = c->q[x & (NQ - 1)];
     }
 }
 
@@ -324,7 +330,7 @@ static void sincos_small(double a, double *s, double *co)
  * TILE pixels takes its centre's displacement (the rotation's spread over
  * a tile: |angle| x 11 px, a tenth of a pixel at 0.01 rad) and so one set
  * of bilinear weights. Returns K. */
-static int blur(camfx_t *c, const uint8_t *in, const double w[3])
+HOT_AVX2 static int blur(camfx_t *c, const uint8_t *in, const double w[3])
 {
     int W = c->w, H = c->h, PW = W + 2 * PAD, K = 1, j, col, row, tx, ty;
     float cs[CAMFX_BLUR_MAX], sn[CAMFX_BLUR_MAX], sx[CAMFX_BLUR_MAX], sy[CAMFX_BLUR_MAX];
@@ -405,7 +411,7 @@ static int blur(camfx_t *c, const uint8_t *in, const double w[3])
 }
 
 /* Stages 1 and 2 into c->geo. */
-static void geometry(camfx_t *c, const uint8_t *in, const double w[3])
+static HOT_INLINE void geometry(camfx_t *c, const uint8_t *in, const double w[3])
 {
     int K = w && c->p.exposure_ms > 0 ? blur(c, in, w) : 0, W = c->w;
     size_t k;
@@ -441,7 +447,7 @@ static void geometry(camfx_t *c, const uint8_t *in, const double w[3])
     }
 }
 
-void camfx_frame(camfx_t *c, const uint8_t *in, uint8_t *out, const double w[3], long index)
+HOT_AVX2 void camfx_frame(camfx_t *c, const uint8_t *in, uint8_t *out, const double w[3], long index)
 {
     float g = (float)c->ae, shot = (float)(c->p.shot * c->ae), read2 = c->read2;
     float *v = c->geo, *z = c->z;
