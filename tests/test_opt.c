@@ -126,8 +126,8 @@ static void test_simopts(void)
                   "%s range %s..%s, %s out", o->name, lo, hi, out);
         }
     }
-    CHECK(n_lib == 20, "libsvcvv options: %d", n_lib); /* 14, max-gap, gap (issue 25), k-vc, k-vvc (issue 26),
-                                                         * vvp-method, camera-intrinsics (issue 22) */
+    CHECK(n_lib == 21, "libsvcvv options: %d", n_lib); /* 14, max-gap, gap (issue 25), k-vc, k-vvc (issue 26),
+                                                         * vvp-method, vp3d-decimate, camera-intrinsics (issue 22) */
     {
         simopts_t s;
         engine_opts_t e;

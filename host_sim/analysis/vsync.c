@@ -277,13 +277,16 @@ int vsync_estimate(const vsync_series_t *frames, const vsync_series_t *roll, dou
     if (rmin <= -VSYNC_MIN_PEAK && -rmin > r->peak) {
         r->why = "the visual vertical turns against the roll rate (a mirrored image, or a "
                  "camera not looking along the head's -z?)";
-    } else if (best == 0 || best == nc - 1) {
-        r->why = "the peak is at the edge of the search window";
     } else if (r->roll_rms_dps < VSYNC_MIN_ROLL_DPS) {
         r->why = "too little roll to tell (roll rate RMS below 2 deg/s)";
     } else if (r->peak < VSYNC_MIN_PEAK) {
+        /* before the peak's place: a peak this weak says nothing about
+         * where the offset is (a WAD screen's noise put it at the window's
+         * edge, docs/msisim.md "Video sync") */
         r->why = "too little roll to tell (the visual vertical does not follow the roll rate: "
                  "peak correlation below 0.5)";
+    } else if (best == 0 || best == nc - 1) {
+        r->why = "the peak is at the edge of the search window";
     } else if (r->second > VSYNC_MAX_SECOND * r->peak) {
         r->why = "ambiguous (another peak above 0.8 of the highest)";
     } else {
