@@ -19,7 +19,10 @@ T=$tmp
 is_link() { [ -L "$1" ]; }
 sum() { cksum <"$1"; }
 # wait_for FILE: up to 10 s for it to appear
-dfl() { exec python3 -c 'import signal, os, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); signal.signal(signal.SIGPIPE, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' "$@"; }
+# dfl: run with SIGINT, SIGPIPE and SIGHUP at their defaults (a background job
+# of a script starts with SIGINT ignored, python with SIGPIPE, anything under
+# nohup with SIGHUP: the SIGHUP case below would wait for ever)
+dfl() { exec python3 -c 'import signal, os, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); signal.signal(signal.SIGPIPE, signal.SIG_DFL); signal.signal(signal.SIGHUP, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' "$@"; }
 wait_for() { local k=0; while [ ! -e "$1" ] && [ $k -lt 100 ]; do sleep 0.1; k=$((k + 1)); done; [ -e "$1" ]; }
 
 $S --minutes 0.1 --drive-minutes 0.05 -o "$T/ride.csv" 2>/dev/null || bad "synthride"
