@@ -17,6 +17,18 @@
 #include "../host_sim/sim/scene_world.h"
 #include "harness.h"
 
+/* scene.c's bare wall of 320 x 128, no noise, with the n overlays over */
+static void bare_view(scene_opts_t *so, const scene_poly_t *over, int n)
+{
+    scene_opts_default(so);
+    so->width = 320;
+    so->height = 128;
+    so->noise = 0;
+    so->bare = 1;
+    so->over = over;
+    so->nover = n;
+}
+
 /* The path: starts at (0, 0), closes after a loop, moves along its heading,
  * the first half circle (a right turn) about C0 = (R, 0). */
 static void test_path(void)
@@ -204,13 +216,7 @@ static void test_frame(void)
     CHECK(off == 0, "%d polygons off the frame or malformed", off);
     CHECK(room3d_frame(&rm, eye, q, 128.0, 320, 128, b, 5) == 5, "max respected");
     /* scene.c draws them over the bare wall */
-    scene_opts_default(&so);
-    so.width = 320;
-    so.height = 128;
-    so.noise = 0;
-    so.bare = 1;
-    so.over = a;
-    so.nover = na;
+    bare_view(&so, a, na);
     CHECK(scene_render(&so, img, 320) == 0 && scene_render(&so, img2, 320) == 0 &&
               memcmp(img, img2, sizeof img) == 0,
           "bare render not deterministic");
@@ -370,13 +376,7 @@ static void test_clutter(void)
         eye[2] = ROOM_Z0 + z;
         head_attitude(psi, 0.05 * sin(pose), -0.05, 0.3 * cos(pose), q);
         for (m = 0; m < 2; m++) {
-            scene_opts_default(&so);
-            so.width = 320;
-            so.height = 128;
-            so.noise = 0;
-            so.bare = 1;
-            so.over = ov;
-            so.nover = room3d_frame(m ? &b : &a, eye, q, 128.0, 320, 128, ov, ROOM3D_MAX_FACES);
+            bare_view(&so, ov, room3d_frame(m ? &b : &a, eye, q, 128.0, 320, 128, ov, ROOM3D_MAX_FACES));
             CHECK(scene_render(&so, img, 320) == 0, "render");
             sh[m] += top3_share(img, 320, 128) / 6;
         }
