@@ -511,6 +511,23 @@ static HOT_INLINE int zero_run_end(const double *a, int e, int ce)
     return e;
 }
 
+/* The blend's alpha of a running coverage: min(|cov|, 1). */
+static HOT_INLINE double cov_alpha(double cov)
+{
+    double al = cov < 0.0 ? -cov : cov;
+    return al > 1.0 ? 1.0 : al;
+}
+
+/* d[k] += al (l - d[k]) for k in c .. e - 1, one alpha over a run of cells
+ * without coverage; al = 0 leaves d as it is. */
+static HOT_INLINE void blend_run(double *d, int c, int e, double al, double l)
+{
+    int k;
+    if (al != 0.0)
+        for (k = c; k < e; k++)
+            d[k] += al * (l - d[k]);
+}
+
 /* d[c] += al_c (l - d[c]) for c in c0 .. ce - 1, al_c = min(|cov_c|, 1),
  * cov_c the running sum of a[c0 .. c]: draw_poly's blend. Where a[c] is
  * zero (most of a row: the edges touch only the cells they cross) cov_c
@@ -519,23 +536,17 @@ static HOT_INLINE int zero_run_end(const double *a, int e, int ce)
  * (d + 0 (l - d) is d); the same values as the running sum pixel by pixel. */
 static HOT_INLINE void blend_row(const double *a, double *d, int c0, int ce, double l)
 {
-    double cov = 0.0, al;
-    int c = c0, e, k;
+    double cov = 0.0;
+    int c = c0, e;
     while (c < ce) {
         if (a[c] != 0.0) {
             cov += a[c];
-            al = cov < 0.0 ? -cov : cov;
-            al = al > 1.0 ? 1.0 : al;
-            d[c] += al * (l - d[c]);
+            d[c] += cov_alpha(cov) * (l - d[c]);
             c++;
             continue;
         }
         e = zero_run_end(a, c + 1, ce);
-        al = cov < 0.0 ? -cov : cov;
-        al = al > 1.0 ? 1.0 : al;
-        if (al != 0.0)
-            for (k = c; k < e; k++)
-                d[k] += al * (l - d[k]);
+        blend_run(d, c, e, cov_alpha(cov), l);
         c = e;
     }
 }
@@ -547,8 +558,8 @@ static HOT_INLINE void blend_row(const double *a, double *d, int c0, int ce, dou
  * same values; more spans than kept: blend_row. */
 static HOT_INLINE void blend_spans(const double *a, double *d, int c0, int ce, double l, int *sp)
 {
-    double cov = 0.0, al;
-    int n = sp[0], *q = sp + 1, i, j, c = c0, k;
+    double cov = 0.0;
+    int n = sp[0], *q = sp + 1, i, j, c = c0;
     if (n < 0) {
         blend_row(a, d, c0, ce, l);
         return;
@@ -567,18 +578,12 @@ static HOT_INLINE void blend_spans(const double *a, double *d, int c0, int ce, d
         s = s < c ? c : s > ce ? ce : s;
         e = e > ce ? ce : e;
         if (s > c) { /* the gap c .. s - 1: zeros */
-            al = cov < 0.0 ? -cov : cov;
-            al = al > 1.0 ? 1.0 : al;
-            if (al != 0.0)
-                for (k = c; k < s; k++)
-                    d[k] += al * (l - d[k]);
+            blend_run(d, c, s, cov_alpha(cov), l);
             c = s;
         }
         for (; c < e; c++) {
             cov += a[c];
-            al = cov < 0.0 ? -cov : cov;
-            al = al > 1.0 ? 1.0 : al;
-            d[c] += al * (l - d[c]);
+            d[c] += cov_alpha(cov) * (l - d[c]);
         }
     }
 }
